@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+
+project(rover-mdp
+  VERSION 1.0.0
+  DESCRIPTION "Planetary rover control as a Markov decision process: simulator, policies and Monte Carlo learning behind a stable C ABI"
+  HOMEPAGE_URL "https://example.invalid/rover-mdp"
+  LANGUAGES C CXX)
+
+# The ABI major is the SONAME suffix. Bump it, and regenerate the ABI
+# baseline (docs/abi.md), only for an incompatible change.
+set(ROVER_ABI_VERSION 1)
+
+include(GNUInstallDirs)
+include(CTest)
+
+option(ROVER_BUILD_STATIC "Also build the static library librover-mdp.a" OFF)
+option(ROVER_BUILD_CLI "Build the rover-mdp command" ON)
+option(ROVER_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+option(ROVER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+set(ROVER_SANITIZE "" CACHE STRING "Sanitizers for the whole build: '', 'address,undefined' or 'thread'")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+
+if(ROVER_SANITIZE)
+  add_compile_options(-fsanitize=${ROVER_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ROVER_SANITIZE})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Boost 1.71 REQUIRED)
+find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(src)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

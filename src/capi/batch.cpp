@@ -1,0 +1,115 @@
+// C API: rover_batch_*, many simulators stepped by one call.
+#include "capi/capi.hpp"
+#include "policy/policy.hpp"
+
+using namespace rover;
+using namespace rover::capi;
+
+namespace {
+
+void check_array(const void *p, std::size_t len, std::size_t need, const char *name) {
+    if (p && len < need) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string(name) + " has " + std::to_string(len) + " elements; " +
+                                           std::to_string(need) + " are needed");
+    }
+}
+
+void write_obs(const rover_batch &b, std::size_t i, double *obs, int64_t *abs) {
+    const State &s = b.sims[i].state();
+    if (obs) observe(s, obs + i * ROVER_OBS_SIZE);
+    if (abs) abs[i] = static_cast<int64_t>(b.abstraction->index(s));
+}
+
+}  // namespace
+
+extern "C" {
+
+int rover_batch_create(rover_batch **out, const rover_model *model, const rover_abstraction *abstraction, size_t n,
+                       int mode) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        const rover_model &m = require(model, "model");
+        if (n < 1 || n > ROVER_MAX_BATCH) {
+            fail(ROVER_E_INVALID_ARGUMENT, "n = " + std::to_string(n) + " is outside [1, " + std::to_string(ROVER_MAX_BATCH) + "]");
+        }
+        if (mode != ROVER_BATCH_PRIMITIVE && mode != ROVER_BATCH_CHOICE) {
+            fail(ROVER_E_INVALID_ARGUMENT, "mode = " + std::to_string(mode) + " is not a rover_batch_mode (0 primitive, 1 choice)");
+        }
+        auto b = std::make_unique<rover_batch>();
+        b->model = m.model;
+        if (abstraction) {
+            if (!abstraction->abstraction.fits(*m.model)) {
+                fail(ROVER_E_MISMATCH, "the abstraction was made for a model with other ranges");
+            }
+            b->abstraction = abstraction->abstraction;
+        }
+        b->sims.assign(n, Simulator(m.model));
+        b->pending_reset.assign(n, 0);
+        b->mode = mode;
+        *out = b.release();
+    });
+}
+
+void rover_batch_destroy(rover_batch *batch) { delete batch; }
+
+int rover_batch_size(const rover_batch *batch, size_t *out) {
+    return guard(__func__, [&] { require(out, "out") = require(batch, "batch").sims.size(); });
+}
+
+int rover_batch_reset(rover_batch *batch, uint64_t seed, double *obs, size_t obs_len, int64_t *abstract_states,
+                      size_t abstract_len) {
+    return guard(__func__, [&] {
+        rover_batch &b = require(batch, "batch");
+        const std::size_t n = b.sims.size();
+        check_array(obs, obs_len, n * ROVER_OBS_SIZE, "obs");
+        check_array(abstract_states, abstract_len, n, "abstract_states");
+        if (abstract_states && !b.abstraction) fail(ROVER_E_INVALID_ARGUMENT, "the batch has no abstraction");
+        for (std::size_t i = 0; i < n; ++i) {
+            b.sims[i].reset(seed + i, 0);
+            b.pending_reset[i] = 0;
+            write_obs(b, i, obs, abstract_states);
+        }
+        b.was_reset = true;
+    });
+}
+
+int rover_batch_step(rover_batch *batch, const int32_t *actions, size_t n, double *obs, int64_t *abstract_states,
+                     double *rewards, uint8_t *terminated, double *episode_returns) {
+    return guard(__func__, [&] {
+        rover_batch &b = require(batch, "batch");
+        require(actions, "actions");
+        if (n != b.sims.size()) {
+            fail(ROVER_E_INVALID_ARGUMENT, "n = " + std::to_string(n) + " differs from the batch size " + std::to_string(b.sims.size()));
+        }
+        if (!b.was_reset) fail(ROVER_E_STATE, "the batch was never reset; call rover_batch_reset() first");
+        if (abstract_states && !b.abstraction) fail(ROVER_E_INVALID_ARGUMENT, "the batch has no abstraction");
+        const int limit = b.mode == ROVER_BATCH_PRIMITIVE ? ROVER_ACTION_COUNT : ROVER_CHOICE_COUNT;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (actions[i] < 0 || actions[i] >= limit) {
+                fail(ROVER_E_INVALID_ARGUMENT, "actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
+                                                   " is outside [0, " + std::to_string(limit - 1) + "] for this batch's mode");
+            }
+        }
+        const bool primitive = b.mode == ROVER_BATCH_PRIMITIVE;
+        for (std::size_t i = 0; i < n; ++i) {
+            Simulator &s = b.sims[i];
+            double r = 0.0;
+            if (b.pending_reset[i]) {
+                s.reset(s.seed(), s.episode() + 1);
+                b.pending_reset[i] = 0;
+            } else if (primitive) {
+                r = s.step(static_cast<Action>(actions[i]));
+            } else {
+                r = s.decide(static_cast<Choice>(actions[i]));
+            }
+            const bool done = s.done();
+            b.pending_reset[i] = done ? 1 : 0;
+            if (rewards) rewards[i] = r;
+            if (terminated) terminated[i] = done ? 1 : 0;
+            if (episode_returns) episode_returns[i] = s.total_reward();
+            write_obs(b, i, obs, abstract_states);
+        }
+    });
+}
+
+}  // extern "C"

@@ -1,0 +1,93 @@
+// Internals shared by the C API files: the handle structs and the exception
+// barrier every entry point goes through.
+#pragma once
+
+#include <memory>
+#include <new>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/evaluate.hpp"
+#include "learn/mc_learner.hpp"
+#include "model/error.hpp"
+#include "policy/abstraction.hpp"
+#include "policy/policy.hpp"
+#include "rover-mdp/rover.h"
+#include "sim/model.hpp"
+#include "sim/simulator.hpp"
+
+struct rover_model {
+    rover::ModelPtr model;  // replaced, never mutated, by setters: snapshots stay valid
+};
+
+struct rover_sim {
+    rover::Simulator sim;
+};
+
+struct rover_abstraction {
+    rover::Abstraction abstraction;
+};
+
+struct rover_policy {
+    rover::Policy policy;
+};
+
+struct rover_learner {
+    std::unique_ptr<rover::McLearner> learner;
+    rover_progress_fn progress = nullptr;
+    std::uint64_t every = 0;
+    std::uint64_t eval_episodes = 0;
+    void *user_data = nullptr;
+};
+
+struct rover_batch {
+    rover::ModelPtr model;
+    std::optional<rover::Abstraction> abstraction;
+    std::vector<rover::Simulator> sims;
+    std::vector<std::uint8_t> pending_reset;  // next-step autoreset
+    int mode;
+    bool was_reset = false;
+};
+
+namespace rover::capi {
+
+// Stores the message for rover_last_error(); never throws, never allocates.
+extern thread_local char last_error[2048];
+void set_error(const char *message) noexcept;
+void set_error(const char *function, const char *message) noexcept;
+
+template <class T>
+T &require(T *p, const char *name) {
+    if (!p) fail(ROVER_E_INVALID_ARGUMENT, std::string("argument '") + name + "' is NULL");
+    return *p;
+}
+
+// The exception barrier: runs body, turns every exception into a status and
+// a message naming the function. No exception leaves it.
+template <class Body>
+int guard(const char *function, Body &&body) noexcept {
+    try {
+        body();
+        return ROVER_OK;
+    } catch (const rover::Error &e) {
+        set_error(function, e.what());
+        return e.status();
+    } catch (const std::bad_alloc &) {
+        set_error(function, "out of memory");
+        return ROVER_E_NO_MEMORY;
+    } catch (const std::exception &e) {
+        set_error(function, e.what());
+        return ROVER_E_INTERNAL;
+    } catch (...) {
+        set_error(function, "unknown internal error");
+        return ROVER_E_INTERNAL;
+    }
+}
+
+void check_episodes(std::uint64_t episodes, std::uint64_t min_episodes = 1);
+void check_threads(std::uint32_t threads);
+void to_c(const Summary &s, rover_summary &out);
+Summary from_c(const rover_summary &s, const char *name);
+
+}  // namespace rover::capi

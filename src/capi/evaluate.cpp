@@ -1,0 +1,136 @@
+// C API: evaluation, summaries, t-tests and policy comparison.
+#include <cmath>
+
+#include "capi/capi.hpp"
+#include "eval/evaluate.hpp"
+#include "stats/ttest.hpp"
+
+using namespace rover;
+using namespace rover::capi;
+
+namespace {
+
+void check_kind(int kind) {
+    if (kind != ROVER_TTEST_STUDENT && kind != ROVER_TTEST_WELCH) {
+        fail(ROVER_E_INVALID_ARGUMENT, "kind = " + std::to_string(kind) + " is not a rover_ttest_kind (0 Student, 1 Welch)");
+    }
+}
+
+void to_c(const TTest &t, rover_ttest_result &out) {
+    rover_ttest_result r{};
+    capi::to_c(t.a, r.a);
+    capi::to_c(t.b, r.b);
+    r.difference = t.difference;
+    r.t = t.t;
+    r.df = t.df;
+    r.p_value = t.p_value;
+    r.ci_low = t.ci_low;
+    r.ci_high = t.ci_high;
+    r.confidence = t.confidence;
+    out = r;
+}
+
+Summary summarize_array(const double *v, std::size_t n, const char *name) {
+    require(v, name);
+    Moments m;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(v[i])) {
+            fail(ROVER_E_INVALID_ARGUMENT, std::string(name) + "[" + std::to_string(i) + "] = " + format_double(v[i]) +
+                                               " is not finite");
+        }
+        m.add(v[i]);
+    }
+    return summarize(m);
+}
+
+}  // namespace
+
+extern "C" {
+
+int rover_evaluate(const rover_model *model, const rover_policy *policy, uint64_t episodes, uint64_t seed,
+                   uint32_t threads, rover_summary *out, double *returns, size_t returns_len) {
+    return guard(__func__, [&] {
+        const rover_model &m = require(model, "model");
+        const Policy &p = require(policy, "policy").policy;
+        require(out, "out");
+        check_episodes(episodes);
+        check_threads(threads);
+        if (returns && returns_len < episodes) {
+            fail(ROVER_E_INVALID_ARGUMENT, "returns_len = " + std::to_string(returns_len) + " is smaller than episodes = " +
+                                               std::to_string(episodes));
+        }
+        Summary s = evaluate(m.model, p, episodes, seed, threads, returns);
+        to_c(s, *out);
+    });
+}
+
+int rover_summarize(const double *values, size_t n, rover_summary *out) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        if (n == 0) fail(ROVER_E_INVALID_ARGUMENT, "n = 0: a summary needs at least one value");
+        to_c(summarize_array(values, n, "values"), *out);
+    });
+}
+
+int rover_ttest_summary(const rover_summary *a, const rover_summary *b, int kind, double confidence,
+                        rover_ttest_result *out) {
+    return guard(__func__, [&] {
+        Summary sa = from_c(require(a, "a"), "a"), sb = from_c(require(b, "b"), "b");
+        require(out, "out");
+        check_kind(kind);
+        to_c(ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
+    });
+}
+
+int rover_ttest(const double *a, size_t na, const double *b, size_t nb, int kind, double confidence,
+                rover_ttest_result *out) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        check_kind(kind);
+        Summary sa = summarize_array(a, na, "a"), sb = summarize_array(b, nb, "b");
+        to_c(ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
+    });
+}
+
+int rover_mean_ci(const rover_summary *s, double confidence, double *low, double *high) {
+    return guard(__func__, [&] {
+        Summary x = from_c(require(s, "s"), "s");
+        require(low, "low");
+        require(high, "high");
+        if (x.episodes < 2) fail(ROVER_E_INVALID_ARGUMENT, "the sample needs at least 2 values");
+        if (!(confidence > 0.0 && confidence < 1.0)) {
+            fail(ROVER_E_INVALID_ARGUMENT, "confidence = " + format_double(confidence) + " must lie in (0, 1)");
+        }
+        double se = x.sd / std::sqrt(static_cast<double>(x.episodes));
+        double h = t_quantile(0.5 + confidence / 2.0, static_cast<double>(x.episodes - 1)) * se;
+        *low = x.mean - h;
+        *high = x.mean + h;
+    });
+}
+
+int rover_t_two_sided_p(double t, double df, double *out) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        if (!std::isfinite(t)) fail(ROVER_E_INVALID_ARGUMENT, "t = " + format_double(t) + " is not finite");
+        if (!(df > 0.0) || std::isnan(df)) fail(ROVER_E_INVALID_ARGUMENT, "df = " + format_double(df) + " must be > 0");
+        *out = t_two_sided_p(t, df);
+    });
+}
+
+int rover_compare(const rover_model *model, const rover_policy *a, const rover_policy *b, uint64_t episodes,
+                  uint64_t seed, uint32_t threads, int kind, rover_ttest_result *out) {
+    return guard(__func__, [&] {
+        const rover_model &m = require(model, "model");
+        const Policy &pa = require(a, "a").policy;
+        const Policy &pb = require(b, "b").policy;
+        require(out, "out");
+        check_episodes(episodes, 2);
+        check_threads(threads);
+        check_kind(kind);
+        Summary sa = evaluate(m.model, pa, episodes, seed, threads, nullptr);
+        Summary sb = evaluate(m.model, pb, episodes, seed + 1, threads, nullptr);
+        to_c(ttest(sa, sb, kind == ROVER_TTEST_WELCH, 0.95), *out);
+    });
+}
+
+}  // extern "C"

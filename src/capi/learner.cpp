@@ -1,0 +1,199 @@
+// C API: rover_learner_*.
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "capi/capi.hpp"
+#include "eval/evaluate.hpp"
+#include "io/policy_io.hpp"
+
+using namespace rover;
+using namespace rover::capi;
+
+namespace {
+
+McLearner &learner_of(rover_learner *l) { return *require(l, "learner").learner; }
+const McLearner &learner_of(const rover_learner *l) { return *require(l, "learner").learner; }
+
+std::size_t q_size(const McLearner &l) { return l.abstraction().states * 2; }
+
+void check_len(std::size_t len, std::size_t need, bool exact) {
+    if (exact ? len != need : len < need) {
+        fail(ROVER_E_INVALID_ARGUMENT, "len = " + std::to_string(len) + (exact ? " differs from " : " is smaller than ") +
+                                           std::to_string(need) + " (twice the number of abstract states)");
+    }
+}
+
+}  // namespace
+
+extern "C" {
+
+int rover_learner_create(rover_learner **out, const rover_model *model, const rover_abstraction *abstraction,
+                         uint64_t seed) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        const rover_model &m = require(model, "model");
+        const Abstraction &a = require(abstraction, "abstraction").abstraction;
+        if (!a.fits(*m.model)) fail(ROVER_E_MISMATCH, "the abstraction was made for a model with other ranges");
+        auto l = std::make_unique<rover_learner>();
+        l->learner = std::make_unique<McLearner>(m.model, a, seed);
+        *out = l.release();
+    });
+}
+
+void rover_learner_destroy(rover_learner *learner) { delete learner; }
+
+int rover_learner_set(rover_learner *learner, const char *name, double value) {
+    return guard(__func__, [&] {
+        McLearner &l = learner_of(learner);
+        require(name, "name");
+        std::string n = name;
+        auto bad = [&](const char *range) {
+            fail(ROVER_E_INVALID_ARGUMENT, n + " = " + format_double(value) + " is outside " + range);
+        };
+        if (n == "alpha") {
+            if (!(value > 0.0 && value <= 1.0)) bad("(0, 1]");
+            l.settings.alpha = value;
+        } else if (n == "epsilon") {
+            if (!(value >= 0.0 && value <= 1.0)) bad("[0, 1]");
+            l.settings.epsilon = value;
+        } else if (n == "initial_q") {
+            if (!std::isfinite(value)) bad("the finite numbers");
+            l.reset_q(value);
+        } else {
+            fail(ROVER_E_INVALID_ARGUMENT, "unknown learner setting '" + n + "' (alpha, epsilon, initial_q)");
+        }
+    });
+}
+
+int rover_learner_get(const rover_learner *learner, const char *name, double *out) {
+    return guard(__func__, [&] {
+        const McLearner &l = learner_of(learner);
+        require(name, "name");
+        require(out, "out");
+        std::string n = name;
+        if (n == "alpha") *out = l.settings.alpha;
+        else if (n == "epsilon") *out = l.settings.epsilon;
+        else if (n == "initial_q") *out = l.settings.initial_q;
+        else fail(ROVER_E_INVALID_ARGUMENT, "unknown learner setting '" + n + "' (alpha, epsilon, initial_q)");
+    });
+}
+
+int rover_learner_set_progress(rover_learner *learner, rover_progress_fn fn, uint64_t every, uint64_t eval_episodes,
+                               void *user_data) {
+    return guard(__func__, [&] {
+        rover_learner &l = require(learner, "learner");
+        if (fn && every == 0) fail(ROVER_E_INVALID_ARGUMENT, "every = 0: a report period must be at least 1 episode");
+        if (eval_episodes > ROVER_MAX_EPISODES) check_episodes(eval_episodes);
+        l.progress = fn;
+        l.every = every;
+        l.eval_episodes = eval_episodes;
+        l.user_data = user_data;
+    });
+}
+
+int rover_learner_run(rover_learner *learner, uint64_t episodes) {
+    return guard(__func__, [&] {
+        rover_learner &h = require(learner, "learner");
+        McLearner &l = *h.learner;
+        check_episodes(episodes);
+        const std::uint64_t target = l.episodes() + episodes;
+        double sum = 0.0;
+        std::uint64_t since = 0;
+        while (l.episodes() < target) {
+            sum += l.learn_episode();
+            ++since;
+            if (h.progress && (l.episodes() % h.every == 0 || l.episodes() == target)) {
+                double eval = std::numeric_limits<double>::quiet_NaN();
+                if (h.eval_episodes) {
+                    eval = evaluate(l.model(), l.greedy(), h.eval_episodes, l.seed() + 1, 1, nullptr).mean;
+                }
+                int stop = h.progress(l.episodes(), target, sum / static_cast<double>(since), eval, h.user_data);
+                sum = 0.0;
+                since = 0;
+                if (stop != 0) {
+                    fail(ROVER_E_CANCELLED, "stopped by the progress callback after " + std::to_string(l.episodes()) +
+                                                " episodes; the Q table is intact");
+                }
+            }
+        }
+    });
+}
+
+int rover_learner_episodes(const rover_learner *learner, uint64_t *out) {
+    return guard(__func__, [&] { require(out, "out") = learner_of(learner).episodes(); });
+}
+
+int rover_learner_state_count(const rover_learner *learner, size_t *out) {
+    return guard(__func__, [&] { require(out, "out") = learner_of(learner).abstraction().states; });
+}
+
+int rover_learner_q(const rover_learner *learner, double *out, size_t len) {
+    return guard(__func__, [&] {
+        const McLearner &l = learner_of(learner);
+        require(out, "out");
+        check_len(len, q_size(l), false);
+        std::memcpy(out, l.q.data(), q_size(l) * sizeof(double));
+    });
+}
+
+int rover_learner_set_q(rover_learner *learner, const double *q, size_t len) {
+    return guard(__func__, [&] {
+        McLearner &l = learner_of(learner);
+        require(q, "q");
+        check_len(len, q_size(l), true);
+        for (std::size_t i = 0; i < len; ++i) {
+            if (!std::isfinite(q[i])) {
+                fail(ROVER_E_INVALID_ARGUMENT, "q[" + std::to_string(i) + "] = " + format_double(q[i]) + " is not finite");
+            }
+        }
+        std::memcpy(l.q.data(), q, len * sizeof(double));
+    });
+}
+
+int rover_learner_visits(const rover_learner *learner, uint64_t *out, size_t len) {
+    return guard(__func__, [&] {
+        const McLearner &l = learner_of(learner);
+        require(out, "out");
+        check_len(len, q_size(l), false);
+        std::memcpy(out, l.visits.data(), q_size(l) * sizeof(std::uint64_t));
+    });
+}
+
+int rover_learner_policy(const rover_learner *learner, rover_policy **out) {
+    return guard(__func__, [&] {
+        const McLearner &l = learner_of(learner);
+        require(out, "out");
+        *out = new rover_policy{l.greedy()};
+    });
+}
+
+int rover_learner_save(const rover_learner *learner, const char *path) {
+    return guard(__func__, [&] {
+        const McLearner &l = learner_of(learner);
+        require(path, "path");
+        io::save_learner(l, path);
+    });
+}
+
+int rover_learner_load(rover_learner **out, const rover_model *model, const char *path, uint32_t flags) {
+    io::LoadReport report;
+    int rc = guard(__func__, [&] {
+        require(out, "out");
+        const rover_model &m = require(model, "model");
+        require(path, "path");
+        if (flags & ~ROVER_LOAD_ALLOW_MODEL_MISMATCH) fail(ROVER_E_INVALID_ARGUMENT, "unknown bits in 'flags'");
+        io::LoadOptions opt;
+        opt.allow_model_mismatch = (flags & ROVER_LOAD_ALLOW_MODEL_MISMATCH) != 0;
+        auto h = std::make_unique<rover_learner>();
+        h->learner = io::load_learner(m.model, path, opt, report);
+        *out = h.release();
+    });
+    if (rc == ROVER_OK) {
+        if (report.warning.empty()) rover_clear_error();
+        else set_error("rover_learner_load", report.warning.c_str());
+    }
+    return rc;
+}
+
+}  // extern "C"

@@ -1,0 +1,1 @@
+# rover-mdp command: see main.cpp

@@ -1,0 +1,90 @@
+#include "eval/evaluate.hpp"
+
+#include <algorithm>
+#include <thread>
+#include <vector>
+
+#include "eval/parallel.hpp"
+#include "model/error.hpp"
+
+namespace rover {
+
+unsigned resolve_threads(unsigned requested) {
+    if (requested != 0) return requested;
+    unsigned hw = std::thread::hardware_concurrency();
+    return hw == 0 ? 1 : hw;
+}
+
+void Moments::merge(const Moments &o) {
+    if (o.n == 0) return;
+    if (n == 0) {
+        *this = o;
+        return;
+    }
+    double na = static_cast<double>(n), nb = static_cast<double>(o.n);
+    double d = o.mean - mean;
+    double total = na + nb;
+    mean += d * nb / total;
+    m2 += o.m2 + d * d * na * nb / total;
+    n += o.n;
+    min = std::min(min, o.min);
+    max = std::max(max, o.max);
+}
+
+Summary summarize(const Moments &m) {
+    Summary s{};
+    s.episodes = m.n;
+    s.mean = m.mean;
+    s.sd = m.n > 1 ? std::sqrt(m.m2 / static_cast<double>(m.n - 1)) : 0.0;
+    s.se = m.n > 0 ? s.sd / std::sqrt(static_cast<double>(m.n)) : 0.0;
+    s.min = m.min;
+    s.max = m.max;
+    return s;
+}
+
+void check_fits(const Model &m, const Policy &p) {
+    const Abstraction *a = policy_abstraction(p);
+    if (a && !a->fits(m)) {
+        fail(ROVER_E_MISMATCH,
+             "the policy's abstraction was made for day_length " + format_double(a->day_length) +
+                 ", battery_capacity " + format_double(a->battery_capacity) + ", storage_capacity " +
+                 std::to_string(a->storage_capacity) + "; the model has " + format_double(m.day_length) + ", " +
+                 format_double(m.battery_capacity) + ", " + std::to_string(m.storage_capacity));
+    }
+}
+
+namespace {
+
+template <class Pol>
+Summary evaluate_with(const ModelPtr &model, const Pol &policy, std::uint64_t episodes, std::uint64_t seed,
+                      unsigned threads, double *returns) {
+    // Block boundaries depend on the episode count only.
+    const std::uint64_t block = std::max<std::uint64_t>(256, (episodes + 4095) / 4096);
+    const std::uint64_t blocks = (episodes + block - 1) / block;
+    std::vector<Moments> parts(blocks);
+    parallel_blocks(blocks, resolve_threads(threads), [&](std::uint64_t b) {
+        Simulator sim(model);
+        Moments m;
+        const std::uint64_t end = std::min(episodes, (b + 1) * block);
+        for (std::uint64_t e = b * block; e < end; ++e) {
+            double g = run_episode(sim, policy, seed, e);
+            if (returns) returns[e] = g;
+            m.add(g);
+        }
+        parts[b] = m;
+    });
+    Moments all;
+    for (const Moments &m : parts) all.merge(m);
+    return summarize(all);
+}
+
+}  // namespace
+
+Summary evaluate(const ModelPtr &model, const Policy &policy, std::uint64_t episodes, std::uint64_t seed,
+                 unsigned threads, double *returns) {
+    check_fits(*model, policy);
+    return std::visit(
+        [&](const auto &p) { return evaluate_with(model, p, episodes, seed, threads, returns); }, policy);
+}
+
+}  // namespace rover

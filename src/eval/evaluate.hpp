@@ -1,0 +1,50 @@
+// The evaluation engine: a policy over many episodes, in parallel, with
+// results that do not depend on the number of threads.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "policy/policy.hpp"
+#include "sim/simulator.hpp"
+
+namespace rover {
+
+// Running moments (Welford), combined in a fixed order (Chan et al.).
+struct Moments {
+    std::uint64_t n = 0;
+    double mean = 0.0, m2 = 0.0, min = INFINITY, max = -INFINITY;
+
+    void add(double x) {
+        ++n;
+        double d = x - mean;
+        mean += d / static_cast<double>(n);
+        m2 += d * (x - mean);
+        if (x < min) min = x;
+        if (x > max) max = x;
+    }
+    void merge(const Moments &o);
+};
+
+struct Summary {
+    std::uint64_t episodes;
+    double mean, sd, se, min, max;
+};
+
+Summary summarize(const Moments &m);
+
+template <class Pol>
+double run_episode(Simulator &sim, const Pol &policy, std::uint64_t seed, std::uint64_t episode) {
+    sim.reset(seed, episode);
+    while (!sim.done()) sim.decide(policy.choose(sim.state()));
+    return sim.total_reward();
+}
+
+// Checks that the policy's abstraction fits the model (ROVER_E_MISMATCH).
+void check_fits(const Model &m, const Policy &p);
+
+// Episodes (seed, 0..episodes-1); returns[i] receives episode i if not null.
+Summary evaluate(const ModelPtr &model, const Policy &policy, std::uint64_t episodes, std::uint64_t seed,
+                 unsigned threads, double *returns);
+
+}  // namespace rover

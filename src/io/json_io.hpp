@@ -1,0 +1,29 @@
+// Reading, parsing and atomically writing the library's JSON files.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+namespace rover::io {
+
+// Whole file, refusing files over kMaxFileBytes; throws Error(ROVER_E_IO / ROVER_E_LIMIT).
+std::string read_file(const std::string &path);
+
+// Parse with the position of the first problem in the message; refuses
+// nesting deeper than kMaxJsonDepth before building anything.
+nlohmann::json parse(std::string_view text, const std::string &origin);
+
+// Write to "<path>.tmp.<pid>" in the same directory, flush, then rename over
+// path, so that an interrupted save never replaces a good file.
+void write_atomic(const std::string &path, const std::string &text);
+
+inline constexpr int kMaxJsonDepth = 32;
+
+// Accessors that name the field in their errors.
+double get_number(const nlohmann::json &obj, const char *key, const std::string &origin);
+std::uint64_t get_uint(const nlohmann::json &obj, const char *key, const std::string &origin);
+const nlohmann::json &get_member(const nlohmann::json &obj, const char *key, nlohmann::json::value_t type,
+                                 const std::string &origin);
+
+}  // namespace rover::io

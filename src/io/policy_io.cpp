@@ -1,0 +1,227 @@
+#include "io/policy_io.hpp"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+
+#include "io/json_io.hpp"
+#include "model/error.hpp"
+
+namespace rover::io {
+
+namespace {
+
+constexpr const char *kPolicyFormat = "rover-mdp/policy";
+constexpr const char *kLearnerFormat = "rover-mdp/learner";
+constexpr std::uint64_t kVersion = 1;
+
+using json = nlohmann::json;
+using ojson = nlohmann::ordered_json;
+
+ojson abstraction_json(const Abstraction &a) {
+    ojson j;
+    j["time_bins"] = a.time_bins;
+    j["battery_bins"] = a.battery_bins;
+    j["storage_bins"] = a.storage_bins;
+    j["difficulty_bins"] = a.difficulty_bins;
+    j["day_length"] = a.day_length;
+    j["battery_capacity"] = a.battery_capacity;
+    j["storage_capacity"] = a.storage_capacity;
+    return j;
+}
+
+std::uint32_t get_bins(const json &j, const char *key, const std::string &origin) {
+    std::uint64_t v = get_uint(j, key, origin);
+    if (v < 1 || v > ROVER_MAX_BINS) {
+        fail(ROVER_E_PARSE, origin + ": abstraction." + key + " = " + std::to_string(v) + " is outside [1, " +
+                                std::to_string(ROVER_MAX_BINS) + "]");
+    }
+    return static_cast<std::uint32_t>(v);
+}
+
+// The abstraction a file names, rebuilt against the model and checked to fit it.
+Abstraction read_abstraction(const json &doc, const Model &m, const std::string &origin) {
+    const json &j = get_member(doc, "abstraction", json::value_t::object, origin);
+    std::uint32_t tb = get_bins(j, "time_bins", origin), bb = get_bins(j, "battery_bins", origin),
+                  sb = get_bins(j, "storage_bins", origin), db = get_bins(j, "difficulty_bins", origin);
+    double day = get_number(j, "day_length", origin), cap = get_number(j, "battery_capacity", origin);
+    double sto = get_number(j, "storage_capacity", origin);
+    if (day != m.day_length || cap != m.battery_capacity || sto != m.storage_capacity) {
+        fail(ROVER_E_MISMATCH, origin + ": the file's abstraction was made for day_length " + format_double(day) +
+                                   ", battery_capacity " + format_double(cap) + ", storage_capacity " +
+                                   format_double(sto) + ", but the model has " + format_double(m.day_length) + ", " +
+                                   format_double(m.battery_capacity) + ", " + std::to_string(m.storage_capacity));
+    }
+    try {
+        return Abstraction(m, tb, bb, sb, db);
+    } catch (const Error &e) {
+        fail(e.status() == ROVER_E_LIMIT ? ROVER_E_LIMIT : ROVER_E_PARSE, origin + ": abstraction: " + e.what());
+    }
+}
+
+void check_header(const json &doc, const char *format, const std::string &origin) {
+    if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the document must be a JSON object");
+    const json &f = get_member(doc, "format", json::value_t::string, origin);
+    if (f.get<std::string>() != format) {
+        fail(ROVER_E_PARSE, origin + ": field \"format\" is \"" + f.get<std::string>() + "\", expected \"" + format + "\"");
+    }
+    std::uint64_t v = get_uint(doc, "version", origin);
+    if (v != kVersion) {
+        fail(ROVER_E_PARSE, origin + ": format version " + std::to_string(v) + " is not supported (this library reads version " +
+                                std::to_string(kVersion) + ")");
+    }
+}
+
+void check_fingerprint(const json &doc, const Model &m, const std::string &origin, LoadOptions opt,
+                       LoadReport &report) {
+    const std::string fp = get_member(doc, "model_fingerprint", json::value_t::string, origin).get<std::string>();
+    const std::string mine = fingerprint_hex(m.params.fingerprint());
+    if (fp == mine) return;
+    std::string msg = origin + ": made for the model with fingerprint " + fp + ", but this model's is " + mine;
+    if (!opt.allow_model_mismatch) fail(ROVER_E_MISMATCH, msg + " (allow it explicitly to load anyway)");
+    report.warning = "warning: " + msg;
+}
+
+std::vector<std::uint8_t> read_choices(const json &doc, std::size_t states, const std::string &origin) {
+    const json &c = get_member(doc, "choices", json::value_t::array, origin);
+    if (c.size() != states) {
+        fail(ROVER_E_PARSE, origin + ": \"choices\" has " + std::to_string(c.size()) + " entries; the abstraction has " +
+                                std::to_string(states) + " states");
+    }
+    std::vector<std::uint8_t> out(states);
+    for (std::size_t i = 0; i < states; ++i) {
+        if (!c[i].is_number_unsigned() || c[i].get<std::uint64_t>() > 1) {
+            fail(ROVER_E_PARSE, origin + ": choices[" + std::to_string(i) + "] must be 0 (leave) or 1 (investigate)");
+        }
+        out[i] = static_cast<std::uint8_t>(c[i].get<std::uint64_t>());
+    }
+    return out;
+}
+
+template <class T, class Get>
+void read_pairs(const json &doc, const char *key, std::size_t states, const std::string &origin, T *out, Get get) {
+    const json &arr = get_member(doc, key, json::value_t::array, origin);
+    if (arr.size() != states) {
+        fail(ROVER_E_PARSE, origin + ": \"" + key + "\" has " + std::to_string(arr.size()) + " rows; the abstraction has " +
+                                std::to_string(states) + " states");
+    }
+    for (std::size_t s = 0; s < states; ++s) {
+        const json &row = arr[s];
+        if (!row.is_array() || row.size() != 2) {
+            fail(ROVER_E_PARSE, origin + ": " + key + "[" + std::to_string(s) + "] must be a pair [leave, investigate]");
+        }
+        for (std::size_t a = 0; a < 2; ++a) {
+            out[2 * s + a] = get(row[a], std::string(key) + "[" + std::to_string(s) + "][" + std::to_string(a) + "]");
+        }
+    }
+}
+
+std::string origin_of(const std::string &path) { return "'" + path + "'"; }
+
+}  // namespace
+
+std::string fingerprint_hex(std::uint64_t fp) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016" PRIx64, fp);
+    return buf;
+}
+
+void save_policy(const Policy &p, const Model &m, const std::string &path) {
+    ojson doc;
+    doc["format"] = kPolicyFormat;
+    doc["version"] = kVersion;
+    doc["model_fingerprint"] = fingerprint_hex(m.params.fingerprint());
+    if (auto *t = std::get_if<ThresholdPolicy>(&p)) {
+        doc["kind"] = "threshold";
+        doc["threshold"] = t->threshold;
+    } else if (auto *tab = std::get_if<TabularPolicy>(&p)) {
+        if (!tab->abstraction.fits(m)) fail(ROVER_E_MISMATCH, "the policy's abstraction does not fit the model");
+        doc["kind"] = "tabular";
+        doc["abstraction"] = abstraction_json(tab->abstraction);
+        doc["choices"] = tab->table;
+    } else {
+        fail(ROVER_E_INVALID_ARGUMENT, "a callback policy cannot be saved: it is code, not data");
+    }
+    write_atomic(path, doc.dump(1) + "\n");
+}
+
+Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, LoadReport &report) {
+    const std::string origin = origin_of(path);
+    json doc = parse(read_file(path), origin);
+    if (doc.is_object() && doc.contains("format") && doc["format"] == kLearnerFormat) {
+        // A learner file serves as its greedy policy.
+        auto l = load_learner(std::make_shared<const Model>(m), path, opt, report);
+        return l->greedy();
+    }
+    check_header(doc, kPolicyFormat, origin);
+    const std::string kind = get_member(doc, "kind", json::value_t::string, origin).get<std::string>();
+    if (kind == "threshold") {
+        std::uint64_t k = get_uint(doc, "threshold", origin);
+        if (k > 10) fail(ROVER_E_PARSE, origin + ": \"threshold\" = " + std::to_string(k) + " is outside [0, 10]");
+        check_fingerprint(doc, m, origin, opt, report);
+        return ThresholdPolicy{static_cast<int>(k)};
+    }
+    if (kind != "tabular") fail(ROVER_E_PARSE, origin + ": \"kind\" must be \"threshold\" or \"tabular\", not \"" + kind + "\"");
+    Abstraction a = read_abstraction(doc, m, origin);
+    std::vector<std::uint8_t> table = read_choices(doc, a.states, origin);
+    check_fingerprint(doc, m, origin, opt, report);
+    return TabularPolicy{a, std::move(table)};
+}
+
+void save_learner(const McLearner &l, const std::string &path) {
+    ojson doc;
+    doc["format"] = kLearnerFormat;
+    doc["version"] = kVersion;
+    doc["model_fingerprint"] = fingerprint_hex(l.model()->params.fingerprint());
+    doc["abstraction"] = abstraction_json(l.abstraction());
+    doc["settings"] = {{"alpha", l.settings.alpha}, {"epsilon", l.settings.epsilon}, {"initial_q", l.settings.initial_q}};
+    doc["seed"] = l.seed();
+    doc["episodes"] = l.episodes();
+    ojson q = ojson::array(), visits = ojson::array();
+    for (Eigen::Index s = 0; s < l.q.rows(); ++s) {
+        q.push_back({l.q(s, 0), l.q(s, 1)});
+        visits.push_back({l.visits(s, 0), l.visits(s, 1)});
+    }
+    doc["q"] = std::move(q);
+    doc["visits"] = std::move(visits);
+    doc["choices"] = l.greedy().table;
+    write_atomic(path, doc.dump(1) + "\n");
+}
+
+std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
+                                        LoadReport &report) {
+    const std::string origin = origin_of(path);
+    json doc = parse(read_file(path), origin);
+    check_header(doc, kLearnerFormat, origin);
+    Abstraction a = read_abstraction(doc, *m, origin);
+    const json &set = get_member(doc, "settings", json::value_t::object, origin);
+    LearnerSettings st;
+    st.alpha = get_number(set, "alpha", origin);
+    st.epsilon = get_number(set, "epsilon", origin);
+    st.initial_q = get_number(set, "initial_q", origin);
+    if (!(st.alpha > 0.0 && st.alpha <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.alpha must lie in (0, 1]");
+    if (!(st.epsilon >= 0.0 && st.epsilon <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.epsilon must lie in [0, 1]");
+    std::uint64_t seed = get_uint(doc, "seed", origin);
+    std::uint64_t episodes = get_uint(doc, "episodes", origin);
+    std::vector<double> q(a.states * 2);
+    std::vector<std::uint64_t> visits(a.states * 2);
+    read_pairs(doc, "q", a.states, origin, q.data(), [&](const json &v, const std::string &where) {
+        if (!v.is_number() || !std::isfinite(v.get<double>())) fail(ROVER_E_PARSE, origin + ": " + where + " must be a finite number");
+        return v.get<double>();
+    });
+    read_pairs(doc, "visits", a.states, origin, visits.data(), [&](const json &v, const std::string &where) {
+        if (!v.is_number_unsigned()) fail(ROVER_E_PARSE, origin + ": " + where + " must be a non-negative integer");
+        return v.get<std::uint64_t>();
+    });
+    check_fingerprint(doc, *m, origin, opt, report);
+    auto l = std::make_unique<McLearner>(m, a, seed);
+    l->settings = st;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+        l->q.data()[i] = q[i];
+        l->visits.data()[i] = visits[i];
+    }
+    l->set_episodes(episodes);
+    return l;
+}
+
+}  // namespace rover::io

@@ -1,0 +1,30 @@
+// Versioned JSON files for policies and learners (docs/formats.md).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "learn/mc_learner.hpp"
+#include "policy/policy.hpp"
+
+namespace rover::io {
+
+struct LoadOptions {
+    bool allow_model_mismatch = false;
+};
+
+// The warning left when a mismatch was allowed (empty otherwise).
+struct LoadReport {
+    std::string warning;
+};
+
+void save_policy(const Policy &p, const Model &m, const std::string &path);
+Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, LoadReport &report);
+
+void save_learner(const McLearner &l, const std::string &path);
+std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
+                                        LoadReport &report);
+
+std::string fingerprint_hex(std::uint64_t fp);
+
+}  // namespace rover::io

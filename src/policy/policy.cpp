@@ -1,0 +1,54 @@
+#include "policy/policy.hpp"
+
+#include <string>
+
+#include "model/error.hpp"
+
+namespace rover {
+
+void observe(const State &s, double *out) {
+    out[ROVER_OBS_TIME] = s.time;
+    out[ROVER_OBS_BATTERY] = s.battery;
+    out[ROVER_OBS_STORAGE] = s.storage;
+    out[ROVER_OBS_DIFFICULTY] = s.difficulty;
+    out[ROVER_OBS_IMPORTANCE] = s.importance;
+    out[ROVER_OBS_PICTURES] = s.pictures;
+    out[ROVER_OBS_SPECTROMETER] = s.spectrometer ? 1.0 : 0.0;
+}
+
+Choice CallbackPolicy::choose(const State &s) const {
+    double obs[ROVER_OBS_SIZE];
+    observe(s, obs);
+    int c = fn(obs, ROVER_OBS_SIZE, abstraction.index(s), user_data);
+    if (c != ROVER_CHOICE_INVESTIGATE && c != ROVER_CHOICE_LEAVE) {
+        fail(ROVER_E_CALLBACK, "the policy callback returned " + std::to_string(c) +
+                                   ", which is neither ROVER_CHOICE_LEAVE (0) nor ROVER_CHOICE_INVESTIGATE (1)");
+    }
+    return static_cast<Choice>(c);
+}
+
+const Abstraction *policy_abstraction(const Policy &p) {
+    if (auto *t = std::get_if<TabularPolicy>(&p)) return &t->abstraction;
+    if (auto *c = std::get_if<CallbackPolicy>(&p)) return &c->abstraction;
+    return nullptr;
+}
+
+std::vector<int> policy_thresholds(const Policy &p) {
+    if (auto *t = std::get_if<ThresholdPolicy>(&p)) return {t->threshold};
+    auto *tab = std::get_if<TabularPolicy>(&p);
+    if (!tab) fail(ROVER_E_INVALID_ARGUMENT, "a callback policy has no table to read thresholds from");
+    const Abstraction &a = tab->abstraction;
+    std::vector<int> out(a.time_bins, 10);
+    for (std::uint32_t t = 0; t < a.time_bins; ++t) {
+        std::size_t base = t * a.per_time_bin();
+        for (int i = 0; i < 10; ++i) {
+            if (tab->table[base + static_cast<std::size_t>(i)] == static_cast<std::uint8_t>(Choice::investigate)) {
+                out[t] = i;
+                break;
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace rover

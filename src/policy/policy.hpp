@@ -1,0 +1,49 @@
+// Policies of the two-action view: threshold, tabular and user callback.
+//
+// A policy is a closed set of kinds held in a std::variant, so that the
+// evaluation and learning loops dispatch once per run, not once per decision.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include "policy/abstraction.hpp"
+#include "rover-mdp/policy.h"
+#include "sim/simulator.hpp"
+
+namespace rover {
+
+struct ThresholdPolicy {
+    int threshold;
+    Choice choose(const State &s) const { return s.importance >= threshold ? Choice::investigate : Choice::leave; }
+};
+
+struct TabularPolicy {
+    Abstraction abstraction;
+    std::vector<std::uint8_t> table;  // a Choice per abstract state
+    Choice choose(const State &s) const { return static_cast<Choice>(table[abstraction.index(s)]); }
+};
+
+struct CallbackPolicy {
+    Abstraction abstraction;
+    rover_policy_fn fn;
+    void *user_data;
+    // Throws rover::Error(ROVER_E_CALLBACK) on a value that is not a choice.
+    Choice choose(const State &s) const;
+};
+
+using Policy = std::variant<ThresholdPolicy, TabularPolicy, CallbackPolicy>;
+
+// The abstraction a policy depends on, if any.
+const Abstraction *policy_abstraction(const Policy &p);
+
+// Lowest importance investigated per time bin (10 when none).
+std::vector<int> policy_thresholds(const Policy &p);
+
+// The observation array of the public API.
+void observe(const State &s, double *out);
+
+}  // namespace rover
