@@ -10,11 +10,14 @@ project(rover-mdp
 # baseline (docs/abi.md), only for an incompatible change.
 set(ROVER_ABI_VERSION 1)
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
 include(GNUInstallDirs)
 include(CTest)
 
 option(ROVER_BUILD_STATIC "Also build the static library librover-mdp.a" OFF)
 option(ROVER_BUILD_CLI "Build the rover-mdp command" ON)
+option(ROVER_BUILD_DOCS "Add the 'docs' target (Doxygen reference of the public headers)" ON)
 option(ROVER_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(ROVER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 set(ROVER_SANITIZE "" CACHE STRING "Sanitizers for the whole build: '', 'address,undefined' or 'thread'")
@@ -40,7 +43,22 @@ find_package(Boost 1.71 REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 find_package(Threads REQUIRED)
 
+# The public headers, installed and tested (tests/headers, tests/symbols) as
+# one list; version.h is generated into the build tree by src/CMakeLists.txt.
+file(GLOB ROVER_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/rover-mdp/*.h)
+list(SORT ROVER_PUBLIC_HEADERS)
+set(ROVER_GENERATED_HEADERS ${PROJECT_BINARY_DIR}/include/rover-mdp/version.h)
+
 add_subdirectory(src)
+
+# Install rules, pkg-config file and CMake package (components runtime,
+# development, cli, python, lua), then the Debian packages built from them.
+include(RoverInstall)
+include(RoverPackaging)
+
+if(ROVER_BUILD_DOCS)
+  add_subdirectory(docs)
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -29,6 +29,28 @@
 #endif
 /** @endcond */
 
+/**
+ * @def ROVER_DEPRECATED(msg)
+ * @brief Marks a public declaration as deprecated, so that compilers warn
+ *        (with @p msg) where it is used.
+ *
+ * Written before the declaration:
+ * `ROVER_DEPRECATED("use rover_x_new()") ROVER_API int rover_x(void);`.
+ * A deprecated function keeps working, with the same ABI, until the next ABI
+ * major version removes it (docs/abi.md). Define
+ * ROVER_NO_DEPRECATION_WARNINGS before including any rover-mdp header to
+ * silence the warnings.
+ */
+#if defined(ROVER_NO_DEPRECATION_WARNINGS)
+#define ROVER_DEPRECATED(msg)
+#elif defined(__GNUC__) || defined(__clang__)
+#define ROVER_DEPRECATED(msg) __attribute__((deprecated(msg)))
+#elif defined(_MSC_VER)
+#define ROVER_DEPRECATED(msg) __declspec(deprecated(msg))
+#else
+#define ROVER_DEPRECATED(msg)
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif

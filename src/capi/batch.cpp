@@ -20,6 +20,39 @@ void write_obs(const rover_batch &b, std::size_t i, double *obs, int64_t *abs) {
     if (abs) abs[i] = static_cast<int64_t>(b.abstraction->index(s));
 }
 
+// The stepping loop of rover_batch_step, one instantiation per mode so that
+// the step (or the decision) is inlined. The vectors' data pointers and the
+// abstraction are read once: the outputs include a uint8_t array, which may
+// alias anything, so without the locals every store to terminated[] would
+// make the compiler reload them. Same operations in the same order as one
+// loop testing the mode per environment.
+template <bool kPrimitive>
+void step_all(rover_batch &b, const int32_t *actions, std::size_t n, double *obs, int64_t *abstract_states,
+              double *rewards, uint8_t *terminated, double *episode_returns) {
+    Simulator *const sims = b.sims.data();
+    std::uint8_t *const pending = b.pending_reset.data();
+    const Abstraction *const abstraction = abstract_states ? &*b.abstraction : nullptr;
+    for (std::size_t i = 0; i < n; ++i) {
+        Simulator &s = sims[i];
+        double r = 0.0;
+        if (pending[i]) {
+            s.reset(s.seed(), s.episode() + 1);
+        } else if (kPrimitive) {
+            r = s.step(static_cast<Action>(actions[i]));
+        } else {
+            r = s.decide(static_cast<Choice>(actions[i]));
+        }
+        const bool done = s.done();
+        pending[i] = done ? 1 : 0;
+        if (rewards) rewards[i] = r;
+        if (terminated) terminated[i] = done ? 1 : 0;
+        if (episode_returns) episode_returns[i] = s.total_reward();
+        const State &st = s.state();
+        if (obs) observe(st, obs + i * ROVER_OBS_SIZE);
+        if (abstraction) abstract_states[i] = static_cast<int64_t>(abstraction->index(st));
+    }
+}
+
 }  // namespace
 
 extern "C" {
@@ -90,24 +123,10 @@ int rover_batch_step(rover_batch *batch, const int32_t *actions, size_t n, doubl
                                                    " is outside [0, " + std::to_string(limit - 1) + "] for this batch's mode");
             }
         }
-        const bool primitive = b.mode == ROVER_BATCH_PRIMITIVE;
-        for (std::size_t i = 0; i < n; ++i) {
-            Simulator &s = b.sims[i];
-            double r = 0.0;
-            if (b.pending_reset[i]) {
-                s.reset(s.seed(), s.episode() + 1);
-                b.pending_reset[i] = 0;
-            } else if (primitive) {
-                r = s.step(static_cast<Action>(actions[i]));
-            } else {
-                r = s.decide(static_cast<Choice>(actions[i]));
-            }
-            const bool done = s.done();
-            b.pending_reset[i] = done ? 1 : 0;
-            if (rewards) rewards[i] = r;
-            if (terminated) terminated[i] = done ? 1 : 0;
-            if (episode_returns) episode_returns[i] = s.total_reward();
-            write_obs(b, i, obs, abstract_states);
+        if (b.mode == ROVER_BATCH_PRIMITIVE) {
+            step_all<true>(b, actions, n, obs, abstract_states, rewards, terminated, episode_returns);
+        } else {
+            step_all<false>(b, actions, n, obs, abstract_states, rewards, terminated, episode_returns);
         }
     });
 }

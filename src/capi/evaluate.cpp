@@ -1,5 +1,6 @@
 // C API: evaluation, summaries, t-tests and policy comparison.
 #include <cmath>
+#include <stdexcept>
 
 #include "capi/capi.hpp"
 #include "eval/evaluate.hpp"
@@ -43,6 +44,20 @@ Summary summarize_array(const double *v, std::size_t n, const char *name) {
     return summarize(m);
 }
 
+// Boost.Math reports an argument outside a distribution's domain by
+// throwing std::domain_error (or overflow_error). Finite summaries reach it
+// when a variance squared overflows (Welch's degrees of freedom become
+// inf / inf = NaN): a bad argument, not a library bug.
+TTest checked_ttest(const Summary &a, const Summary &b, bool welch, double confidence) {
+    try {
+        return ttest(a, b, welch, confidence);
+    } catch (const std::domain_error &e) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string("the samples' statistics are outside the t-test's domain: ") + e.what());
+    } catch (const std::overflow_error &e) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string("the samples' statistics overflow the t-test: ") + e.what());
+    }
+}
+
 }  // namespace
 
 extern "C" {
@@ -78,7 +93,7 @@ int rover_ttest_summary(const rover_summary *a, const rover_summary *b, int kind
         Summary sa = from_c(require(a, "a"), "a"), sb = from_c(require(b, "b"), "b");
         require(out, "out");
         check_kind(kind);
-        to_c(ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
+        to_c(checked_ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
     });
 }
 
@@ -88,7 +103,7 @@ int rover_ttest(const double *a, size_t na, const double *b, size_t nb, int kind
         require(out, "out");
         check_kind(kind);
         Summary sa = summarize_array(a, na, "a"), sb = summarize_array(b, nb, "b");
-        to_c(ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
+        to_c(checked_ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
     });
 }
 
@@ -129,7 +144,7 @@ int rover_compare(const rover_model *model, const rover_policy *a, const rover_p
         check_kind(kind);
         Summary sa = evaluate(m.model, pa, episodes, seed, threads, nullptr);
         Summary sb = evaluate(m.model, pb, episodes, seed + 1, threads, nullptr);
-        to_c(ttest(sa, sb, kind == ROVER_TTEST_WELCH, 0.95), *out);
+        to_c(checked_ttest(sa, sb, kind == ROVER_TTEST_WELCH, 0.95), *out);
     });
 }
 

@@ -97,6 +97,11 @@ int rover_learner_run(rover_learner *learner, uint64_t episodes) {
         rover_learner &h = require(learner, "learner");
         McLearner &l = *h.learner;
         check_episodes(episodes);
+        // A loaded learner may carry any count: never let the target wrap.
+        if (l.episodes() > std::numeric_limits<std::uint64_t>::max() - episodes) {
+            fail(ROVER_E_LIMIT, "the learner has done " + std::to_string(l.episodes()) + " episodes; " +
+                                    std::to_string(episodes) + " more would overflow the episode count");
+        }
         const std::uint64_t target = l.episodes() + episodes;
         double sum = 0.0;
         std::uint64_t since = 0;

@@ -1,1 +1,45 @@
-# rover-mdp command: see main.cpp
+# The rover-mdp command (docs/cli.md). A client of the public C API only: it
+# links the shared library and nothing of src/ besides its own folder.
+find_package(CLI11 REQUIRED CONFIG)
+
+set(ROVER_CLI_SOURCES
+  main.cpp
+  common.cpp
+  cmd_eval.cpp
+  cmd_learn.cpp
+  cmd_reproduce.cpp
+  cmd_inspect.cpp
+  cmd_simulate.cpp)
+
+# `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cpp)
+  list(APPEND ROVER_CLI_SOURCES calibrate.cpp cmd_calibrate.cpp)
+  set(ROVER_CLI_HAVE_CALIBRATE ON)
+else()
+  set(ROVER_CLI_HAVE_CALIBRATE OFF)
+endif()
+# Re-run the configuration when calibrate.cpp appears or disappears.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_executable(rover-mdp-cli ${ROVER_CLI_SOURCES})
+target_link_libraries(rover-mdp-cli PRIVATE rover-mdp CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+if(ROVER_CLI_HAVE_CALIBRATE)
+  target_compile_definitions(rover-mdp-cli PRIVATE ROVER_CLI_HAVE_CALIBRATE)
+endif()
+target_compile_options(rover-mdp-cli PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(rover-mdp-cli PROPERTIES
+  OUTPUT_NAME rover-mdp
+  # The build tree keeps CMake's default build RPATH (it finds
+  # build/src/librover-mdp.so). Installed beside the library in the system
+  # directories (/usr/bin, /usr/lib/<triplet>) no RPATH is needed; for any
+  # other prefix point at the installed library directory, relative to the
+  # executable so the installation can be moved.
+  INSTALL_RPATH "")
+set(_rover_cli_system_dirs ${CMAKE_PLATFORM_IMPLICIT_LINK_DIRECTORIES} ${CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES})
+list(FIND _rover_cli_system_dirs "${CMAKE_INSTALL_FULL_LIBDIR}" _rover_cli_system_libdir)
+if(_rover_cli_system_libdir EQUAL -1)
+  file(RELATIVE_PATH _rover_cli_rel "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set_target_properties(rover-mdp-cli PROPERTIES INSTALL_RPATH "$ORIGIN/${_rover_cli_rel}")
+endif()
+
+install(TARGETS rover-mdp-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)

@@ -1,7 +1,9 @@
 #include "io/json_io.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -66,7 +68,9 @@ nlohmann::json parse(std::string_view text, const std::string &origin) {
     check_depth(text, origin);
     try {
         return nlohmann::json::parse(text.begin(), text.end());
-    } catch (const nlohmann::json::parse_error &e) {
+    } catch (const nlohmann::json::exception &e) {
+        // parse_error, and out_of_range for a number that overflows a double
+        // ("1e400"): both are a bad document, not a library bug.
         // e.what() carries nlohmann's id prefix; keep its position and reason.
         std::string what = e.what();
         auto pos = what.find("] ");
@@ -75,14 +79,43 @@ nlohmann::json parse(std::string_view text, const std::string &origin) {
 }
 
 void write_atomic(const std::string &path, const std::string &text) {
-    std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-    std::FILE *f = std::fopen(tmp.c_str(), "wb");
-    if (!f) fail(ROVER_E_IO, "cannot create '" + tmp + "': " + std::strerror(errno));
-    bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    ok = std::fflush(f) == 0 && ok;
-    ok = ::fsync(::fileno(f)) == 0 && ok;
-    int err = errno;
-    ok = std::fclose(f) == 0 && ok;
+    // Never write a file that read_file() would refuse (a learner of a few
+    // hundred thousand abstract states exceeds the limit); the old file stays.
+    if (text.size() > kMaxFileBytes) {
+        fail(ROVER_E_LIMIT, "'" + path + "' would have " + std::to_string(text.size()) +
+                                " bytes, over the limit of " + std::to_string(kMaxFileBytes) +
+                                " bytes that the loaders accept; nothing was written");
+    }
+    // The temporary is created exclusively (O_EXCL, never through a symlink
+    // planted at its predictable name) and its name is unique per call, so
+    // that two threads saving to the same path do not write into one file.
+    static std::atomic<unsigned long> counter{0};
+    std::string tmp;
+    int fd = -1;
+    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+        tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." +
+              std::to_string(counter.fetch_add(1, std::memory_order_relaxed));
+        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        if (fd < 0 && errno != EEXIST) break;
+    }
+    if (fd < 0) fail(ROVER_E_IO, "cannot create '" + tmp + "': " + std::strerror(errno));
+    std::FILE *f = ::fdopen(fd, "wb");
+    if (!f) {
+        int err = errno;
+        ::close(fd);
+        std::remove(tmp.c_str());
+        fail(ROVER_E_IO, "cannot create '" + tmp + "': " + std::strerror(err));
+    }
+    // Report the first failure's errno, not a later call's.
+    int err = 0;
+    auto step = [&err](bool done) {
+        if (!done && err == 0) err = errno ? errno : EIO;
+    };
+    step(std::fwrite(text.data(), 1, text.size(), f) == text.size());
+    step(std::fflush(f) == 0);
+    step(::fsync(::fileno(f)) == 0);
+    step(std::fclose(f) == 0);
+    bool ok = err == 0;
     if (!ok) {
         std::remove(tmp.c_str());
         fail(ROVER_E_IO, "cannot write '" + tmp + "': " + std::strerror(err));

@@ -14,8 +14,9 @@ std::string read_file(const std::string &path);
 // nesting deeper than kMaxJsonDepth before building anything.
 nlohmann::json parse(std::string_view text, const std::string &origin);
 
-// Write to "<path>.tmp.<pid>" in the same directory, flush, then rename over
-// path, so that an interrupted save never replaces a good file.
+// Write to a new "<path>.tmp.<pid>.<n>" in the same directory (created with
+// O_EXCL | O_NOFOLLOW, unique per call), flush and fsync, then rename over
+// path, so that an interrupted or failed save never replaces a good file.
 void write_atomic(const std::string &path, const std::string &text);
 
 inline constexpr int kMaxJsonDepth = 32;

@@ -1,5 +1,6 @@
 #include "model/params.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,29 +18,29 @@ namespace {
 const std::array<ParamInfo, kParamCount> kTable = {{
     {"day_length", "h", 1.0, 1000.0, false, 12.0, "length of the day between two communications"},
     {"battery_capacity", "Ah", 0.1, 1000.0, false, 10.0, "battery capacity; the charge during the solar window"},
-    {"battery_initial", "Ah", 0.0, 1000.0, false, 10.0, "battery charge at the start of the day"},
+    {"battery_initial", "Ah", 0.0, 1000.0, false, 8.87, "battery charge at the start of the day"},
     {"storage_capacity", "M", 0.0, 64.0, true, 4.0, "free data storage at the start of the day, in units of 1 M"},
-    {"picture_time_min", "h", 1e-3, 24.0, false, 0.10, "shortest duration of a picture"},
-    {"picture_time_max", "h", 1e-3, 24.0, false, 0.20, "longest duration of a picture"},
-    {"picture_energy", "Ah", 0.0, 1000.0, false, 0.6, "battery used by a picture"},
-    {"picture_storage_probability", "1", 0.0, 1.0, false, 0.15, "probability that a picture fills one unit of storage"},
-    {"spectrometer_time_min", "h", 1e-3, 24.0, false, 0.20, "shortest duration of a spectrometer run"},
-    {"spectrometer_time_max", "h", 1e-3, 24.0, false, 0.40, "longest duration of a spectrometer run"},
-    {"spectrometer_energy", "Ah", 0.0, 1000.0, false, 1.2, "battery used by a spectrometer run"},
-    {"spectrometer_success_easy", "1", 0.0, 1.0, false, 0.9, "probability that a run gives satisfactory data at an easy site"},
-    {"spectrometer_success_medium", "1", 0.0, 1.0, false, 0.6, "probability that a run gives satisfactory data at a medium site"},
-    {"spectrometer_success_hard", "1", 0.0, 1.0, false, 0.3, "probability that a run gives satisfactory data at a hard site"},
+    {"picture_time_min", "h", 1e-3, 24.0, false, 0.175, "shortest duration of a picture"},
+    {"picture_time_max", "h", 1e-3, 24.0, false, 0.233, "longest duration of a picture"},
+    {"picture_energy", "Ah", 0.0, 1000.0, false, 0.03, "battery used by a picture"},
+    {"picture_storage_probability", "1", 0.0, 1.0, false, 0.0302, "probability that a picture fills one unit of storage"},
+    {"spectrometer_time_min", "h", 1e-3, 24.0, false, 0.0959, "shortest duration of a spectrometer run"},
+    {"spectrometer_time_max", "h", 1e-3, 24.0, false, 0.195, "longest duration of a spectrometer run"},
+    {"spectrometer_energy", "Ah", 0.0, 1000.0, false, 0.284, "battery used by a spectrometer run"},
+    {"spectrometer_success_easy", "1", 0.0, 1.0, false, 0.918, "probability that a run gives satisfactory data at an easy site"},
+    {"spectrometer_success_medium", "1", 0.0, 1.0, false, 0.808, "probability that a run gives satisfactory data at a medium site"},
+    {"spectrometer_success_hard", "1", 0.0, 1.0, false, 0.292, "probability that a run gives satisfactory data at a hard site"},
     {"wait_time", "h", 1e-3, 24.0, false, 0.25, "duration of one wait"},
-    {"wait_recharge_rate", "Ah/h", 0.0, 1000.0, false, 0.5, "charging rate while waiting outside the solar window"},
-    {"traverse_time_min", "h", 1e-3, 24.0, false, 0.15, "shortest traversal to the next site"},
-    {"traverse_time_max", "h", 1e-3, 24.0, false, 0.45, "longest traversal to the next site"},
-    {"traverse_energy_rate", "Ah/h", 0.0, 1000.0, false, 2.0, "battery used per hour of driving"},
+    {"wait_recharge_rate", "Ah/h", 0.0, 1000.0, false, 0.0588, "charging rate while waiting outside the solar window"},
+    {"traverse_time_min", "h", 1e-3, 24.0, false, 0.13, "shortest traversal to the next site"},
+    {"traverse_time_max", "h", 1e-3, 24.0, false, 0.172, "longest traversal to the next site"},
+    {"traverse_energy_rate", "Ah/h", 0.0, 1000.0, false, 14.6, "battery used per hour of driving"},
     {"reward_pictures0_spectrometer0", "1", 0.0, 1000.0, false, 0.0, "f(0 pictures, no spectrometer data)"},
-    {"reward_pictures1_spectrometer0", "1", 0.0, 1000.0, false, 0.5, "f(1 picture, no spectrometer data)"},
-    {"reward_pictures2_spectrometer0", "1", 0.0, 1000.0, false, 1.0, "f(2 pictures, no spectrometer data)"},
-    {"reward_pictures0_spectrometer1", "1", 0.0, 1000.0, false, 1.0, "f(0 pictures, spectrometer data)"},
-    {"reward_pictures1_spectrometer1", "1", 0.0, 1000.0, false, 1.5, "f(1 picture, spectrometer data)"},
-    {"reward_pictures2_spectrometer1", "1", 0.0, 1000.0, false, 2.0, "f(2 pictures, spectrometer data)"},
+    {"reward_pictures1_spectrometer0", "1", 0.0, 1000.0, false, 0.652, "f(1 picture, no spectrometer data)"},
+    {"reward_pictures2_spectrometer0", "1", 0.0, 1000.0, false, 1.304, "f(2 pictures, no spectrometer data)"},
+    {"reward_pictures0_spectrometer1", "1", 0.0, 1000.0, false, 1.4, "f(0 pictures, spectrometer data)"},
+    {"reward_pictures1_spectrometer1", "1", 0.0, 1000.0, false, 2.052, "f(1 picture, spectrometer data)"},
+    {"reward_pictures2_spectrometer1", "1", 0.0, 1000.0, false, 2.704, "f(2 pictures, spectrometer data)"},
     {"start_importance", "1", 0.0, 9.0, true, 0.0, "importance of the site where the day starts"},
     {"start_difficulty", "1", 0.0, 2.0, true, 0.0, "difficulty of the site where the day starts (0 easy, 1 medium, 2 hard)"},
     {"investigate_max_spectrometer_runs", "1", 0.0, 1000.0, true, 0.0, "spectrometer runs the investigate macro makes at most (0: no limit)"},
@@ -79,12 +80,11 @@ std::size_t param_index(std::string_view name) {
 }
 
 std::string format_double(double v) {
-    char buf[40];
-    for (int prec = 1; prec <= 17; ++prec) {
-        std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-        if (std::strtod(buf, nullptr) == v) break;
-    }
-    return buf;
+    // Shortest text that reads back exactly, without a needless exponent
+    // ("10", not "1e+01"): people read these in error messages.
+    char buf[64];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
 }
 
 Params::Params() {

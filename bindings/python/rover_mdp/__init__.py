@@ -1,0 +1,161 @@
+"""Python binding of rover-mdp, the planetary-rover MDP of Bernstein,
+Zilberstein, Washington & Bresina (2001).
+
+ctypes over the stable C ABI (librover-mdp.so.1); the standard library is
+enough, NumPy is used for arrays when it is installed, gymnasium's base
+classes and spaces when it is installed. See docs/python.md.
+
+    >>> import rover_mdp as rm
+    >>> model = rm.Model()
+    >>> result = rm.evaluate(model, rm.ThresholdPolicy(3), episodes=10000, seed=1)
+    >>> result.mean, result.se
+
+The library is found through ROVER_MDP_LIBRARY, else the installed
+librover-mdp.so.1, else a build*/src/ directory above this package
+(rover_mdp.library_path says which was loaded).
+"""
+
+from . import _lib
+from ._lib import library_path
+from .core import (
+    HAVE_NUMPY,
+    OBS_NAMES,
+    Abstraction,
+    Action,
+    CallbackPolicy,
+    Choice,
+    Difficulty,
+    EvaluationResult,
+    Learner,
+    Model,
+    Observation,
+    ParamInfo,
+    Policy,
+    Progress,
+    Simulator,
+    Summary,
+    TabularPolicy,
+    ThresholdPolicy,
+    TTestResult,
+    compare,
+    evaluate,
+    load_policy,
+    param_info,
+    summarize,
+    t_two_sided_p,
+    ttest,
+)
+from .env import AUTORESET_NEXT_STEP, HAVE_GYMNASIUM, RoverEnv, RoverVectorEnv
+from .errors import (
+    CallbackError,
+    Cancelled,
+    CancelledError,
+    ClosedError,
+    InternalError,
+    InvalidArgument,
+    LimitError,
+    MismatchError,
+    ModelMismatchWarning,
+    ParseError,
+    RoverError,
+    RoverIOError,
+    RoverMemoryError,
+    StateError,
+)
+
+__all__ = [
+    "library_path",
+    "version",
+    "version_number",
+    "abi_version",
+    "HAVE_NUMPY",
+    "HAVE_GYMNASIUM",
+    "OBS_NAMES",
+    "Action",
+    "Choice",
+    "Difficulty",
+    "Observation",
+    "ParamInfo",
+    "param_info",
+    "Model",
+    "Simulator",
+    "Abstraction",
+    "Policy",
+    "ThresholdPolicy",
+    "TabularPolicy",
+    "CallbackPolicy",
+    "load_policy",
+    "Summary",
+    "EvaluationResult",
+    "TTestResult",
+    "evaluate",
+    "summarize",
+    "ttest",
+    "compare",
+    "t_two_sided_p",
+    "Progress",
+    "Learner",
+    "RoverEnv",
+    "RoverVectorEnv",
+    "AUTORESET_NEXT_STEP",
+    "RoverError",
+    "InvalidArgument",
+    "ParseError",
+    "RoverIOError",
+    "RoverMemoryError",
+    "MismatchError",
+    "StateError",
+    "CancelledError",
+    "Cancelled",
+    "CallbackError",
+    "LimitError",
+    "InternalError",
+    "ClosedError",
+    "ModelMismatchWarning",
+]
+
+__version__ = _lib.lib.rover_version_string().decode()
+
+
+def version() -> str:
+    """Release version of the loaded library, such as "1.0.0"."""
+    return _lib.lib.rover_version_string().decode()
+
+
+def version_number() -> int:
+    """Release version of the loaded library as major * 10000 + minor * 100 + patch."""
+    return int(_lib.lib.rover_version_number())
+
+
+def abi_version() -> int:
+    """ABI major of the loaded library (its SONAME suffix)."""
+    return int(_lib.lib.rover_abi_version())
+
+
+def _register_gymnasium_envs():
+    """Register RoverMDP-v0 (primitive actions) and RoverMDPMacro-v0 (the
+    two-action view) with gymnasium, once."""
+    import gymnasium
+
+    registry = getattr(gymnasium, "registry", None)
+    envs = [
+        ("RoverMDP-v0", {}),
+        ("RoverMDPMacro-v0", {"actions": "macro"}),
+    ]
+    import inspect
+
+    try:
+        vector = "vector_entry_point" in inspect.signature(gymnasium.register).parameters
+    except (TypeError, ValueError):  # pragma: no cover
+        vector = False
+    for env_id, kwargs in envs:
+        if registry is not None and env_id in registry:
+            continue
+        args = dict(id=env_id, entry_point="rover_mdp.env:RoverEnv", kwargs=kwargs)
+        if vector:
+            args["vector_entry_point"] = "rover_mdp.env:RoverVectorEnv"
+        gymnasium.register(**args)
+
+
+if HAVE_GYMNASIUM:
+    _register_gymnasium_envs()

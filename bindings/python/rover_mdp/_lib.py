@@ -1,0 +1,306 @@
+"""Loading librover-mdp and declaring its C API for ctypes.
+
+Lookup order of the shared library (the first that loads and has ABI 1 wins):
+
+1. the path in the environment variable ``ROVER_MDP_LIBRARY`` (if it is set,
+   nothing else is tried: a wrong path is an error, not a silent fallback);
+2. the installed system library: ``librover-mdp.so.1`` through the dynamic
+   loader's search path, then whatever ``ctypes.util.find_library("rover-mdp")``
+   finds;
+3. a build tree: walking up from this package's directory, the first
+   directory holding ``build*/src/librover-mdp.so.1`` (the most recently built
+   one when there are several).
+
+Nothing here depends on where the package is installed: it works from the
+source tree (``PYTHONPATH=bindings/python``) and from dist-packages.
+
+Every function of the public headers gets its ``argtypes`` and ``restype``
+declared in ``_PROTOTYPES``, written to match include/rover-mdp/*.h.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import os
+from ctypes import (
+    CFUNCTYPE,
+    POINTER,
+    Structure,
+    c_char_p,
+    c_double,
+    c_int,
+    c_int32,
+    c_int64,
+    c_size_t,
+    c_uint8,
+    c_uint32,
+    c_uint64,
+    c_void_p,
+)
+from pathlib import Path
+
+from . import errors
+
+#: ABI major and release of the headers this binding was written against.
+ABI_VERSION = 1
+HEADER_VERSION_NUMBER = 10000  # 1.0.0
+
+OBS_SIZE = 7
+ACTION_COUNT = 4
+CHOICE_COUNT = 2
+IMPORTANCE_LEVELS = 10
+MAX_BINS = 1024
+MAX_ABSTRACT_STATES = 1048576
+MAX_EPISODES = 10000000000
+MAX_THREADS = 256
+MAX_BATCH = 1048576
+LOAD_ALLOW_MODEL_MISMATCH = 1
+POLICY_THRESHOLD, POLICY_TABULAR, POLICY_CALLBACK = 0, 1, 2
+TTEST_STUDENT, TTEST_WELCH = 0, 1
+BATCH_PRIMITIVE, BATCH_CHOICE = 0, 1
+
+
+class Summary_c(Structure):
+    """struct rover_summary (evaluate.h)."""
+
+    _fields_ = [
+        ("episodes", c_uint64),
+        ("mean", c_double),
+        ("sd", c_double),
+        ("se", c_double),
+        ("min", c_double),
+        ("max", c_double),
+    ]
+
+
+class TTestResult_c(Structure):
+    """struct rover_ttest_result (stats.h)."""
+
+    _fields_ = [
+        ("a", Summary_c),
+        ("b", Summary_c),
+        ("difference", c_double),
+        ("t", c_double),
+        ("df", c_double),
+        ("p_value", c_double),
+        ("ci_low", c_double),
+        ("ci_high", c_double),
+        ("confidence", c_double),
+    ]
+
+
+# typedef int (*rover_policy_fn)(const double *obs, size_t obs_len, size_t abstract_state, void *user_data);
+POLICY_FN = CFUNCTYPE(c_int, POINTER(c_double), c_size_t, c_size_t, c_void_p)
+# typedef int (*rover_progress_fn)(uint64_t, uint64_t, double, double, void *);
+PROGRESS_FN = CFUNCTYPE(c_int, c_uint64, c_uint64, c_double, c_double, c_void_p)
+
+# Opaque handles are passed as void pointers.
+H = c_void_p
+P_H = POINTER(c_void_p)
+P_D = POINTER(c_double)
+P_I = POINTER(c_int)
+P_SZ = POINTER(c_size_t)
+P_U32 = POINTER(c_uint32)
+P_U64 = POINTER(c_uint64)
+P_I32 = POINTER(c_int32)
+P_I64 = POINTER(c_int64)
+P_U8 = POINTER(c_uint8)
+P_STR = POINTER(c_char_p)
+P_SUM = POINTER(Summary_c)
+P_TT = POINTER(TTestResult_c)
+
+_PROTOTYPES = {
+    # common.h
+    "rover_last_error": (c_char_p, []),
+    "rover_clear_error": (None, []),
+    "rover_status_name": (c_char_p, [c_int]),
+    "rover_version_number": (c_uint32, []),
+    "rover_version_string": (c_char_p, []),
+    "rover_abi_version": (c_uint32, []),
+    "rover_check_version": (c_int, [c_uint32, c_uint32]),
+    # model.h
+    "rover_model_create": (c_int, [P_H]),
+    "rover_model_create_from_json": (c_int, [P_H, c_char_p, c_size_t]),
+    "rover_model_create_from_file": (c_int, [P_H, c_char_p]),
+    "rover_model_clone": (c_int, [P_H, H]),
+    "rover_model_destroy": (None, [H]),
+    "rover_model_set": (c_int, [H, c_char_p, c_double]),
+    "rover_model_get": (c_int, [H, c_char_p, P_D]),
+    "rover_model_param_count": (c_size_t, []),
+    "rover_model_param_info": (c_int, [c_size_t, P_STR, P_STR, P_D, P_D, P_I]),
+    "rover_model_to_json": (c_int, [H, c_char_p, c_size_t, P_SZ]),
+    "rover_model_save": (c_int, [H, c_char_p]),
+    "rover_model_fingerprint": (c_int, [H, P_U64]),
+    # sim.h
+    "rover_sim_create": (c_int, [P_H, H, c_uint64]),
+    "rover_sim_destroy": (None, [H]),
+    "rover_sim_reset": (c_int, [H, c_uint64, c_uint64]),
+    "rover_sim_reset_next": (c_int, [H]),
+    "rover_sim_step": (c_int, [H, c_int, P_D, P_I]),
+    "rover_sim_investigate": (c_int, [H, P_D, P_I, P_U32]),
+    "rover_sim_decide": (c_int, [H, c_int, P_D, P_I]),
+    "rover_sim_observe": (c_int, [H, P_D, c_size_t]),
+    "rover_sim_is_done": (c_int, [H, P_I]),
+    "rover_sim_total_reward": (c_int, [H, P_D]),
+    "rover_sim_step_count": (c_int, [H, P_U64]),
+    # policy.h
+    "rover_abstraction_create": (c_int, [P_H, H, c_uint32, c_uint32, c_uint32, c_uint32]),
+    "rover_abstraction_destroy": (None, [H]),
+    "rover_abstraction_state_count": (c_int, [H, P_SZ]),
+    "rover_abstraction_bins": (c_int, [H, P_U32]),
+    "rover_abstraction_index": (c_int, [H, P_D, c_size_t, P_SZ]),
+    "rover_abstraction_index_sim": (c_int, [H, H, P_SZ]),
+    "rover_policy_create_threshold": (c_int, [P_H, c_int]),
+    "rover_policy_create_tabular": (c_int, [P_H, H, P_I32, c_size_t]),
+    "rover_policy_create_callback": (c_int, [P_H, H, POLICY_FN, c_void_p]),
+    "rover_policy_destroy": (None, [H]),
+    "rover_policy_kind_get": (c_int, [H, P_I]),
+    "rover_policy_choose": (c_int, [H, H, P_I]),
+    "rover_policy_state_count": (c_int, [H, P_SZ]),
+    "rover_policy_table": (c_int, [H, P_I32, c_size_t]),
+    "rover_policy_thresholds": (c_int, [H, P_I32, c_size_t, P_SZ]),
+    "rover_policy_abstraction": (c_int, [H, P_H]),
+    "rover_policy_save": (c_int, [H, H, c_char_p]),
+    "rover_policy_load": (c_int, [P_H, H, c_char_p, c_uint32]),
+    # evaluate.h
+    "rover_evaluate": (c_int, [H, H, c_uint64, c_uint64, c_uint32, P_SUM, P_D, c_size_t]),
+    "rover_summarize": (c_int, [P_D, c_size_t, P_SUM]),
+    # stats.h
+    "rover_ttest_summary": (c_int, [P_SUM, P_SUM, c_int, c_double, P_TT]),
+    "rover_ttest": (c_int, [P_D, c_size_t, P_D, c_size_t, c_int, c_double, P_TT]),
+    "rover_mean_ci": (c_int, [P_SUM, c_double, P_D, P_D]),
+    "rover_t_two_sided_p": (c_int, [c_double, c_double, P_D]),
+    "rover_compare": (c_int, [H, H, H, c_uint64, c_uint64, c_uint32, c_int, P_TT]),
+    # learner.h
+    "rover_learner_create": (c_int, [P_H, H, H, c_uint64]),
+    "rover_learner_destroy": (None, [H]),
+    "rover_learner_set": (c_int, [H, c_char_p, c_double]),
+    "rover_learner_get": (c_int, [H, c_char_p, P_D]),
+    "rover_learner_set_progress": (c_int, [H, PROGRESS_FN, c_uint64, c_uint64, c_void_p]),
+    "rover_learner_run": (c_int, [H, c_uint64]),
+    "rover_learner_episodes": (c_int, [H, P_U64]),
+    "rover_learner_state_count": (c_int, [H, P_SZ]),
+    "rover_learner_q": (c_int, [H, P_D, c_size_t]),
+    "rover_learner_set_q": (c_int, [H, P_D, c_size_t]),
+    "rover_learner_visits": (c_int, [H, P_U64, c_size_t]),
+    "rover_learner_policy": (c_int, [H, P_H]),
+    "rover_learner_save": (c_int, [H, c_char_p]),
+    "rover_learner_load": (c_int, [P_H, H, c_char_p, c_uint32]),
+    # batch.h
+    "rover_batch_create": (c_int, [P_H, H, H, c_size_t, c_int]),
+    "rover_batch_destroy": (None, [H]),
+    "rover_batch_size": (c_int, [H, P_SZ]),
+    "rover_batch_reset": (c_int, [H, c_uint64, P_D, c_size_t, P_I64, c_size_t]),
+    "rover_batch_step": (c_int, [H, P_I32, c_size_t, P_D, P_I64, P_D, P_U8, P_D]),
+}
+
+
+# Short calls of the step path that never call back into Python: they are
+# also bound through ctypes.PyDLL, which keeps the GIL during the call and so
+# saves the release and re-acquisition (a sizeable part of a sub-microsecond
+# call). Everything else goes through CDLL and releases the GIL.
+_HOT = (
+    "rover_sim_step",
+    "rover_sim_decide",
+    "rover_sim_observe",
+    "rover_sim_reset",
+    "rover_sim_reset_next",
+    "rover_abstraction_index_sim",
+)
+
+
+def _build_tree_candidates() -> list[Path]:
+    here = Path(__file__).resolve().parent
+    for directory in [here, *here.parents]:
+        try:
+            found = [p for p in directory.glob("build*/src/librover-mdp.so.1") if p.exists()]
+        except OSError:
+            continue
+        if found:
+            found.sort(key=lambda p: p.stat().st_mtime, reverse=True)
+            return found
+    return []
+
+
+def _candidates() -> list[tuple[str, str]]:
+    env = os.environ.get("ROVER_MDP_LIBRARY")
+    if env:
+        return [("ROVER_MDP_LIBRARY", env)]
+    out = [("system", "librover-mdp.so.1")]
+    found = ctypes.util.find_library("rover-mdp")
+    if found and found != "librover-mdp.so.1":
+        out.append(("find_library", found))
+    out += [("build tree", str(p)) for p in _build_tree_candidates()]
+    return out
+
+
+def _declare(lib, names=None) -> None:
+    for name in names or _PROTOTYPES:
+        restype, argtypes = _PROTOTYPES[name]
+        fn = getattr(lib, name)
+        fn.restype = restype
+        fn.argtypes = argtypes
+
+
+def _load():
+    tried = []
+    for origin, path in _candidates():
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError as exc:
+            tried.append(f"{origin}: {path}: {exc}")
+            if origin == "ROVER_MDP_LIBRARY":
+                break
+            continue
+        try:
+            _declare(lib)
+        except AttributeError as exc:
+            tried.append(f"{origin}: {path}: missing function ({exc})")
+            continue
+        abi = lib.rover_abi_version()
+        if abi != ABI_VERSION:
+            tried.append(f"{origin}: {path}: ABI version {abi}, this binding needs {ABI_VERSION}")
+            if origin == "ROVER_MDP_LIBRARY":
+                break
+            continue
+        if lib.rover_check_version(ABI_VERSION, HEADER_VERSION_NUMBER) != 0:
+            tried.append(f"{origin}: {path}: {lib.rover_last_error().decode('utf-8', 'replace')}")
+            if origin == "ROVER_MDP_LIBRARY":
+                break
+            continue
+        return lib, path
+    raise ImportError(
+        "rover_mdp: cannot load librover-mdp (ABI %d). Set ROVER_MDP_LIBRARY to the path of "
+        "librover-mdp.so.1, install the library, or build it in a build*/ directory of the source "
+        "tree. Tried:\n  %s" % (ABI_VERSION, "\n  ".join(tried) or "(nothing)")
+    )
+
+
+lib, library_path = _load()
+#: The same library with the GIL kept during calls, for the functions in _HOT only.
+hot = ctypes.PyDLL(library_path)
+_declare(hot, _HOT)
+
+_last_error = lib.rover_last_error
+
+
+def last_error() -> str:
+    """The calling thread's last library message."""
+    return _last_error().decode("utf-8", "replace")
+
+
+def fail(status: int):
+    """Raise the exception of a failed call (status < 0), with the library's message."""
+    raise errors.error_class(status)(status, last_error())
+
+
+def check(status: int) -> None:
+    """Raise unless status is ROVER_OK."""
+    if status:
+        fail(status)
+
+
+def fspath(path) -> bytes:
+    """A path argument as bytes for a const char * parameter."""
+    return os.fsencode(os.fspath(path))

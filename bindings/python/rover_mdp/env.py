@@ -1,0 +1,554 @@
+"""Gymnasium-style environments over the simulator and the batch API.
+
+``RoverEnv`` follows the ``gymnasium.Env`` contract and subclasses it when
+gymnasium is importable; ``RoverVectorEnv`` follows ``gymnasium.vector.VectorEnv``
+(next-step autoreset) over rover_batch_* and subclasses it when importable.
+Neither needs gymnasium.
+
+Seeding (RoverEnv): ``reset(seed=s)`` starts episode (s, 0) of the simulator;
+each later ``reset()`` without a seed starts the next episode of the same
+seed (s, 1), (s, 2), ... (rover_sim_reset_next). The first reset without any
+seed draws s from ``os.urandom``. So the same seed and the same actions give
+the same episodes, on every platform. ``options={"episode": k}`` jumps to
+episode k of the current seed (or of the seed given with it).
+
+Seeding (RoverVectorEnv): ``reset(seed=s)`` starts sub-environment i at
+episode (s + i, 0); a finished sub-environment continues with (s + i, 1),
+(s + i, 2), ... The k-th ``reset()`` without a seed after ``reset(seed=s)``
+uses the base seed s + k * num_envs, so no stream of the vector env is
+reused; the first reset without any seed draws s from ``os.urandom``. Seeds
+are taken modulo 2**64.
+"""
+
+from __future__ import annotations
+
+import operator
+import os
+from ctypes import byref, c_double, c_int, c_size_t, c_void_p, pointer
+
+from . import _lib
+from .core import (
+    Abstraction,
+    Difficulty,
+    Model,
+    Simulator,
+    _u64,
+    np,
+)
+from .errors import ClosedError, InvalidArgument, StateError
+from .spaces import HAVE_GYMNASIUM, _gym, batch_space, make_box, make_discrete, make_multi_discrete
+
+__all__ = ["RoverEnv", "RoverVectorEnv", "AUTORESET_NEXT_STEP", "HAVE_GYMNASIUM"]
+
+if HAVE_GYMNASIUM:
+    _EnvBase = _gym.Env
+    try:
+        from gymnasium.vector import VectorEnv as _VectorBase
+    except ImportError:  # pragma: no cover
+        _VectorBase = object
+    try:
+        from gymnasium.vector import AutoresetMode as _AutoresetMode
+
+        AUTORESET_NEXT_STEP = _AutoresetMode.NEXT_STEP
+    except ImportError:  # pragma: no cover - gymnasium < 1.1
+        AUTORESET_NEXT_STEP = "next_step"
+else:
+
+    class _EnvBase:
+        """Minimal stand-in for gymnasium.Env (used when gymnasium is not installed)."""
+
+        metadata = {"render_modes": []}
+        render_mode = None
+        spec = None
+        _np_random = None
+        _np_random_seed = None
+
+        def reset(self, *, seed=None, options=None):
+            if seed is not None and np is not None:
+                self._np_random = np.random.default_rng(seed)
+                self._np_random_seed = seed
+
+        @property
+        def np_random(self):
+            """A NumPy generator (seeded by reset(seed=...), else from entropy)."""
+            if self._np_random is None and np is not None:
+                self._np_random = np.random.default_rng()
+            return self._np_random
+
+        @property
+        def unwrapped(self):
+            return self
+
+        def close(self):
+            pass
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *args):
+            self.close()
+            return False
+
+    _VectorBase = object
+    AUTORESET_NEXT_STEP = "next_step"
+
+_ACTIONS = ("primitive", "macro")
+_OBSERVATIONS = ("full", "abstract")
+_DIFFICULTY_NAMES = {int(d): d.name.lower() for d in Difficulty}
+
+
+def _make_model(model, params):
+    """A private copy of the model, with params applied."""
+    if model is None:
+        m = Model(params or None)
+    elif isinstance(model, Model):
+        m = model.copy()
+        if params:
+            m.update(params)
+    elif isinstance(model, dict):
+        merged = dict(model)
+        merged.update(params or {})
+        m = Model(merged)
+    else:
+        raise TypeError("model must be a rover_mdp.Model, a dict of parameters or None")
+    return m
+
+
+def _obs_bounds(model):
+    low = [0.0] * _lib.OBS_SIZE
+    high = [model.day_length, model.battery_capacity, model.storage_capacity, 2.0, 9.0, 2.0, 1.0]
+    return low, high
+
+
+def _check_choice(name, value, allowed):
+    if value not in allowed:
+        raise ValueError(f"{name}={value!r}: expected one of {', '.join(map(repr, allowed))}")
+
+
+def _bins_of(abstraction, time_bins):
+    if abstraction is None:
+        return (time_bins, 1, 1, 1)
+    if not isinstance(abstraction, Abstraction):
+        raise TypeError("abstraction must be a rover_mdp.Abstraction")
+    return abstraction.bins
+
+
+def _random_seed():
+    return int.from_bytes(os.urandom(8), "little")
+
+
+class RoverEnv(_EnvBase):
+    """The rover day as a Gymnasium environment.
+
+    Args:
+        model: a Model (copied), a dict of parameters, or None for the defaults.
+        params: parameter values applied over ``model``.
+        actions: "primitive" (Discrete(4): 0 leave, 1 picture, 2 spectrometer,
+            3 wait) or "macro" (Discrete(2): 0 leave, 1 investigate then leave;
+            one step is one decision, rover_sim_decide).
+        observation: "full" (Box of 7 float64: time remaining [0, day_length],
+            battery [0, battery_capacity], free storage [0, storage_capacity],
+            difficulty [0, 2], importance [0, 9], pictures [0, 2],
+            spectrometer [0, 1]) or "abstract" (Discrete(n_states): the
+            abstract state under ``abstraction``).
+        time_bins: time bins of the default abstraction (paper: 6).
+        abstraction: for observation="abstract", an Abstraction whose bins
+            the env uses (it builds its own over its model, so the caller's
+            object may be closed); default: ``time_bins`` x importance.
+        max_episode_steps: if set, ``truncated`` becomes True once this many
+            steps were taken in the episode (as gymnasium's TimeLimit).
+        render_mode: None or "ansi" (render() returns one line of text).
+
+    ``terminated`` is True when the day is over. Stepping after that raises
+    StateError; call reset().
+    """
+
+    metadata = {"render_modes": ["ansi"], "render_fps": 4}
+
+    def __init__(
+        self,
+        model=None,
+        *,
+        params=None,
+        actions="primitive",
+        observation="full",
+        time_bins=6,
+        abstraction=None,
+        max_episode_steps=None,
+        render_mode=None,
+    ):
+        _check_choice("actions", actions, _ACTIONS)
+        _check_choice("observation", observation, _OBSERVATIONS)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode={render_mode!r}: supported modes are {self.metadata['render_modes']}")
+        if max_episode_steps is not None:
+            max_episode_steps = operator.index(max_episode_steps)
+            if max_episode_steps < 1:
+                raise ValueError("max_episode_steps must be at least 1")
+        self._closed = True
+        self.render_mode = render_mode
+        self.actions = actions
+        self.observation = observation
+        self.max_episode_steps = max_episode_steps
+        self.model = _make_model(model, params)
+        self._macro = actions == "macro"
+        self._n_actions = _lib.CHOICE_COUNT if self._macro else _lib.ACTION_COUNT
+        self._abstract = observation == "abstract"
+        self.abstraction = None
+        if self._abstract:
+            # The env owns its abstraction: the same bins as the one given, over its own model.
+            self.abstraction = Abstraction(self.model, *_bins_of(abstraction, time_bins))
+            self.observation_space = make_discrete(self.abstraction.n_states)
+        else:
+            low, high = _obs_bounds(self.model)
+            self.observation_space = make_box(low, high)
+        self.action_space = make_discrete(self._n_actions)
+
+        self._sim = Simulator(self.model, 0)
+        self._sim_h = None  # set by the first reset()
+        self._abs_h = self.abstraction._h if self.abstraction is not None else None
+        self._closed = False
+        self._seed = None
+        self._episode = 0
+        self._elapsed = 0
+        # Preallocated outputs of the step path.
+        self._reward = c_double()
+        self._done = c_int()
+        self._index = c_size_t()
+        self._reward_p = pointer(self._reward)
+        self._done_p = pointer(self._done)
+        self._index_p = pointer(self._index)
+        if np is not None:
+            self._obs = np.zeros(_lib.OBS_SIZE, dtype=np.float64)
+            self._obs_p = self._obs.ctypes.data_as(_lib.P_D)
+            self._obs_copy = self._obs.copy
+        else:
+            self._obs = (c_double * _lib.OBS_SIZE)()
+            self._obs_p = self._obs
+            buf = self._obs
+            self._obs_copy = lambda: tuple(buf)
+        self._c_act = lib_decide if self._macro else lib_step
+        self._c_observe = _lib.hot.rover_sim_observe
+        self._c_index = _lib.hot.rover_abstraction_index_sim
+
+    # -- the Gymnasium contract ----------------------------------------------
+    def reset(self, *, seed=None, options=None):
+        """Start an episode; returns (observation, info).
+
+        info holds "seed" and "episode": the simulator episode (seed, episode)
+        that this episode is, so it can be replayed.
+        """
+        if self._closed:
+            raise ClosedError(None, "this RoverEnv is closed")
+        super().reset(seed=seed)
+        episode = None
+        if options:
+            unknown = set(options) - {"episode"}
+            if unknown:
+                raise ValueError(f"unknown reset options {sorted(unknown)}; supported: 'episode'")
+            episode = _u64(options["episode"], "episode")
+        h = self._sim._h
+        if seed is not None:
+            self._seed, self._episode = _u64(seed), 0 if episode is None else episode
+            _lib.check(_lib.hot.rover_sim_reset(h, self._seed, self._episode))
+        elif self._seed is None:
+            self._seed, self._episode = _random_seed(), 0 if episode is None else episode
+            _lib.check(_lib.hot.rover_sim_reset(h, self._seed, self._episode))
+        elif episode is not None:
+            self._episode = episode
+            _lib.check(_lib.hot.rover_sim_reset(h, self._seed, self._episode))
+        else:
+            _lib.check(_lib.hot.rover_sim_reset_next(h))
+            self._episode += 1
+        self._sim_h = h  # the step path uses this cached handle; None before the first reset
+        self._elapsed = 0
+        return self._observe(), {"seed": self._seed, "episode": self._episode}
+
+
+    def step(self, action):
+        """Apply an action; returns (obs, reward, terminated, truncated, info)."""
+        if not 0 <= action < self._n_actions:
+            raise InvalidArgument(
+                None, f"action = {action!r} is outside the action space Discrete({self._n_actions})"
+            )
+        h = self._sim_h
+        rc = self._c_act(h, action, self._reward_p, self._done_p)
+        if rc:
+            self._step_failed(rc)
+        self._elapsed += 1
+        if self._abstract:
+            self._c_index(self._abs_h, h, self._index_p)
+            obs = self._index.value
+        else:
+            self._c_observe(h, self._obs_p, 7)
+            obs = self._obs_copy()
+        max_steps = self.max_episode_steps
+        return (
+            obs,
+            self._reward.value,
+            self._done.value == 1,
+            max_steps is not None and self._elapsed >= max_steps,
+            {},
+        )
+
+    def _step_failed(self, rc):
+        if self._closed:
+            raise ClosedError(None, "this RoverEnv is closed")
+        if self._sim_h is None:
+            raise StateError(None, "call reset() before step()")
+        _lib.fail(rc)
+
+    def _observe(self):
+        if self._abstract:
+            _lib.check(self._c_index(self._abs_h, self._sim_h, self._index_p))
+            return self._index.value
+        _lib.check(self._c_observe(self._sim_h, self._obs_p, 7))
+        return self._obs_copy()
+
+    def render(self):
+        """With render_mode="ansi", one line of text describing the state."""
+        if self.render_mode != "ansi":
+            return None
+        if self._closed:
+            raise ClosedError(None, "this RoverEnv is closed")
+        o = self._sim.observe()
+        done = self._sim.done
+        text = (
+            f"time left {o['time']:6.3f} h | battery {o['battery']:6.3f} Ah | storage {o['storage']} | "
+            f"site: {_DIFFICULTY_NAMES.get(o['difficulty'], o['difficulty'])}, importance {o['importance']}, "
+            f"pictures {o['pictures']}, spectrometer {'yes' if o['spectrometer'] else 'no'} | "
+            f"return {self._sim.total_reward:.3f}"
+        )
+        return text + (" | day over" if done else "")
+
+    def close(self):
+        """Release the simulator. Safe to call more than once."""
+        if getattr(self, "_closed", True):
+            return
+        self._closed = True
+        self._sim_h = None
+        self._abs_h = None
+        self._sim.close()
+        if self.abstraction is not None:
+            self.abstraction.close()
+        self.model.close()
+
+    # -- extras ---------------------------------------------------------------
+    @property
+    def seed_value(self):
+        """Seed of the current episode (None before the first reset)."""
+        return self._seed
+
+    @property
+    def episode_index(self) -> int:
+        """Index of the current episode within its seed."""
+        return self._episode
+
+    @property
+    def total_reward(self) -> float:
+        """Return of the current episode so far."""
+        return self._sim.total_reward
+
+    def __repr__(self):
+        return f"<RoverEnv actions={self.actions!r} observation={self.observation!r}>"
+
+
+lib_step = _lib.hot.rover_sim_step
+lib_decide = _lib.hot.rover_sim_decide
+
+
+class RoverVectorEnv(_VectorBase):
+    """``num_envs`` rover days stepped by one library call (rover_batch_*).
+
+    reset(seed=s) starts sub-environment i at episode (s + i, 0). step(actions)
+    takes an integer array of shape (num_envs,) and returns NumPy arrays
+    (obs, rewards, terminated, truncated, info). Autoreset is "next step"
+    (metadata["autoreset_mode"]): the step after a sub-environment reported
+    terminated resets it, ignores its action and reports reward 0 and its
+    new first observation. ``truncated`` is always False. When a
+    sub-environment terminates, info holds "episode_return" (the returns, at
+    the indices of "_episode_return").
+
+    Outputs are fresh copies unless ``copy=False`` (then the same
+    preallocated arrays are returned and overwritten by the next call).
+    Needs NumPy.
+    """
+
+    metadata = {"autoreset_mode": AUTORESET_NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs,
+        model=None,
+        *,
+        params=None,
+        actions="primitive",
+        observation="full",
+        time_bins=6,
+        abstraction=None,
+        copy=True,
+        render_mode=None,
+    ):
+        if np is None:
+            raise RuntimeError("RoverVectorEnv needs NumPy")
+        if render_mode is not None:
+            raise ValueError("RoverVectorEnv does not render (render_mode must be None)")
+        _check_choice("actions", actions, _ACTIONS)
+        _check_choice("observation", observation, _OBSERVATIONS)
+        n = operator.index(num_envs)
+        if not 1 <= n <= _lib.MAX_BATCH:
+            raise ValueError(f"num_envs = {n} is outside [1, {_lib.MAX_BATCH}]")
+        self._h = None
+        self.closed = True
+        self.num_envs = n
+        self.actions = actions
+        self.observation = observation
+        self.copy = bool(copy)
+        self.render_mode = None
+        self.spec = None
+        self.model = _make_model(model, params)
+        self._abstract = observation == "abstract"
+        self.abstraction = None
+        if self._abstract:
+            self.abstraction = Abstraction(self.model, *_bins_of(abstraction, time_bins))
+            self.single_observation_space = make_discrete(self.abstraction.n_states)
+        else:
+            low, high = _obs_bounds(self.model)
+            self.single_observation_space = make_box(low, high)
+        self._n_actions = _lib.CHOICE_COUNT if actions == "macro" else _lib.ACTION_COUNT
+        self.single_action_space = make_discrete(self._n_actions)
+        self.observation_space = batch_space(self.single_observation_space, n)
+        self.action_space = make_multi_discrete([self._n_actions] * n)
+
+        mode = _lib.BATCH_CHOICE if actions == "macro" else _lib.BATCH_PRIMITIVE
+        h = c_void_p()
+        _lib.check(
+            _lib.lib.rover_batch_create(
+                byref(h), self.model._handle(), self.abstraction._handle() if self._abstract else None, n, mode
+            )
+        )
+        self._h = h
+        self.closed = False
+
+        self._obs = np.zeros((n, _lib.OBS_SIZE), dtype=np.float64)
+        self._abs = np.zeros(n, dtype=np.int64)
+        self._rew = np.zeros(n, dtype=np.float64)
+        self._term = np.zeros(n, dtype=np.uint8)
+        self._ret = np.zeros(n, dtype=np.float64)
+        self._trunc = np.zeros(n, dtype=np.bool_)
+        self._act = np.zeros(n, dtype=np.int32)
+        self._term_bool = self._term.view(np.bool_)
+        if self._abstract:
+            self._obs_p = None
+            self._abs_p = self._abs.ctypes.data_as(_lib.P_I64)
+            self._out = self._abs
+        else:
+            self._obs_p = self._obs.ctypes.data_as(_lib.P_D)
+            self._abs_p = None
+            self._out = self._obs
+        self._rew_p = self._rew.ctypes.data_as(_lib.P_D)
+        self._term_p = self._term.ctypes.data_as(_lib.P_U8)
+        self._ret_p = self._ret.ctypes.data_as(_lib.P_D)
+        self._act_p = self._act.ctypes.data_as(_lib.P_I32)
+        self._c_step = _lib.lib.rover_batch_step
+        self._seed = None
+        self._unseeded_resets = 0
+
+    def reset(self, *, seed=None, options=None):
+        """Reset every sub-environment; returns (observations, info)."""
+        if self.closed:
+            raise ClosedError(None, "this RoverVectorEnv is closed")
+        if options:
+            raise ValueError(f"unknown reset options {sorted(options)}")
+        if seed is not None:
+            if not isinstance(seed, (int, np.integer)):
+                raise TypeError("RoverVectorEnv.reset(seed=...) takes one integer base seed (sub-env i gets seed + i)")
+            self._seed = _u64(seed)
+            self._unseeded_resets = 0
+            base = self._seed
+        elif self._seed is None:
+            self._seed = _random_seed()
+            self._unseeded_resets = 0
+            base = self._seed
+        else:
+            self._unseeded_resets += 1
+            base = (self._seed + self._unseeded_resets * self.num_envs) % (1 << 64)
+        n = self.num_envs
+        _lib.check(
+            _lib.lib.rover_batch_reset(
+                self._h, base, self._obs_p, n * _lib.OBS_SIZE if self._obs_p else 0, self._abs_p, n if self._abs_p else 0
+            )
+        )
+        self._base_seed = base
+        out = self._out.copy() if self.copy else self._out
+        return out, {"seed": base}
+
+    def step(self, actions):
+        """Step every sub-environment; returns (obs, rewards, terminated, truncated, info)."""
+        act = self._act
+        if actions is not act:
+            if type(actions) is not np.ndarray:
+                actions = np.asarray(actions)
+            if actions.shape != act.shape:
+                raise InvalidArgument(None, f"actions has shape {actions.shape}; ({self.num_envs},) is needed")
+            if actions.dtype != np.int32:
+                if actions.dtype.kind not in "iub":
+                    raise InvalidArgument(None, f"actions must be integers, got dtype {actions.dtype}")
+                if actions.dtype.itemsize >= 4 and (actions.min() < 0 or actions.max() >= self._n_actions):
+                    raise InvalidArgument(None, f"actions must lie in [0, {self._n_actions - 1}]")
+            np.copyto(act, actions, casting="unsafe")
+        rc = self._c_step(
+            self._h, self._act_p, self.num_envs, self._obs_p, self._abs_p, self._rew_p, self._term_p, self._ret_p
+        )
+        if rc:
+            if self.closed:
+                raise ClosedError(None, "this RoverVectorEnv is closed")
+            _lib.fail(rc)
+        term = self._term_bool
+        if self.copy:
+            obs, rew, term_out, trunc = self._out.copy(), self._rew.copy(), term.copy(), self._trunc.copy()
+        else:
+            obs, rew, term_out, trunc = self._out, self._rew, term, self._trunc
+        info = {}
+        if term.any():
+            info = {"episode_return": self._ret.copy(), "_episode_return": term.copy()}
+        return obs, rew, term_out, trunc, info
+
+    @property
+    def actions_buffer(self):
+        """The preallocated int32 action array: fill it in place and pass it
+        to step() to skip the conversion."""
+        return self._act
+
+    def close(self, **kwargs):
+        """Release the batch. Safe to call more than once."""
+        h = getattr(self, "_h", None)
+        if h is None:
+            self.closed = True
+            return
+        self._h = None
+        self.closed = True
+        _lib.lib.rover_batch_destroy(h)
+        if self.abstraction is not None:
+            self.abstraction.close()
+        self.model.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # pragma: no cover
+            pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *args):
+        self.close()
+        return False
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __repr__(self):
+        return f"<RoverVectorEnv num_envs={self.num_envs} actions={self.actions!r} observation={self.observation!r}>"

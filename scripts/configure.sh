@@ -1,0 +1,10 @@
+#!/bin/bash
+# Configures build/ the way scripts/test.sh and scripts/reproduce.sh share
+# it: Release, tests on, static library too. Extra arguments go to cmake.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build \
+    -DCMAKE_BUILD_TYPE=Release \
+    -DBUILD_TESTING=ON \
+    -DROVER_BUILD_STATIC=ON \
+    "$@"

@@ -1,0 +1,262 @@
+// thresholds, evaluate, compare: Monte Carlo evaluation of policies.
+#include <memory>
+
+#include "commands.hpp"
+
+namespace rover_cli {
+
+namespace {
+
+std::string csv_field(const std::string &s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) {
+        if (c == '"') q += '"';
+        q += c;
+    }
+    return q + "\"";
+}
+
+std::string params_label(const std::string &params) { return params.empty() ? "built-in defaults" : "'" + params + "'"; }
+
+// --- thresholds -------------------------------------------------------------
+
+struct ThresholdsOptions {
+    std::string params;
+    std::string seed = "1";
+    std::string episodes = "100000";
+    std::string threads = "0";
+    std::string format = "table";
+};
+
+int run_thresholds(const ThresholdsOptions &o) {
+    const std::uint64_t seed = parse_seed(o.seed);
+    const std::uint64_t episodes = parse_episodes(o.episodes);
+    const std::uint32_t threads = parse_threads(o.threads);
+    const std::string format = parse_format(o.format, {"table", "csv", "json"});
+    Model model = load_model(o.params);
+
+    std::vector<rover_summary> results;
+    int best = 0;
+    for (int k = 0; k <= 9; ++k) {
+        progress_line(strf("evaluating threshold %d of 0..9 (%llu episodes)", k, static_cast<unsigned long long>(episodes)));
+        Policy p = make_threshold_policy(k);
+        results.push_back(evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(k), threads));
+        if (results.back().mean > results[static_cast<std::size_t>(best)].mean) best = k;
+    }
+    progress_done();
+
+    if (format == "json") {
+        ojson j;
+        j["episodes"] = episodes;
+        j["seed"] = seed;
+        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
+        j["model_fingerprint"] = model_fingerprint_hex(model.get());
+        ojson arr = ojson::array();
+        for (int k = 0; k <= 9; ++k) {
+            const rover_summary &s = results[static_cast<std::size_t>(k)];
+            arr.push_back({{"threshold", k}, {"seed", seed + static_cast<std::uint64_t>(k)}, {"mean", s.mean},
+                           {"sd", s.sd}, {"se", s.se}});
+        }
+        j["results"] = arr;
+        j["best_threshold"] = best;
+        out_json(j);
+    } else if (format == "csv") {
+        out("threshold,seed,episodes,mean,sd,se\n");
+        for (int k = 0; k <= 9; ++k) {
+            const rover_summary &s = results[static_cast<std::size_t>(k)];
+            outf("%d,%llu,%llu,%.17g,%.17g,%.17g\n", k, static_cast<unsigned long long>(seed + static_cast<std::uint64_t>(k)),
+                 static_cast<unsigned long long>(episodes), s.mean, s.sd, s.se);
+        }
+    } else {
+        outf("Threshold policies on the %s (fingerprint %s)\n", params_label(o.params).c_str(),
+             model_fingerprint_hex(model.get()).c_str());
+        outf("%llu episodes each; threshold k uses seed %llu + k\n\n", static_cast<unsigned long long>(episodes),
+             static_cast<unsigned long long>(seed));
+        outf("%9s  %10s  %9s  %8s\n", "threshold", "mean", "sd", "se");
+        for (int k = 0; k <= 9; ++k) {
+            const rover_summary &s = results[static_cast<std::size_t>(k)];
+            outf("%9d  %10.2f  %9.2f  %8.3f%s\n", k, s.mean, s.sd, s.se, k == best ? "  <- best" : "");
+        }
+        outf("\nbest threshold: %d\n", best);
+    }
+    return kExitOk;
+}
+
+// --- evaluate ---------------------------------------------------------------
+
+struct EvaluateOptions {
+    std::string params;
+    std::string policy;
+    std::string threshold;
+    std::string seed = "1";
+    std::string episodes = "100000";
+    std::string threads = "0";
+    std::string format = "table";
+    bool allow_mismatch = false;
+};
+
+int run_evaluate(const EvaluateOptions &o) {
+    const std::uint64_t seed = parse_seed(o.seed);
+    const std::uint64_t episodes = parse_episodes(o.episodes);
+    const std::uint32_t threads = parse_threads(o.threads);
+    const std::string format = parse_format(o.format, {"table", "csv", "json"});
+    if (o.policy.empty() == o.threshold.empty()) {
+        throw UsageError("give exactly one of --policy FILE and --threshold K");
+    }
+    PolicySpec spec;
+    if (!o.threshold.empty()) {
+        spec.is_threshold = true;
+        spec.threshold = static_cast<int>(parse_uint("--threshold", o.threshold, 0, 10));
+        spec.text = "threshold:" + std::to_string(spec.threshold);
+    } else {
+        spec.path = o.policy;
+        spec.text = o.policy;
+    }
+    Model model = load_model(o.params);
+    Policy policy = make_policy(model.get(), spec, o.allow_mismatch);
+    progress_line(strf("evaluating %s (%llu episodes)", spec.text.c_str(), static_cast<unsigned long long>(episodes)));
+    rover_summary s = evaluate(model.get(), policy.get(), episodes, seed, threads);
+    progress_done();
+
+    if (format == "json") {
+        ojson j;
+        j["policy"] = spec.text;
+        j["episodes"] = episodes;
+        j["seed"] = seed;
+        j["mean"] = s.mean;
+        j["sd"] = s.sd;
+        j["se"] = s.se;
+        j["min"] = s.min;
+        j["max"] = s.max;
+        out_json(j);
+    } else if (format == "csv") {
+        out("policy,episodes,seed,mean,sd,se,min,max\n");
+        outf("%s,%llu,%llu,%.17g,%.17g,%.17g,%.17g,%.17g\n", csv_field(spec.text).c_str(),
+             static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(seed), s.mean, s.sd, s.se, s.min,
+             s.max);
+    } else {
+        outf("policy:   %s\n", spec.text.c_str());
+        outf("episodes: %llu (seed %llu, episodes 0..%llu)\n", static_cast<unsigned long long>(episodes),
+             static_cast<unsigned long long>(seed), static_cast<unsigned long long>(episodes - 1));
+        outf("mean:     %.3f\n", s.mean);
+        outf("sd:       %.3f\n", s.sd);
+        outf("se:       %.4f\n", s.se);
+        outf("min/max:  %.3f / %.3f\n", s.min, s.max);
+        if (episodes >= 2) {
+            double lo = 0.0, hi = 0.0;
+            check(rover_mean_ci(&s, 0.95, &lo, &hi), "cannot compute the confidence interval");
+            outf("95%% CI:   [%.3f, %.3f]\n", lo, hi);
+        }
+    }
+    return kExitOk;
+}
+
+// --- compare ----------------------------------------------------------------
+
+struct CompareOptions {
+    std::string params;
+    std::string a;
+    std::string b;
+    std::string seed = "1";
+    std::string episodes = "500";
+    std::string threads = "0";
+    std::string format = "table";
+    bool welch = false;
+    bool allow_mismatch = false;
+};
+
+int run_compare(const CompareOptions &o) {
+    const std::uint64_t seed = parse_seed(o.seed);
+    const std::uint64_t episodes = parse_episodes(o.episodes, 2);
+    const std::uint32_t threads = parse_threads(o.threads);
+    const std::string format = parse_format(o.format, {"table", "csv", "json"});
+    PolicySpec sa = parse_policy_spec("--a", o.a), sb = parse_policy_spec("--b", o.b);
+    Model model = load_model(o.params);
+    Policy pa = make_policy(model.get(), sa, o.allow_mismatch);
+    Policy pb = make_policy(model.get(), sb, o.allow_mismatch);
+    const int kind = o.welch ? ROVER_TTEST_WELCH : ROVER_TTEST_STUDENT;
+    const char *test = o.welch ? "welch" : "student";
+    progress_line(strf("comparing (%llu episodes each)", static_cast<unsigned long long>(episodes)));
+    rover_ttest_result r{};
+    check(rover_compare(model.get(), pa.get(), pb.get(), episodes, seed, threads, kind, &r), "comparison failed");
+    progress_done();
+
+    if (format == "json") {
+        auto side = [&](const PolicySpec &spec, const rover_summary &s, std::uint64_t sd) {
+            return ojson{{"policy", spec.text}, {"seed", sd}, {"n", s.episodes}, {"mean", s.mean}, {"sd", s.sd}, {"se", s.se}};
+        };
+        ojson j;
+        j["episodes"] = episodes;
+        j["seed"] = seed;
+        j["test"] = test;
+        j["a"] = side(sa, r.a, seed);
+        j["b"] = side(sb, r.b, seed + 1);
+        j["difference"] = r.difference;
+        j["t"] = r.t;
+        j["df"] = r.df;
+        j["p_value"] = r.p_value;
+        j["ci"] = {{"confidence", r.confidence}, {"low", r.ci_low}, {"high", r.ci_high}};
+        out_json(j);
+    } else if (format == "csv") {
+        out("a,b,test,n_a,mean_a,sd_a,n_b,mean_b,sd_b,difference,t,df,p_value,ci_low,ci_high\n");
+        outf("%s,%s,%s,%llu,%.17g,%.17g,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", csv_field(sa.text).c_str(),
+             csv_field(sb.text).c_str(), test, static_cast<unsigned long long>(r.a.episodes), r.a.mean, r.a.sd,
+             static_cast<unsigned long long>(r.b.episodes), r.b.mean, r.b.sd, r.difference, r.t, r.df, r.p_value,
+             r.ci_low, r.ci_high);
+    } else {
+        outf("A: %-28s mean %9.3f  sd %8.3f  n %llu  (seed %llu)\n", sa.text.c_str(), r.a.mean, r.a.sd,
+             static_cast<unsigned long long>(r.a.episodes), static_cast<unsigned long long>(seed));
+        outf("B: %-28s mean %9.3f  sd %8.3f  n %llu  (seed %llu)\n", sb.text.c_str(), r.b.mean, r.b.sd,
+             static_cast<unsigned long long>(r.b.episodes), static_cast<unsigned long long>(seed + 1));
+        outf("difference A - B: %+.3f, %.0f%% CI [%+.3f, %+.3f]\n", r.difference, r.confidence * 100.0, r.ci_low,
+             r.ci_high);
+        outf("%s t = %.4f, df = %.1f, two-sided p = %.4g\n", o.welch ? "Welch" : "Student", r.t, r.df, r.p_value);
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_thresholds(CLI::App &app, Action &action) {
+    auto o = std::make_shared<ThresholdsOptions>();
+    CLI::App *sub = app.add_subcommand("thresholds", "Evaluate every threshold policy 0..9 (Table 2 of the paper)");
+    add_params_option(sub, o->params);
+    add_episodes_option(sub, o->episodes, "Episodes per threshold, 1 to " + std::to_string(ROVER_MAX_EPISODES));
+    add_seed_option(sub, o->seed, "; threshold k uses seed + k");
+    add_threads_option(sub, o->threads);
+    add_format_option(sub, o->format, {"table", "csv", "json"});
+    sub->callback([o, &action] { action = [o] { return run_thresholds(*o); }; });
+}
+
+void register_evaluate(CLI::App &app, Action &action) {
+    auto o = std::make_shared<EvaluateOptions>();
+    CLI::App *sub = app.add_subcommand("evaluate", "Evaluate one policy by Monte Carlo simulation");
+    sub->add_option("--policy", o->policy, "Policy or learner file to evaluate")->type_name("FILE")->check(NonEmptyFile);
+    sub->add_option("--threshold", o->threshold, "Evaluate the threshold policy K (0..10) instead")->type_name("K");
+    add_params_option(sub, o->params);
+    add_episodes_option(sub, o->episodes, "Episodes, 1 to " + std::to_string(ROVER_MAX_EPISODES));
+    add_seed_option(sub, o->seed, "; episode i uses the stream (seed, i)");
+    add_threads_option(sub, o->threads);
+    add_format_option(sub, o->format, {"table", "csv", "json"});
+    add_allow_mismatch_flag(sub, o->allow_mismatch);
+    sub->callback([o, &action] { action = [o] { return run_evaluate(*o); }; });
+}
+
+void register_compare(CLI::App &app, Action &action) {
+    auto o = std::make_shared<CompareOptions>();
+    CLI::App *sub = app.add_subcommand("compare", "Compare two policies with a two-sample t-test");
+    sub->add_option("--a", o->a, "Policy A: a policy or learner file, or threshold:K")->type_name("POLICY")->required();
+    sub->add_option("--b", o->b, "Policy B: a policy or learner file, or threshold:K")->type_name("POLICY")->required();
+    add_params_option(sub, o->params);
+    add_episodes_option(sub, o->episodes, "Episodes per policy, 2 to " + std::to_string(ROVER_MAX_EPISODES) +
+                                              "; 500 is the paper's protocol");
+    add_seed_option(sub, o->seed, "; A uses seed, B uses seed + 1 (independent samples)");
+    add_threads_option(sub, o->threads);
+    sub->add_flag("--welch", o->welch, "Welch's unequal-variance t-test instead of Student's pooled test");
+    add_format_option(sub, o->format, {"table", "csv", "json"});
+    add_allow_mismatch_flag(sub, o->allow_mismatch);
+    sub->callback([o, &action] { action = [o] { return run_compare(*o); }; });
+}
+
+}  // namespace rover_cli

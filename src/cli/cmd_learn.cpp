@@ -1,0 +1,204 @@
+// learn: first-visit Monte Carlo control; also the learning used by reproduce.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "commands.hpp"
+
+namespace rover_cli {
+
+struct LearnProgress {
+    std::mutex mutex;
+    std::string label;
+    std::vector<std::uint64_t> done;
+    std::uint64_t total = 0;
+    double last_mean = 0.0;
+};
+
+namespace {
+
+struct ProgressSlot {
+    LearnProgress *shared;
+    std::size_t index;
+};
+
+int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) {
+    auto *slot = static_cast<ProgressSlot *>(user_data);
+    LearnProgress &p = *slot->shared;
+    std::string text;
+    {
+        std::lock_guard<std::mutex> lock(p.mutex);
+        p.done[slot->index] = episodes_done;
+        p.last_mean = mean_return;
+        std::uint64_t sum = 0;
+        for (std::uint64_t d : p.done) sum += d;
+        text = strf("%s: %llu / %llu episodes (%.0f%%)", p.label.c_str(), static_cast<unsigned long long>(sum),
+                    static_cast<unsigned long long>(p.total),
+                    p.total ? 100.0 * static_cast<double>(sum) / static_cast<double>(p.total) : 100.0);
+        if (p.done.size() == 1) text += strf(", recent mean return %.1f", mean_return);
+    }
+    progress_line(text);
+    return 0;
+}
+
+}  // namespace
+
+unsigned worker_count(std::uint32_t threads) {
+    if (threads != 0) return threads;
+    unsigned hw = std::thread::hardware_concurrency();
+    return hw == 0 ? 1u : hw;
+}
+
+Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index) {
+    rover_abstraction *a = nullptr;
+    check(rover_abstraction_create(&a, model, s.time_bins, 1, 1, 1), "cannot create the abstraction");
+    Abstraction abstraction(a);
+    rover_learner *l = nullptr;
+    check(rover_learner_create(&l, model, abstraction.get(), s.seed), "cannot create the learner");
+    Learner learner(l);
+    check(rover_learner_set(learner.get(), "alpha", s.alpha), "cannot set alpha");
+    check(rover_learner_set(learner.get(), "epsilon", s.epsilon), "cannot set epsilon");
+    check(rover_learner_set(learner.get(), "initial_q", s.initial_q), "cannot set initial_q");
+    ProgressSlot slot{progress, index};
+    if (progress && stderr_is_tty()) {
+        std::uint64_t every = std::max<std::uint64_t>(s.episodes / 100, 1000);
+        check(rover_learner_set_progress(learner.get(), on_progress, every, 0, &slot), "cannot set the progress report");
+    }
+    int rc = rover_learner_run(learner.get(), s.episodes);
+    // The slot lives on this stack frame: detach the callback before returning.
+    rover_learner_set_progress(learner.get(), nullptr, 0, 0, nullptr);
+    check(rc, "learning failed");
+    return learner;
+}
+
+std::vector<Learner> learn_seeds(const rover_model *model, const LearnSettings &base,
+                                 const std::vector<std::uint64_t> &seeds, unsigned workers, const std::string &label) {
+    LearnProgress progress;
+    progress.label = label;
+    progress.done.assign(seeds.size(), 0);
+    progress.total = base.episodes * seeds.size();
+    std::vector<Learner> result(seeds.size());
+    std::vector<std::exception_ptr> errors(seeds.size());
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t i = next++; i < seeds.size(); i = next++) {
+            try {
+                LearnSettings s = base;
+                s.seed = seeds[i];
+                result[i] = learn(model, s, &progress, i);
+            } catch (...) {
+                errors[i] = std::current_exception();
+            }
+        }
+    };
+    workers = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(seeds.size())));
+    if (workers == 1) {
+        work();
+    } else {
+        std::vector<std::thread> pool;
+        for (unsigned w = 0; w < workers; ++w) pool.emplace_back(work);
+        for (auto &t : pool) t.join();
+    }
+    progress_done();
+    for (auto &e : errors) {
+        if (e) std::rethrow_exception(e);
+    }
+    return result;
+}
+
+namespace {
+
+struct LearnOptions {
+    std::string params;
+    std::string out;
+    std::string episodes = "1000000";
+    std::string alpha = "0.01";
+    std::string epsilon = "0.3";
+    std::string time_bins = "6";
+    std::string initial_q = "0";
+    std::string seed = "1";
+    std::string format = "table";
+};
+
+int run_learn(const LearnOptions &o) {
+    LearnSettings s;
+    s.episodes = parse_episodes(o.episodes);
+    s.alpha = parse_real("--alpha", o.alpha, 0.0, 1.0, true, false);
+    s.epsilon = parse_real("--epsilon", o.epsilon, 0.0, 1.0);
+    s.time_bins = static_cast<std::uint32_t>(parse_uint("--time-bins", o.time_bins, 1, ROVER_MAX_BINS));
+    s.initial_q = parse_real("--initial-q", o.initial_q, -HUGE_VAL, HUGE_VAL);
+    s.seed = parse_seed(o.seed);
+    const std::string format = parse_format(o.format, {"table", "json"});
+    if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
+    Model model = load_model(o.params);
+
+    LearnProgress progress;
+    progress.label = "learning";
+    progress.done.assign(1, 0);
+    progress.total = s.episodes;
+    Learner learner = learn(model.get(), s, &progress, 0);
+    progress_done();
+    check(rover_learner_save(learner.get(), o.out.c_str()), "cannot save the learner to '" + o.out + "'");
+
+    rover_policy *p = nullptr;
+    check(rover_learner_policy(learner.get(), &p), "cannot extract the learned policy");
+    Policy policy(p);
+    std::vector<int> th = policy_thresholds(policy.get());
+    std::size_t states = 0;
+    check(rover_learner_state_count(learner.get(), &states), "cannot read the learner");
+
+    if (format == "json") {
+        ojson j;
+        j["out"] = o.out;
+        j["episodes"] = s.episodes;
+        j["seed"] = s.seed;
+        j["alpha"] = s.alpha;
+        j["epsilon"] = s.epsilon;
+        j["initial_q"] = s.initial_q;
+        j["time_bins"] = s.time_bins;
+        j["states"] = states;
+        j["model_fingerprint"] = model_fingerprint_hex(model.get());
+        j["thresholds_per_time_bin"] = th;
+        out_json(j);
+    } else {
+        outf("learned %llu episodes (seed %llu, alpha %g, epsilon %g, initial Q %g)\n",
+             static_cast<unsigned long long>(s.episodes), static_cast<unsigned long long>(s.seed), s.alpha, s.epsilon,
+             s.initial_q);
+        outf("abstraction: %u time bins x %d importance values = %zu states\n", s.time_bins, ROVER_IMPORTANCE_LEVELS,
+             states);
+        outf("thresholds per time bin (bin 0 = start of the day): %s\n", join(th).c_str());
+        outf("saved to %s\n", o.out.c_str());
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_learn(CLI::App &app, Action &action) {
+    auto o = std::make_shared<LearnOptions>();
+    CLI::App *sub = app.add_subcommand("learn", "Learn a policy by first-visit Monte Carlo control and save the learner");
+    sub->add_option("--out", o->out, "Where to write the learner file (JSON; also loadable as a policy)")
+        ->type_name("FILE")
+        ->required()
+        ->check(NonEmptyFile);
+    add_params_option(sub, o->params);
+    add_episodes_option(sub, o->episodes, "Learning episodes, 1 to " + std::to_string(ROVER_MAX_EPISODES));
+    sub->add_option("--alpha", o->alpha, "Learning rate, in (0, 1] (default: " + o->alpha + ")")->type_name("X");
+    sub->add_option("--epsilon", o->epsilon, "Exploration probability, in [0, 1] (default: " + o->epsilon + ")")
+        ->type_name("X");
+    sub->add_option("--time-bins", o->time_bins,
+                    "Time bins of the abstraction, 1 to " + std::to_string(ROVER_MAX_BINS) + " (default: " +
+                        o->time_bins + "; x 10 importance values)")
+        ->type_name("N");
+    sub->add_option("--initial-q", o->initial_q, "Initial value of every Q entry, finite (default: " + o->initial_q + ")")
+        ->type_name("X");
+    add_seed_option(sub, o->seed, "; learning episode k uses the stream (seed, k)");
+    add_format_option(sub, o->format, {"table", "json"});
+    sub->callback([o, &action] { action = [o] { return run_learn(*o); }; });
+}
+
+}  // namespace rover_cli

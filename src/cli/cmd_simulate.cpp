@@ -1,0 +1,291 @@
+// simulate: one episode as a readable trace.
+//
+// The default trace has one line per decision (rover_sim_decide). With
+// --primitive every primitive step is taken with rover_sim_step on one
+// simulator, while a second simulator on the same episode runs the library's
+// own macro-actions (rover_sim_investigate, then rover_sim_decide(LEAVE)) as
+// the reference: the investigate macro's steps are replayed as the macro
+// defines them (a picture while fewer than two were taken and storage is
+// free, otherwise a spectrometer run), the leave as LEAVE steps until the
+// step counts agree (a LEAVE the battery cannot pay for is carried out as a
+// wait), and both simulators are checked to agree after every decision.
+#include <memory>
+
+#include "commands.hpp"
+
+namespace rover_cli {
+
+namespace {
+
+struct SimulateOptions {
+    std::string params;
+    std::string policy;
+    std::string threshold;
+    std::string seed = "1";
+    std::string episode = "0";
+    std::string format = "table";
+    bool primitive = false;
+    bool allow_mismatch = false;
+};
+
+struct Obs {
+    double v[ROVER_OBS_SIZE];
+    double time() const { return v[ROVER_OBS_TIME]; }
+    double battery() const { return v[ROVER_OBS_BATTERY]; }
+    int storage() const { return static_cast<int>(v[ROVER_OBS_STORAGE]); }
+    int difficulty() const { return static_cast<int>(v[ROVER_OBS_DIFFICULTY]); }
+    int importance() const { return static_cast<int>(v[ROVER_OBS_IMPORTANCE]); }
+    int pictures() const { return static_cast<int>(v[ROVER_OBS_PICTURES]); }
+    int spectrometer() const { return static_cast<int>(v[ROVER_OBS_SPECTROMETER]); }
+    bool operator==(const Obs &o) const {
+        for (int i = 0; i < ROVER_OBS_SIZE; ++i) {
+            if (v[i] != o.v[i]) return false;
+        }
+        return true;
+    }
+};
+
+Obs observe(const rover_sim *sim) {
+    Obs o{};
+    check(rover_sim_observe(sim, o.v, ROVER_OBS_SIZE), "cannot observe the simulator");
+    return o;
+}
+
+bool is_done(const rover_sim *sim) {
+    int d = 0;
+    check(rover_sim_is_done(sim, &d), "cannot read the simulator");
+    return d != 0;
+}
+
+std::uint64_t step_count(const rover_sim *sim) {
+    std::uint64_t n = 0;
+    check(rover_sim_step_count(sim, &n), "cannot read the simulator");
+    return n;
+}
+
+double total_reward(const rover_sim *sim) {
+    double r = 0;
+    check(rover_sim_total_reward(sim, &r), "cannot read the simulator");
+    return r;
+}
+
+const char *difficulty_name(int d) {
+    switch (d) {
+        case ROVER_DIFFICULTY_EASY: return "easy";
+        case ROVER_DIFFICULTY_MEDIUM: return "medium";
+        case ROVER_DIFFICULTY_HARD: return "hard";
+        default: return "?";
+    }
+}
+
+const char *action_name(int a) {
+    switch (a) {
+        case ROVER_ACTION_LEAVE: return "leave";
+        case ROVER_ACTION_PICTURE: return "picture";
+        case ROVER_ACTION_SPECTROMETER: return "spectrometer";
+        case ROVER_ACTION_WAIT: return "wait";
+        default: return "?";
+    }
+}
+
+ojson obs_json(const Obs &o) {
+    return ojson{{"time", o.time()},          {"battery", o.battery()},   {"storage", o.storage()},
+                 {"importance", o.importance()}, {"difficulty", difficulty_name(o.difficulty())},
+                 {"pictures", o.pictures()},  {"spectrometer", o.spectrometer()}};
+}
+
+[[noreturn]] void disagree(const std::string &where) {
+    throw RuntimeError("the primitive trace disagrees with the library's macro-actions " + where +
+                       " (a library bug: please report it)");
+}
+
+int run_simulate(const SimulateOptions &o) {
+    const std::uint64_t seed = parse_seed(o.seed);
+    const std::uint64_t episode = parse_uint("--episode", o.episode, 0, UINT64_MAX);
+    const std::string format = parse_format(o.format, {"table", "json"});
+    if (o.policy.empty() == o.threshold.empty()) throw UsageError("give exactly one of --policy FILE and --threshold K");
+    PolicySpec spec;
+    if (!o.threshold.empty()) {
+        spec.is_threshold = true;
+        spec.threshold = static_cast<int>(parse_uint("--threshold", o.threshold, 0, 10));
+        spec.text = "threshold:" + std::to_string(spec.threshold);
+    } else {
+        spec.path = spec.text = o.policy;
+    }
+    Model model = load_model(o.params);
+    Policy policy = make_policy(model.get(), spec, o.allow_mismatch);
+
+    rover_sim *raw = nullptr;
+    check(rover_sim_create(&raw, model.get(), seed), "cannot create the simulator");
+    Sim sim(raw);
+    check(rover_sim_reset(sim.get(), seed, episode), "cannot reset the simulator");
+    Sim ref;  // the reference of --primitive
+    if (o.primitive) {
+        check(rover_sim_create(&raw, model.get(), seed), "cannot create the simulator");
+        ref.reset(raw);
+        check(rover_sim_reset(ref.get(), seed, episode), "cannot reset the simulator");
+    }
+
+    const bool table = format == "table";
+    const auto ull = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+    if (table) {
+        outf("episode %llu of seed %llu, policy %s, %s (fingerprint %s)\n", ull(episode), ull(seed), spec.text.c_str(),
+             o.params.empty() ? "built-in defaults" : ("'" + o.params + "'").c_str(),
+             model_fingerprint_hex(model.get()).c_str());
+        outf("time = hours left in the day, battery in Ah, storage in free units of 1 M\n\n");
+        if (!o.primitive) {
+            outf("%4s  %9s  %7s  %7s  %10s  %-6s  %-11s  %8s  %8s\n", "#", "time left", "battery", "storage", "importance",
+                 "diff.", "choice", "reward", "total");
+        }
+    }
+    ojson decisions = ojson::array();
+    std::uint64_t n = 0;
+    auto step_header = [&] {
+        outf("    %5s  %-38s  %9s  %7s  %7s  %4s  %4s  %8s\n", "step", "action", "time left", "battery", "storage", "pics",
+             "spec", "reward");
+    };
+    auto step_line = [&](std::uint64_t k, const std::string &label, const Obs &after, double r) {
+        outf("    %5llu  %-38s  %9.3f  %7.3f  %7d  %4d  %4d  %8.3f\n", ull(k), label.c_str(), after.time(), after.battery(),
+             after.storage(), after.pictures(), after.spectrometer(), r);
+    };
+
+    while (!is_done(sim.get())) {
+        ++n;
+        const Obs before = observe(sim.get());
+        int choice = 0;
+        check(rover_policy_choose(policy.get(), sim.get(), &choice), "the policy failed");
+        const char *choice_name = choice == ROVER_CHOICE_INVESTIGATE ? "investigate" : "leave";
+        ojson d{{"decision", n}, {"state", obs_json(before)}, {"choice", choice_name}};
+
+        if (!o.primitive) {
+            double r = 0;
+            int done = 0;
+            check(rover_sim_decide(sim.get(), choice, &r, &done), "the simulator failed");
+            const double total = total_reward(sim.get());
+            d["reward"] = r;
+            d["total"] = total;
+            if (table) {
+                outf("%4llu  %9.3f  %7.3f  %7d  %10d  %-6s  %-11s  %8.3f  %8.3f\n", ull(n), before.time(), before.battery(),
+                     before.storage(), before.importance(), difficulty_name(before.difficulty()), choice_name, r, total);
+            }
+            decisions.push_back(d);
+            continue;
+        }
+
+        // --- primitive trace, checked against the reference simulator ---
+        if (table) {
+            outf("decision %llu: site importance %d, %s; time left %.3f h, battery %.3f Ah, storage %d: %s\n", ull(n),
+                 before.importance(), difficulty_name(before.difficulty()), before.time(), before.battery(),
+                 before.storage(), choice_name);
+            step_header();
+        }
+        ojson steps = ojson::array();
+        double decision_reward = 0.0;
+        auto do_step = [&](int action, const std::string &label) {
+            double r = 0;
+            int done = 0;
+            check(rover_sim_step(sim.get(), action, &r, &done), "the simulator failed");
+            decision_reward += r;
+            const Obs after = observe(sim.get());
+            const std::uint64_t k = step_count(sim.get());
+            if (table) step_line(k, label, after, r);
+            steps.push_back({{"step", k}, {"action", action_name(action)}, {"label", label}, {"reward", r},
+                             {"state", obs_json(after)}});
+            return after;
+        };
+
+        if (choice == ROVER_CHOICE_INVESTIGATE) {
+            double mr = 0;
+            int mdone = 0;
+            uint32_t macro_steps = 0;
+            check(rover_sim_investigate(ref.get(), &mr, &mdone, &macro_steps), "the simulator failed");
+            int picture = 0, run = 0;
+            for (uint32_t i = 0; i < macro_steps; ++i) {
+                if (is_done(sim.get())) disagree(strf("(decision %llu: the day ended before the macro's last step)", ull(n)));
+                const Obs cur = observe(sim.get());
+                if (cur.pictures() < 2 && cur.storage() > 0) {
+                    ++picture;
+                    Obs after = do_step(ROVER_ACTION_PICTURE, strf("investigate: picture (attempt %d)", picture));
+                    (void)after;
+                } else {
+                    ++run;
+                    Obs after = do_step(ROVER_ACTION_SPECTROMETER, strf("investigate: spectrometer (try %d)", run));
+                    (void)after;
+                }
+            }
+            if (!(observe(sim.get()) == observe(ref.get())) || is_done(sim.get()) != is_done(ref.get())) {
+                disagree(strf("after the investigate macro of decision %llu", ull(n)));
+            }
+            if (table) {
+                outf("    investigate macro: %u primitive steps (rover_sim_investigate reaches the same state)\n",
+                     macro_steps);
+            }
+            d["macro_steps"] = macro_steps;
+        }
+        if (!is_done(ref.get())) {
+            double lr = 0;
+            int ldone = 0;
+            check(rover_sim_decide(ref.get(), ROVER_CHOICE_LEAVE, &lr, &ldone), "the simulator failed");
+        }
+        const std::uint64_t target = step_count(ref.get());
+        while (step_count(sim.get()) < target) {
+            if (is_done(sim.get())) disagree(strf("(decision %llu: the day ended before the leave's last step)", ull(n)));
+            const bool last = step_count(sim.get()) + 1 == target;
+            do_step(ROVER_ACTION_LEAVE, last ? "leave: drive to the next site"
+                                             : "leave: battery too low to drive, waits");
+        }
+        if (!(observe(sim.get()) == observe(ref.get())) || is_done(sim.get()) != is_done(ref.get()) ||
+            total_reward(sim.get()) != total_reward(ref.get())) {
+            disagree(strf("after decision %llu", ull(n)));
+        }
+        const double total = total_reward(sim.get());
+        d["reward"] = decision_reward;
+        d["total"] = total;
+        d["steps"] = steps;
+        if (table) {
+            outf("    reward of the decision %.3f, total %.3f%s\n\n", decision_reward, total,
+                 is_done(sim.get()) ? " (the day is over)" : "");
+        }
+        decisions.push_back(d);
+    }
+
+    const double total = total_reward(sim.get());
+    const std::uint64_t steps = step_count(sim.get());
+    if (table) {
+        outf("%sday over after %llu decisions and %llu primitive steps: total reward %.3f\n", o.primitive ? "" : "\n",
+             ull(n), ull(steps), total);
+    } else {
+        ojson j;
+        j["seed"] = seed;
+        j["episode"] = episode;
+        j["policy"] = spec.text;
+        j["primitive"] = o.primitive;
+        j["decisions"] = decisions;
+        j["decision_count"] = n;
+        j["steps"] = steps;
+        j["total_reward"] = total;
+        out_json(j);
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_simulate(CLI::App &app, Action &action) {
+    auto o = std::make_shared<SimulateOptions>();
+    CLI::App *sub = app.add_subcommand("simulate", "Trace one episode: states, decisions and rewards");
+    sub->add_option("--threshold", o->threshold, "Follow the threshold policy K (0..10)")->type_name("K");
+    sub->add_option("--policy", o->policy, "Follow the policy of a policy or learner file")
+        ->type_name("FILE")
+        ->check(NonEmptyFile);
+    add_params_option(sub, o->params);
+    add_seed_option(sub, o->seed);
+    sub->add_option("--episode", o->episode, "Episode index within the seed, 0 to 2^64-1 (default: 0)")->type_name("N");
+    sub->add_flag("--primitive", o->primitive,
+                  "Trace every primitive step (rover_sim_step), with the investigate and leave macro logic visible");
+    add_format_option(sub, o->format, {"table", "json"});
+    add_allow_mismatch_flag(sub, o->allow_mismatch);
+    sub->callback([o, &action] { action = [o] { return run_simulate(*o); }; });
+}
+
+}  // namespace rover_cli

@@ -1,0 +1,73 @@
+// The subcommands of the rover-mdp command. Each register_* function adds
+// its subcommand to the application; when that subcommand is parsed, its
+// callback stores in `action` the function that runs it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "common.hpp"
+
+namespace rover_cli {
+
+using Action = std::function<int()>;
+
+void register_thresholds(CLI::App &app, Action &action);
+void register_evaluate(CLI::App &app, Action &action);
+void register_compare(CLI::App &app, Action &action);
+void register_learn(CLI::App &app, Action &action);
+void register_reproduce(CLI::App &app, Action &action);
+void register_policy(CLI::App &app, Action &action);
+void register_params(CLI::App &app, Action &action);
+void register_simulate(CLI::App &app, Action &action);
+#ifdef ROVER_CLI_HAVE_CALIBRATE
+void register_calibrate(CLI::App &app, Action &action);
+#endif
+
+// --- options shared by several subcommands (text as given; parsed later) ---
+
+CLI::Option *add_params_option(CLI::App *sub, std::string &target);
+CLI::Option *add_seed_option(CLI::App *sub, std::string &target, const std::string &extra = "");
+CLI::Option *add_episodes_option(CLI::App *sub, std::string &target, const std::string &what);
+CLI::Option *add_threads_option(CLI::App *sub, std::string &target);
+CLI::Option *add_format_option(CLI::App *sub, std::string &target, const std::vector<std::string> &allowed);
+CLI::Option *add_allow_mismatch_flag(CLI::App *sub, bool &target);
+
+// Refuses an empty file name.
+extern const CLI::Validator NonEmptyFile;
+
+std::uint64_t parse_seed(const std::string &text);
+std::uint64_t parse_episodes(const std::string &text, std::uint64_t min = 1);
+
+// --- learning, shared by learn and reproduce -------------------------------
+
+struct LearnSettings {
+    std::uint64_t episodes = 1000000;
+    double alpha = 0.01;
+    double epsilon = 0.3;
+    double initial_q = 0.0;
+    std::uint32_t time_bins = 6;
+    std::uint64_t seed = 1;
+};
+
+// Shared progress of one or several learners running at once (shown on a
+// terminal only).
+struct LearnProgress;
+
+// Creates a learner with the paper's abstraction (time_bins x 10
+// importance), applies the settings and runs it.
+Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index);
+
+// Runs one learner per seed, up to `workers` at a time on their own threads
+// (each learner is single-threaded and independent: results do not depend on
+// the number of workers). Shows combined progress on a terminal.
+std::vector<Learner> learn_seeds(const rover_model *model, const LearnSettings &base,
+                                 const std::vector<std::uint64_t> &seeds, unsigned workers, const std::string &label);
+
+unsigned worker_count(std::uint32_t threads);
+
+}  // namespace rover_cli

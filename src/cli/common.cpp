@@ -1,0 +1,307 @@
+#include "common.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cinttypes>
+#include <cmath>
+#include <cstdarg>
+#include <cstdlib>
+#include <cstring>
+#include <cctype>
+#include <limits>
+#include <mutex>
+
+namespace rover_cli {
+
+namespace {
+
+std::string one_line(std::string s) {
+    for (char &c : s) {
+        if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    }
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s;
+}
+
+std::string vstrf(const char *fmt, va_list ap) {
+    va_list copy;
+    va_copy(copy, ap);
+    int n = std::vsnprintf(nullptr, 0, fmt, copy);
+    va_end(copy);
+    if (n < 0) return std::string();
+    std::string s(static_cast<std::size_t>(n) + 1, '\0');
+    std::vsnprintf(s.data(), s.size(), fmt, ap);
+    s.resize(static_cast<std::size_t>(n));
+    return s;
+}
+
+std::mutex g_stderr_mutex;
+bool g_progress_shown = false;
+
+}  // namespace
+
+void print_error(const std::string &message) {
+    std::lock_guard<std::mutex> lock(g_stderr_mutex);
+    if (g_progress_shown) {
+        std::fputs("\r\033[K", stderr);
+        g_progress_shown = false;
+    }
+    std::fprintf(stderr, "rover-mdp: error: %s\n", one_line(message).c_str());
+    std::fflush(stderr);
+}
+
+void print_warning(const std::string &message) {
+    std::lock_guard<std::mutex> lock(g_stderr_mutex);
+    std::fprintf(stderr, "rover-mdp: warning: %s\n", one_line(message).c_str());
+    std::fflush(stderr);
+}
+
+void check(int rc, const std::string &what) {
+    if (rc == ROVER_OK) return;
+    throw RuntimeError(what + ": " + rover_last_error() + " (" + rover_status_name(rc) + ")");
+}
+
+// --- parsing ----------------------------------------------------------------
+
+std::uint64_t parse_uint(const std::string &option, const std::string &text, std::uint64_t lo, std::uint64_t hi) {
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    auto malformed = [&]() -> UsageError {
+        return UsageError(option + ": '" + text + "' is not a whole number (expected one in " + range + ")");
+    };
+    auto out_of_range = [&]() -> UsageError {
+        return UsageError(option + ": " + text + " is outside the allowed range " + range);
+    };
+    std::size_t i = 0;
+    if (text.empty()) throw malformed();
+    if (text[0] == '-') {
+        // A negative whole number is well formed but out of range.
+        std::size_t j = 1;
+        while (j < text.size() && text[j] >= '0' && text[j] <= '9') ++j;
+        if (j > 1 && j == text.size()) throw out_of_range();
+        throw malformed();
+    }
+    bool overflow = false;
+    std::uint64_t v = 0;
+    const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
+    std::size_t digits = 0;
+    for (; i < text.size() && text[i] >= '0' && text[i] <= '9'; ++i, ++digits) {
+        unsigned d = static_cast<unsigned>(text[i] - '0');
+        if (v > (max - d) / 10) overflow = true;
+        else v = v * 10 + d;
+    }
+    if (digits == 0) throw malformed();
+    if (i < text.size()) {
+        if (text[i] != 'e' && text[i] != 'E') throw malformed();
+        ++i;
+        std::size_t exp_digits = 0;
+        std::uint64_t e = 0;
+        for (; i < text.size() && text[i] >= '0' && text[i] <= '9'; ++i, ++exp_digits) {
+            if (e < 1000) e = e * 10 + static_cast<unsigned>(text[i] - '0');
+        }
+        if (exp_digits == 0 || i < text.size()) throw malformed();
+        for (std::uint64_t k = 0; k < e && v != 0 && !overflow; ++k) {
+            if (v > max / 10) overflow = true;
+            else v *= 10;
+        }
+    }
+    if (overflow || v < lo || v > hi) throw out_of_range();
+    return v;
+}
+
+std::int64_t parse_int(const std::string &option, const std::string &text, std::int64_t lo, std::int64_t hi) {
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    std::size_t i = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
+    if (i == text.size()) throw UsageError(option + ": '" + text + "' is not a whole number (expected one in " + range + ")");
+    for (std::size_t j = i; j < text.size(); ++j) {
+        if (text[j] < '0' || text[j] > '9') {
+            throw UsageError(option + ": '" + text + "' is not a whole number (expected one in " + range + ")");
+        }
+    }
+    errno = 0;
+    long long v = std::strtoll(text.c_str(), nullptr, 10);
+    if (errno == ERANGE || v < lo || v > hi) throw UsageError(option + ": " + text + " is outside the allowed range " + range);
+    return v;
+}
+
+double parse_real(const std::string &option, const std::string &text, double lo, double hi, bool lo_open,
+                  bool hi_open) {
+    auto fmt = [](double x) { return strf("%.17g", x); };
+    std::string range;
+    if (std::isinf(lo) && std::isinf(hi)) range = "";
+    else range = std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+    if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) {
+        throw UsageError(option + ": '" + text + "' is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
+    }
+    char *end = nullptr;
+    errno = 0;
+    double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0') {
+        throw UsageError(option + ": '" + text + "' is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
+    }
+    if (!std::isfinite(v) || errno == ERANGE) {
+        throw UsageError(option + ": " + text + " is not a finite number" + (range.empty() ? "" : " (expected one in " + range + ")"));
+    }
+    bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok) throw UsageError(option + ": " + text + " is outside the allowed range " + range);
+    return v;
+}
+
+std::uint32_t parse_threads(const std::string &text) {
+    return static_cast<std::uint32_t>(parse_uint("--threads", text, 0, ROVER_MAX_THREADS));
+}
+
+std::string parse_format(const std::string &text, const std::vector<std::string> &allowed) {
+    std::string list;
+    for (const auto &a : allowed) {
+        if (a == text) return text;
+        list += (list.empty() ? "" : ", ") + a;
+    }
+    throw UsageError("--format: '" + text + "' is not one of " + list);
+}
+
+// --- handles ----------------------------------------------------------------
+
+Model load_model(const std::string &path) {
+    rover_model *m = nullptr;
+    if (path.empty()) {
+        check(rover_model_create(&m), "cannot create the default model");
+    } else {
+        check(rover_model_create_from_file(&m, path.c_str()), "cannot load the parameter file '" + path + "'");
+    }
+    return Model(m);
+}
+
+Policy make_threshold_policy(int threshold) {
+    rover_policy *p = nullptr;
+    check(rover_policy_create_threshold(&p, threshold), "cannot create the threshold policy");
+    return Policy(p);
+}
+
+Policy load_policy_file(const rover_model *model, const std::string &path, bool allow_mismatch) {
+    rover_policy *p = nullptr;
+    rover_clear_error();
+    check(rover_policy_load(&p, model, path.c_str(), allow_mismatch ? ROVER_LOAD_ALLOW_MODEL_MISMATCH : 0u),
+          "cannot load the policy file '" + path + "'");
+    std::string warning = rover_last_error();
+    if (!warning.empty()) print_warning(warning);
+    return Policy(p);
+}
+
+PolicySpec parse_policy_spec(const std::string &option, const std::string &text) {
+    PolicySpec s;
+    s.text = text;
+    const std::string prefix = "threshold:";
+    if (text.compare(0, prefix.size(), prefix) == 0) {
+        s.is_threshold = true;
+        s.threshold = static_cast<int>(parse_uint(option + " threshold:K", text.substr(prefix.size()), 0, 10));
+    } else {
+        if (text.empty()) throw UsageError(option + ": expected a policy file or threshold:K, got an empty string");
+        s.path = text;
+    }
+    return s;
+}
+
+Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch) {
+    if (spec.is_threshold) return make_threshold_policy(spec.threshold);
+    return load_policy_file(model, spec.path, allow_mismatch);
+}
+
+double model_param(const rover_model *model, const char *name) {
+    double v = 0.0;
+    check(rover_model_get(model, name, &v), std::string("cannot read parameter ") + name);
+    return v;
+}
+
+std::string model_fingerprint_hex(const rover_model *model) {
+    std::uint64_t fp = 0;
+    check(rover_model_fingerprint(model, &fp), "cannot compute the model fingerprint");
+    return strf("%016" PRIx64, fp);
+}
+
+rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
+                       std::uint64_t seed, std::uint32_t threads) {
+    rover_summary s{};
+    check(rover_evaluate(model, policy, episodes, seed, threads, &s, nullptr, 0), "evaluation failed");
+    return s;
+}
+
+std::vector<int> policy_thresholds(const rover_policy *policy) {
+    std::size_t states = 0;
+    check(rover_policy_state_count(policy, &states), "cannot read the policy");
+    std::vector<int32_t> th(states / ROVER_IMPORTANCE_LEVELS + 1);
+    std::size_t n = 0;
+    check(rover_policy_thresholds(policy, th.data(), th.size(), &n), "cannot compute the policy's thresholds");
+    return std::vector<int>(th.begin(), th.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
+// --- output -----------------------------------------------------------------
+
+void out(const std::string &text) { std::fwrite(text.data(), 1, text.size(), stdout); }
+
+void outf(const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    std::string s = vstrf(fmt, ap);
+    va_end(ap);
+    out(s);
+}
+
+std::string strf(const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    std::string s = vstrf(fmt, ap);
+    va_end(ap);
+    return s;
+}
+
+void flush_stdout() {
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        throw RuntimeError(std::string("cannot write to standard output: ") + std::strerror(errno));
+    }
+}
+
+void out_json(const ojson &j) { out(j.dump(2) + "\n"); }
+
+ojson summary_json(const rover_summary &s) {
+    ojson j;
+    j["episodes"] = s.episodes;
+    j["mean"] = s.mean;
+    j["sd"] = s.sd;
+    j["se"] = s.se;
+    return j;
+}
+
+std::string join(const std::vector<int> &v, const char *sep) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i) s += sep;
+        s += std::to_string(v[i]);
+    }
+    return s;
+}
+
+// --- progress ---------------------------------------------------------------
+
+bool stderr_is_tty() {
+    static const bool tty = isatty(STDERR_FILENO) == 1;
+    return tty;
+}
+
+void progress_line(const std::string &text) {
+    if (!stderr_is_tty()) return;
+    std::lock_guard<std::mutex> lock(g_stderr_mutex);
+    std::fprintf(stderr, "\r\033[K%s", text.c_str());
+    std::fflush(stderr);
+    g_progress_shown = true;
+}
+
+void progress_done() {
+    if (!stderr_is_tty()) return;
+    std::lock_guard<std::mutex> lock(g_stderr_mutex);
+    if (g_progress_shown) std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+    g_progress_shown = false;
+}
+
+}  // namespace rover_cli

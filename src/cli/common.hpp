@@ -1,0 +1,134 @@
+// Shared helpers of the rover-mdp command: errors and exit codes, strict
+// number parsing, RAII handles over the public C API, output and progress.
+// The command is a client of the public C API only (include/rover-mdp).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rover-mdp/rover.h"
+
+namespace rover_cli {
+
+using ojson = nlohmann::ordered_json;
+
+// Exit codes of the command.
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;  // bad input file, failed write, library failure
+constexpr int kExitUsage = 2;    // unknown subcommand or option, malformed or out-of-range value
+
+// A usage error: exit code 2.
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// A runtime or input error: exit code 1.
+struct RuntimeError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// The one line printed for every failure: "rover-mdp: error: <message>".
+// Newlines in the message are folded into spaces so it stays one line.
+void print_error(const std::string &message);
+void print_warning(const std::string &message);
+
+// Throws RuntimeError("<what>: <rover_last_error()>") when rc is not ROVER_OK.
+void check(int rc, const std::string &what);
+
+// --- strict option parsing (all throw UsageError naming the option) -------
+
+// A whole number in [lo, hi]: decimal digits, optionally with a decimal
+// exponent ("1e6"). Anything else ("-5", "1.5", "12x", "") is malformed.
+std::uint64_t parse_uint(const std::string &option, const std::string &text, std::uint64_t lo, std::uint64_t hi);
+
+// A signed whole number in [lo, hi].
+std::int64_t parse_int(const std::string &option, const std::string &text, std::int64_t lo, std::int64_t hi);
+
+// A finite real number in the given interval; open ends excluded.
+double parse_real(const std::string &option, const std::string &text, double lo, double hi, bool lo_open = false,
+                  bool hi_open = false);
+
+// --threads: 0 (one per core) .. ROVER_MAX_THREADS.
+std::uint32_t parse_threads(const std::string &text);
+
+// --format: one of the allowed names.
+std::string parse_format(const std::string &text, const std::vector<std::string> &allowed);
+
+// --- RAII handles ---------------------------------------------------------
+
+struct ModelDeleter { void operator()(rover_model *p) const { rover_model_destroy(p); } };
+struct PolicyDeleter { void operator()(rover_policy *p) const { rover_policy_destroy(p); } };
+struct AbstractionDeleter { void operator()(rover_abstraction *p) const { rover_abstraction_destroy(p); } };
+struct LearnerDeleter { void operator()(rover_learner *p) const { rover_learner_destroy(p); } };
+struct SimDeleter { void operator()(rover_sim *p) const { rover_sim_destroy(p); } };
+
+using Model = std::unique_ptr<rover_model, ModelDeleter>;
+using Policy = std::unique_ptr<rover_policy, PolicyDeleter>;
+using Abstraction = std::unique_ptr<rover_abstraction, AbstractionDeleter>;
+using Learner = std::unique_ptr<rover_learner, LearnerDeleter>;
+using Sim = std::unique_ptr<rover_sim, SimDeleter>;
+
+// The built-in defaults when path is empty, otherwise the parameter file.
+Model load_model(const std::string &path);
+
+// A threshold policy (0..10).
+Policy make_threshold_policy(int threshold);
+
+// A policy or learner file; with allow_mismatch a file made for another
+// model is accepted and the library's warning printed.
+Policy load_policy_file(const rover_model *model, const std::string &path, bool allow_mismatch);
+
+// "threshold:K" or a file path.
+struct PolicySpec {
+    std::string text;      // as given
+    bool is_threshold = false;
+    int threshold = 0;
+    std::string path;
+};
+PolicySpec parse_policy_spec(const std::string &option, const std::string &text);
+Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch);
+
+// Parameters used to describe a model in outputs.
+double model_param(const rover_model *model, const char *name);
+std::string model_fingerprint_hex(const rover_model *model);
+
+// --- evaluation helpers ---------------------------------------------------
+
+rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
+                       std::uint64_t seed, std::uint32_t threads);
+
+// The per-time-bin thresholds of a threshold or tabular policy.
+std::vector<int> policy_thresholds(const rover_policy *policy);
+
+// --- output ---------------------------------------------------------------
+
+// Appends to standard output; flush_stdout() reports a failed write.
+void out(const std::string &text);
+void outf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string strf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+void flush_stdout();  // throws RuntimeError if standard output could not be written
+
+// Pretty JSON on standard output, two-space indent, trailing newline.
+void out_json(const ojson &j);
+
+// Summary statistics as a JSON object {"mean", "sd", "se"} (plus episodes/seed when asked).
+ojson summary_json(const rover_summary &s);
+
+// Joins integers with a separator.
+std::string join(const std::vector<int> &v, const char *sep = " ");
+
+// --- progress on standard error, only when it is a terminal ---------------
+
+bool stderr_is_tty();
+// Overwrites the current progress line (no-op when stderr is not a terminal).
+void progress_line(const std::string &text);
+// Clears the progress line.
+void progress_done();
+
+}  // namespace rover_cli

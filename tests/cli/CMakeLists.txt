@@ -1,0 +1,21 @@
+# Tests of the rover-mdp command (src/cli, docs/cli.md). Each group of
+# tests/cli/test_cli.py is its own CTest test; cli.docs checks that
+# docs/cli.md and every --help list the same options.
+if(NOT TARGET rover-mdp-cli)
+  return()
+endif()
+
+# Debian's interpreter: the tests need nothing beyond its standard library.
+set(ROVER_CLI_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter of the CLI tests")
+
+foreach(group help success json errors files simulate reproduce)
+  add_test(NAME cli.${group}
+           COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
+                   $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-${group} ${group})
+  set_tests_properties(cli.${group} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
+
+add_test(NAME cli.docs
+         COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
+                 $<TARGET_FILE:rover-mdp-cli> ${PROJECT_SOURCE_DIR}/docs/cli.md)
+set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 60)

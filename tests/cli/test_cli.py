@@ -1,0 +1,446 @@
+#!/usr/bin/python3
+"""Tests of the rover-mdp command (run by CTest, see CMakeLists.txt).
+
+Usage: test_cli.py ROVER_MDP_BINARY WORK_DIR GROUP
+GROUP is one of: help, success, json, errors, files, simulate, reproduce.
+
+No figure of the model is hard-coded (the defaults are being recalibrated):
+the tests check exit codes, messages, JSON shapes and the consistency of
+the command with itself (documented seeds, thread independence, the
+primitive trace against the macro trace).
+"""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+BIN = os.path.abspath(sys.argv[1])
+WORK = os.path.abspath(sys.argv[2])
+GROUP = sys.argv[3]
+os.makedirs(WORK, exist_ok=True)
+
+failures = []
+
+
+def run(*args, stdin=None, stdout_path=None):
+    if stdout_path:
+        with open(stdout_path, "wb") as out:
+            r = subprocess.run([BIN, *args], stdout=out, stderr=subprocess.PIPE, text=False, cwd=WORK)
+        return subprocess.CompletedProcess(r.args, r.returncode, "", r.stderr.decode())
+    return subprocess.run([BIN, *args], capture_output=True, text=True, cwd=WORK, input=stdin)
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+    return cond
+
+
+def ok(*args):
+    """Runs a command that must succeed quietly; returns its stdout."""
+    r = run(*args)
+    name = "rover-mdp " + " ".join(args)
+    check(r.returncode == 0, f"{name}: exit {r.returncode}, stderr {r.stderr!r}")
+    check(r.stderr == "", f"{name}: stderr should be empty on success (not a terminal), got {r.stderr!r}")
+    check(r.stdout != "", f"{name}: no output")
+    return r.stdout
+
+
+def ok_json(*args):
+    out = ok(*args, "--format", "json")
+    try:
+        return json.loads(out)
+    except ValueError as e:
+        check(False, f"rover-mdp {' '.join(args)} --format json: invalid JSON ({e})")
+        return {}
+
+
+def fails(code, args, *needles, stdout_path=None):
+    """Runs a command that must fail with `code` and one clear line on stderr."""
+    r = run(*args, stdout_path=stdout_path)
+    name = "rover-mdp " + " ".join(args)
+    lines = r.stderr.splitlines()
+    check(r.returncode == code, f"{name}: exit {r.returncode}, expected {code} (stderr {r.stderr!r})")
+    check(len(lines) == 1, f"{name}: expected exactly one line on stderr, got {r.stderr!r}")
+    check(bool(lines) and lines[0].startswith("rover-mdp: error: "), f"{name}: stderr must start with 'rover-mdp: error: ', got {r.stderr!r}")
+    check(r.stdout == "", f"{name}: stdout should be empty on failure, got {r.stdout[:200]!r}")
+    for n in needles:
+        check(n.lower() in r.stderr.lower(), f"{name}: message should mention {n!r}: {r.stderr!r}")
+    return r.stderr
+
+
+def keys(obj, names, where):
+    for k in names:
+        check(k in obj, f"{where}: missing key {k!r} (has {sorted(obj)})")
+
+
+def is_num(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def summary_ok(s, where):
+    keys(s, ["mean", "sd", "se"], where)
+    check(all(is_num(s.get(k)) for k in ["mean", "sd", "se"]), f"{where}: mean, sd, se must be finite numbers: {s}")
+    check(s.get("sd", -1) >= 0 and s.get("se", -1) >= 0, f"{where}: sd, se must be >= 0: {s}")
+
+
+def write(name, text):
+    path = os.path.join(WORK, name)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    return path
+
+
+def learner_file(name="learned.json", *extra):
+    path = os.path.join(WORK, name)
+    ok("learn", "--out", path, "--episodes", "20000", *extra)
+    return path
+
+
+SUBCOMMANDS = [["reproduce"], ["thresholds"], ["learn"], ["evaluate"], ["compare"], ["policy"], ["policy", "show"],
+               ["params"], ["params", "show"], ["params", "validate"], ["simulate"]]
+
+
+def group_help():
+    top = ok("--help")
+    for sub in ["reproduce", "thresholds", "learn", "evaluate", "compare", "policy", "params", "simulate"]:
+        check(re.search(rf"^\s+{sub}\s", top, re.M) is not None, f"--help should list {sub}")
+    has_calibrate = re.search(r"^\s+calibrate\s", top, re.M) is not None
+    subs = SUBCOMMANDS + ([["calibrate"]] if has_calibrate else [])
+    for words in subs:
+        out = ok(*words, "--help")
+        check("Usage: rover-mdp " + " ".join(words) in out, f"{' '.join(words)} --help: no usage line")
+    v = ok("--version")
+    check(re.fullmatch(r"rover-mdp \d+\.\d+\.\d+\n", v) is not None, f"--version: unexpected {v!r}")
+    if not has_calibrate:
+        fails(2, ["calibrate"], "unknown subcommand")
+    else:
+        # smoke test of the option plumbing only (the search is the lead's calibrate.cpp)
+        out = ok("calibrate", "--iterations", "2", "--episodes", "200", "--format", "json")
+        try:
+            json.loads(out)
+        except ValueError as e:
+            check(False, f"calibrate --format json: invalid JSON ({e})")
+        fails(2, ["calibrate", "--iterations", "0"], "--iterations")
+        fails(2, ["calibrate", "--episodes", "0"], "--episodes")
+        fails(2, ["calibrate", "--format", "csv"], "--format")
+        fails(1, ["calibrate", "--params", os.path.join(WORK, "does-not-exist.json")], "does-not-exist.json")
+
+
+def group_success():
+    # thresholds, all formats
+    out = ok("thresholds", "--episodes", "2000")
+    check("best threshold" in out, "thresholds table: no best threshold line")
+    csv = ok("thresholds", "--episodes", "2000", "--format", "csv").splitlines()
+    check(csv[0] == "threshold,seed,episodes,mean,sd,se", f"thresholds csv header: {csv[0]!r}")
+    check(len(csv) == 11, f"thresholds csv: {len(csv)} lines, expected 11")
+    # evaluate
+    out = ok("evaluate", "--threshold", "3", "--episodes", "2000")
+    check("mean:" in out and "95% CI" in out, "evaluate table: missing mean or CI")
+    csv = ok("evaluate", "--threshold", "3", "--episodes", "2000", "--format", "csv").splitlines()
+    check(csv[0] == "policy,episodes,seed,mean,sd,se,min,max" and len(csv) == 2, f"evaluate csv: {csv}")
+    # learn, then use the file everywhere
+    path = learner_file()
+    check(os.path.getsize(path) > 0, "learn: file not written")
+    ok("evaluate", "--policy", path, "--episodes", "2000")
+    out = ok("compare", "--a", path, "--b", "threshold:4", "--episodes", "2000")
+    check("Student" in out and "p =" in out, "compare table: missing the test")
+    out = ok("compare", "--a", "threshold:3", "--b", "threshold:4", "--episodes", "2000", "--welch")
+    check("Welch" in out, "compare --welch: not Welch")
+    ok("compare", "--a", "threshold:3", "--b", "threshold:4", "--episodes", "2000", "--format", "csv")
+    out = ok("policy", "show", path)
+    check("thresholds per time bin" in out, "policy show: no thresholds line")
+    check(len(re.findall(r"^\d+\s+\S+\s+(?: [I.]){10}\s+\d+", out, re.M)) == 6, f"policy show: expected 6 grid rows:\n{out}")
+    out = ok("params", "show")
+    json.loads(out)
+    ok("params", "show", "--format", "table")
+    defaults = write("defaults.json", out)
+    out = ok("params", "validate", defaults)
+    check("valid" in out, "params validate: no 'valid'")
+    ok("params", "show", defaults)
+    ok("simulate", "--threshold", "3")
+    ok("simulate", "--policy", path, "--primitive")
+    # --threads 0 (auto) is valid; 1 is valid
+    ok("evaluate", "--threshold", "3", "--episodes", "100", "--threads", "0")
+    ok("evaluate", "--threshold", "3", "--episodes", "1e3", "--threads", "1")
+    ok("learn", "--out", os.path.join(WORK, "small.json"), "--episodes", "2000", "--alpha", "0.05", "--epsilon", "0.1",
+       "--time-bins", "3", "--initial-q", "100", "--seed", "9")
+
+
+def group_json():
+    t = ok_json("thresholds", "--episodes", "2000", "--seed", "7")
+    keys(t, ["episodes", "seed", "results", "best_threshold"], "thresholds json")
+    check(t.get("episodes") == 2000 and t.get("seed") == 7, f"thresholds json: episodes/seed {t.get('episodes')}/{t.get('seed')}")
+    res = t.get("results", [])
+    check([r.get("threshold") for r in res] == list(range(10)), "thresholds json: thresholds 0..9")
+    for r in res:
+        summary_ok(r, f"thresholds json result {r.get('threshold')}")
+    if len(res) == 10:
+        best = max(range(10), key=lambda k: res[k]["mean"])
+        check(t.get("best_threshold") == best, "thresholds json: best_threshold is not the largest mean")
+        # documented seeds: threshold k is evaluated on seed + k
+        for k in (0, 5):
+            e = ok_json("evaluate", "--threshold", str(k), "--episodes", "2000", "--seed", str(7 + k))
+            check(e.get("mean") == res[k]["mean"] and e.get("sd") == res[k]["sd"],
+                  f"thresholds threshold {k} on seed 7+{k} differs from evaluate --seed {7 + k}")
+    # thread independence
+    t1 = ok_json("thresholds", "--episodes", "2000", "--seed", "7", "--threads", "1")
+    t2 = ok_json("thresholds", "--episodes", "2000", "--seed", "7", "--threads", "2")
+    check(t1.get("results") == t2.get("results") == t.get("results"), "thresholds: results depend on --threads")
+
+    e = ok_json("evaluate", "--threshold", "3", "--episodes", "2000", "--seed", "5")
+    keys(e, ["episodes", "seed", "mean", "sd", "se"], "evaluate json")
+    summary_ok(e, "evaluate json")
+    check(e.get("episodes") == 2000 and e.get("seed") == 5, "evaluate json: episodes/seed")
+
+    path = learner_file()
+    c = ok_json("compare", "--a", path, "--b", "threshold:3", "--episodes", "2000", "--seed", "11")
+    keys(c, ["episodes", "seed", "test", "a", "b", "difference", "t", "df", "p_value", "ci"], "compare json")
+    for side in ("a", "b"):
+        keys(c.get(side, {}), ["policy", "seed", "n", "mean", "sd", "se"], f"compare json {side}")
+    if "a" in c and "b" in c:
+        check(c["a"]["n"] == c["b"]["n"] == 2000, "compare json: n")
+        check(abs(c["difference"] - (c["a"]["mean"] - c["b"]["mean"])) < 1e-9, "compare json: difference != mean(a) - mean(b)")
+        check(c["a"]["seed"] == 11 and c["b"]["seed"] == 12, "compare json: seeds")
+        check(0.0 <= c["p_value"] <= 1.0, "compare json: p_value in [0, 1]")
+        keys(c["ci"], ["confidence", "low", "high"], "compare json ci")
+        check(c["ci"]["low"] <= c["difference"] <= c["ci"]["high"], "compare json: difference outside its CI")
+        check(c["test"] == "student" and c["df"] == 2 * 2000 - 2, "compare json: Student df")
+        # B on seed + 1: the same as evaluate on that seed
+        eb = ok_json("evaluate", "--threshold", "3", "--episodes", "2000", "--seed", "12")
+        check(eb.get("mean") == c["b"]["mean"], "compare: B is not evaluated on seed + 1")
+    w = ok_json("compare", "--a", "threshold:2", "--b", "threshold:3", "--episodes", "2000", "--welch")
+    check(w.get("test") == "welch", "compare --welch json: test")
+
+    l = ok_json("learn", "--out", os.path.join(WORK, "l2.json"), "--episodes", "20000", "--time-bins", "4")
+    keys(l, ["out", "episodes", "seed", "alpha", "epsilon", "initial_q", "time_bins", "states", "thresholds_per_time_bin"], "learn json")
+    check(l.get("states") == 40 and len(l.get("thresholds_per_time_bin", [])) == 4, "learn json: 4 time bins = 40 states")
+
+    p = ok_json("policy", "show", path)
+    keys(p, ["kind", "time_bins", "states", "choices", "grid", "thresholds_per_time_bin"], "policy show json")
+    check(p.get("kind") == "tabular" and p.get("states") == 60 and len(p.get("choices", [])) == 60, "policy show json: 60 states")
+    grid = p.get("grid", [])
+    th = p.get("thresholds_per_time_bin", [])
+    check(len(grid) == 6 and len(th) == 6, "policy show json: 6 time bins")
+    for t_bin, row in enumerate(grid):
+        lowest = next((i for i, c in enumerate(row) if c == 1), 10)
+        check(th[t_bin] == lowest, f"policy show json: threshold of bin {t_bin} is not the lowest investigated importance")
+
+    s = ok_json("simulate", "--threshold", "3", "--seed", "4", "--episode", "2")
+    keys(s, ["seed", "episode", "policy", "decisions", "decision_count", "steps", "total_reward"], "simulate json")
+    check(s.get("decision_count") == len(s.get("decisions", [])), "simulate json: decision_count")
+    if s.get("decisions"):
+        keys(s["decisions"][0], ["decision", "state", "choice", "reward", "total"], "simulate json decision")
+        check(abs(s["decisions"][-1]["total"] - s["total_reward"]) < 1e-9, "simulate json: last total != total_reward")
+        check(abs(sum(d["reward"] for d in s["decisions"]) - s["total_reward"]) < 1e-6, "simulate json: rewards do not add up")
+
+
+def group_simulate():
+    path = learner_file()
+    for policy in (["--threshold", "3"], ["--threshold", "0"], ["--threshold", "10"], ["--policy", path]):
+        for seed, episode in (("1", "0"), ("3", "17")):
+            a = ok_json("simulate", *policy, "--seed", seed, "--episode", episode)
+            b = ok_json("simulate", *policy, "--seed", seed, "--episode", episode, "--primitive")
+            where = f"simulate {' '.join(policy)} seed {seed} episode {episode}"
+            check(a.get("total_reward") == b.get("total_reward"), f"{where}: --primitive total differs")
+            check(a.get("steps") == b.get("steps"), f"{where}: --primitive step count differs")
+            check(a.get("decision_count") == b.get("decision_count"), f"{where}: --primitive decisions differ")
+            steps = [s for d in b.get("decisions", []) for s in d.get("steps", [])]
+            check(len(steps) == b.get("steps"), f"{where}: primitive steps listed {len(steps)} != {b.get('steps')}")
+            check([s["step"] for s in steps] == list(range(1, len(steps) + 1)), f"{where}: steps not numbered 1..n")
+            for d in b.get("decisions", []):
+                acts = {s["action"] for s in d.get("steps", [])}
+                if d["choice"] == "leave":
+                    check(acts <= {"leave"}, f"{where}: a leave decision took {acts}")
+        # one episode of an evaluation is the simulator's episode (seed, i)
+    e = ok_json("evaluate", "--threshold", "3", "--episodes", "1", "--seed", "3")
+    s = ok_json("simulate", "--threshold", "3", "--seed", "3", "--episode", "0")
+    check(e.get("mean") == s.get("total_reward"), "evaluate of 1 episode != simulate of episode 0")
+    out = ok("simulate", "--threshold", "3", "--primitive")
+    check("investigate: picture" in out and "leave: drive" in out, "simulate --primitive: no macro steps visible")
+
+
+def group_errors():
+    # usage errors: exit 2
+    fails(2, [], "no subcommand")
+    fails(2, ["frobnicate"], "unknown subcommand", "frobnicate")
+    fails(2, ["policy"], "subcommand")
+    fails(2, ["policy", "frob"], "unknown subcommand")
+    fails(2, ["thresholds", "--frob"], "--frob")
+    fails(2, ["thresholds", "extra"], "extra")
+    fails(2, ["--frob"], "--frob")
+    for bad in ("0", "-5", "1e20", "abc", "1.5", "", "10000000001", "99999999999999999999999"):
+        fails(2, ["thresholds", "--episodes", bad], "--episodes")
+    fails(2, ["thresholds", "--episodes=-5"], "--episodes")
+    fails(2, ["thresholds", "--episodes"], "--episodes")
+    fails(2, ["thresholds", "--episodes", "5", "--episodes", "6"], "--episodes")
+    fails(2, ["thresholds", "--threads", "100000"], "--threads")
+    fails(2, ["thresholds", "--threads", "257"], "--threads")
+    fails(2, ["thresholds", "--threads", "-1"], "--threads")
+    fails(2, ["thresholds", "--seed", "18446744073709551616"], "--seed")
+    fails(2, ["thresholds", "--seed", "x"], "--seed")
+    fails(2, ["thresholds", "--format", "xml"], "--format", "xml")
+    fails(2, ["learn", "--out", "x.json", "--format", "csv"], "--format")
+    fails(2, ["thresholds", "--params", ""], "--params")
+    fails(2, ["evaluate"], "--policy", "--threshold")
+    fails(2, ["evaluate", "--threshold", "3", "--policy", "x.json"], "exactly one")
+    fails(2, ["evaluate", "--threshold", "11"], "--threshold")
+    fails(2, ["evaluate", "--threshold", "-1"], "--threshold")
+    fails(2, ["compare", "--a", "threshold:3"], "--b")
+    fails(2, ["compare", "--a", "threshold:3", "--b", "threshold:12"], "--b")
+    fails(2, ["compare", "--a", "threshold:x", "--b", "threshold:1"], "--a")
+    fails(2, ["compare", "--a", "threshold:1", "--b", "threshold:2", "--episodes", "1"], "--episodes")
+    fails(2, ["learn"], "--out")
+    for opt, bad in (("--alpha", "0"), ("--alpha", "1.5"), ("--alpha", "x"), ("--epsilon", "-0.1"), ("--epsilon", "2"),
+                     ("--initial-q", "nan"), ("--initial-q", "inf"), ("--time-bins", "0"), ("--time-bins", "1025"),
+                     ("--episodes", "0")):
+        fails(2, ["learn", "--out", "x.json", opt, bad], opt)
+    check(not os.path.exists(os.path.join(WORK, "x.json")), "a refused learn must not write its file")
+    fails(2, ["reproduce", "--learning-seeds", "0"], "--learning-seeds")
+    fails(2, ["reproduce", "--learning-seeds", "1001"], "--learning-seeds")
+    fails(2, ["reproduce", "--format", "csv"], "--format")
+    fails(2, ["simulate"], "--threshold")
+    fails(2, ["simulate", "--threshold", "3", "--episode", "-1"], "--episode")
+    fails(2, ["params", "validate"], "FILE")
+    fails(2, ["params", "show", "a", "b"], "b")
+    fails(2, ["policy", "show"], "FILE")
+
+
+def group_files():
+    missing = os.path.join(WORK, "does-not-exist.json")
+    fails(1, ["thresholds", "--params", missing], "does-not-exist.json")
+    fails(1, ["params", "validate", missing], "does-not-exist.json")
+    fails(1, ["params", "show", missing], "does-not-exist.json")
+    fails(1, ["evaluate", "--policy", missing], "does-not-exist.json")
+    fails(1, ["policy", "show", missing], "does-not-exist.json")
+    fails(1, ["compare", "--a", missing, "--b", "threshold:3"], "does-not-exist.json")
+    fails(1, ["simulate", "--policy", missing], "does-not-exist.json")
+
+    bad = write("malformed.json", "{ this is not json")
+    fails(1, ["params", "validate", bad], "malformed.json", "ROVER_E_PARSE")
+    fails(1, ["thresholds", "--params", bad], "malformed.json")
+    fails(1, ["evaluate", "--policy", bad], "malformed.json", "ROVER_E_PARSE")
+    fails(1, ["policy", "show", bad], "malformed.json")
+    fails(1, ["params", "validate", write("unknown-key.json", '{"no_such_parameter": 1}')], "no_such_parameter")
+    fails(1, ["params", "validate", write("out-of-range.json", '{"day_length": -3}')], "day_length")
+    fails(1, ["evaluate", "--policy", write("not-a-policy.json", '{"format": "something-else", "version": 1}')],
+          "not-a-policy.json")
+    fails(1, ["evaluate", "--policy", write("empty.json", "")], "empty.json")
+
+    # a policy for another model (same ranges, another fingerprint)
+    other = write("other-model.json", '{"picture_energy": 0.5}')
+    ok("params", "validate", other)
+    path = os.path.join(WORK, "other-learner.json")
+    ok("learn", "--params", other, "--out", path, "--episodes", "2000")
+    ok("evaluate", "--params", other, "--policy", path, "--episodes", "100")
+    fails(1, ["evaluate", "--policy", path, "--episodes", "100"], "fingerprint", "ROVER_E_MISMATCH")
+    fails(1, ["policy", "show", path], "fingerprint")
+    fails(1, ["compare", "--a", path, "--b", "threshold:3"], "fingerprint")
+    fails(1, ["simulate", "--policy", path], "fingerprint")
+    r = run("evaluate", "--policy", path, "--episodes", "100", "--allow-model-mismatch")
+    check(r.returncode == 0, f"--allow-model-mismatch: exit {r.returncode} ({r.stderr!r})")
+    check(len(r.stderr.splitlines()) == 1 and r.stderr.startswith("rover-mdp: warning: "),
+          f"--allow-model-mismatch: expected one warning line, got {r.stderr!r}")
+
+    # a policy for another abstraction's ranges (day length)
+    longer = write("longer-day.json", '{"day_length": 10}')
+    path2 = os.path.join(WORK, "other-ranges.json")
+    ok("learn", "--params", longer, "--out", path2, "--episodes", "2000")
+    fails(1, ["evaluate", "--policy", path2, "--episodes", "100"], "day_length")
+    fails(1, ["evaluate", "--policy", path2, "--episodes", "100", "--allow-model-mismatch"], "day_length")
+
+    # a tabular policy whose table does not fit its abstraction
+    good = learner_file("good.json")
+    with open(good, encoding="utf-8") as f:
+        doc = json.load(f)
+    doc["choices"] = doc["choices"][:10]
+    doc["q"] = doc["q"][:10]
+    fails(1, ["evaluate", "--policy", write("short-table.json", json.dumps(doc))], "short-table.json")
+
+    # a threshold policy file (format of docs/formats.md) for the default model
+    fp = ok_json("learn", "--out", os.path.join(WORK, "fp.json"), "--episodes", "10").get("model_fingerprint", "")
+    th4 = write("threshold4.json", json.dumps({"format": "rover-mdp/policy", "version": 1, "model_fingerprint": fp,
+                                               "kind": "threshold", "threshold": 4}))
+    p = ok_json("policy", "show", th4)
+    check(p.get("kind") == "threshold" and p.get("threshold") == 4, f"policy show of a threshold file: {p}")
+    a = ok_json("evaluate", "--policy", th4, "--episodes", "1000")
+    b = ok_json("evaluate", "--threshold", "4", "--episodes", "1000")
+    check(a.get("mean") == b.get("mean"), "a threshold policy file evaluates differently from --threshold")
+    fails(1, ["evaluate", "--policy", write("threshold11.json", json.dumps(
+        {"format": "rover-mdp/policy", "version": 1, "model_fingerprint": fp, "kind": "threshold", "threshold": 11}))],
+        "threshold")
+
+    # failed writes
+    fails(1, ["learn", "--out", os.path.join(WORK, "no-such-dir", "x.json"), "--episodes", "100"], "no-such-dir")
+    if os.path.exists("/dev/full"):
+        fails(1, ["params", "show"], "standard output", stdout_path="/dev/full")
+
+
+def group_reproduce():
+    j = ok_json("reproduce", "--learning-seeds", "2", "--seed", "5")
+    keys(j, ["thresholds", "learned", "p_value", "thresholds_per_time_bin", "paper", "verdict", "seeds", "learning",
+             "seed_plan", "difference_precise"], "reproduce json")
+    th = j.get("thresholds", {})
+    keys(th, ["results", "best_threshold_paper_protocol", "best_threshold_precise"], "reproduce json thresholds")
+    rows = th.get("results", [])
+    check([r.get("threshold") for r in rows] == list(range(10)), "reproduce json: thresholds 0..9")
+    for r in rows:
+        for col, n in (("paper_protocol", 500), ("precise", 100000)):
+            summary_ok(r.get(col, {}), f"reproduce threshold {r.get('threshold')} {col}")
+            check(r.get(col, {}).get("episodes") == n, f"reproduce threshold {r.get('threshold')} {col}: {n} episodes")
+    for col, n in (("paper_protocol", 500), ("precise", 100000)):
+        summary_ok(j.get("learned", {}).get(col, {}), f"reproduce learned {col}")
+        check(j.get("learned", {}).get(col, {}).get("episodes") == n, f"reproduce learned {col}: {n} episodes")
+    check(is_num(j.get("p_value")) and 0 <= j["p_value"] <= 1, "reproduce json: p_value in [0, 1]")
+    check(len(j.get("thresholds_per_time_bin", [])) == 6, "reproduce json: 6 time bins")
+    paper = j.get("paper", {})
+    keys(paper, ["table2", "learned", "p_value", "best_threshold"], "reproduce json paper")
+    check(len(paper.get("table2", [])) == 10, "reproduce json paper: 10 rows")
+    check(paper.get("learned", {}).get("mean") == 148.4 and paper.get("learned", {}).get("sd") == 27.3,
+          "reproduce json paper: learned 148.4 / 27.3 (paper)")
+    check(paper.get("p_value") == 0.023 and paper.get("best_threshold") == 3, "reproduce json paper: p 0.023, threshold 3")
+    seeds = j.get("seeds", {})
+    keys(seeds, ["results", "median_difference", "min_difference", "fraction_p_below_0_05"], "reproduce json seeds")
+    res = seeds.get("results", [])
+    check([s.get("seed") for s in res] == [5, 6], "reproduce json seeds: seeds 5, 6")
+    for s in res:
+        keys(s, ["seed", "learned_mean", "difference", "p_value", "thresholds_per_time_bin"], "reproduce json seed")
+    if len(res) == 2:
+        d = sorted(s["difference"] for s in res)
+        check(abs(seeds["median_difference"] - (d[0] + d[1]) / 2) < 1e-9, "reproduce json: median difference")
+        check(seeds["min_difference"] == d[0], "reproduce json: min difference")
+        check(res[0]["learned_mean"] == j["learned"]["precise"]["mean"], "reproduce json: seed S is the main learned figure")
+    verdict = j.get("verdict", "")
+    check(verdict.startswith("learned policy "), f"reproduce verdict: {verdict!r}")
+    check("\n" not in verdict, "reproduce verdict must be one line")
+
+    # the documented seed plan, checked against the other subcommands
+    if len(rows) == 10:
+        k = th["best_threshold_paper_protocol"]
+        e = ok_json("evaluate", "--threshold", str(k), "--episodes", "500", "--seed", str(5 + 1000 + k))
+        check(e.get("mean") == rows[k]["paper_protocol"]["mean"], "reproduce: threshold k 500 column is not seed S+1000+k")
+        e = ok_json("evaluate", "--threshold", "2", "--episodes", "100000", "--seed", str(5 + 2000 + 2))
+        check(e.get("mean") == rows[2]["precise"]["mean"], "reproduce: threshold k precise column is not seed S+2000+k")
+        path = os.path.join(WORK, "reproduce-learner.json")
+        ok("learn", "--out", path, "--seed", "6")
+        e = ok_json("evaluate", "--policy", path, "--episodes", "500", "--seed", str(5 + 3000 + 1))
+        check(e.get("mean") == res[1]["learned_mean_paper_protocol"] if len(res) == 2 else False,
+              "reproduce: learning seed S+1 evaluated on seed S+3001 differs from learn + evaluate")
+        p = ok_json("policy", "show", path)
+        check(len(res) == 2 and p.get("thresholds_per_time_bin") == res[1]["thresholds_per_time_bin"],
+              "reproduce: thresholds per time bin differ from learn + policy show")
+    # the table output, and the verdict as its last line
+    out = ok("reproduce")
+    check("Table 2" in out and "verdict: learned policy" in out.splitlines()[-1], "reproduce table: no Table 2 or verdict")
+
+
+GROUPS = {"help": group_help, "success": group_success, "json": group_json, "errors": group_errors,
+          "files": group_files, "simulate": group_simulate, "reproduce": group_reproduce}
+
+if __name__ == "__main__":
+    GROUPS[GROUP]()
+    print(f"{GROUP}: {len(failures)} failure(s)")
+    sys.exit(1 if failures else 0)

@@ -1,0 +1,33 @@
+# LuaJIT FFI binding tests and the Lua example.
+
+find_program(ROVER_LUAJIT luajit)
+if(NOT ROVER_LUAJIT)
+  message(STATUS "rover-mdp: luajit not found; Lua binding tests disabled")
+  return()
+endif()
+
+set(_lua_path "LUA_PATH=${PROJECT_SOURCE_DIR}/bindings/lua/?.lua\;\;")
+set(_lua_env "ROVER_MDP_LIBRARY=$<TARGET_FILE:rover-mdp>" "${_lua_path}")
+
+add_test(NAME lua-binding
+  COMMAND "${ROVER_LUAJIT}" "${CMAKE_CURRENT_SOURCE_DIR}/test_rover_mdp.lua")
+add_test(NAME lua-example-quickstart
+  COMMAND "${ROVER_LUAJIT}" "${PROJECT_SOURCE_DIR}/examples/lua/quickstart.lua" --quick)
+set_tests_properties(lua-binding lua-example-quickstart PROPERTIES
+  ENVIRONMENT "${_lua_env}"
+  TIMEOUT 600
+  LABELS "lua")
+# The scripts exit non-zero on failure; the expression also fails a run that
+# reports failures or passes nothing.
+set(_lua_fail "[1-9][0-9]* failed;FAIL ;^0 passed")
+set_tests_properties(lua-binding PROPERTIES FAIL_REGULAR_EXPRESSION "${_lua_fail}")
+
+# Library lookup without ROVER_MDP_LIBRARY: through the dynamic loader.
+add_test(NAME lua-loading
+  COMMAND "${ROVER_LUAJIT}" "${CMAKE_CURRENT_SOURCE_DIR}/test_loading.lua")
+set_tests_properties(lua-loading PROPERTIES
+  ENVIRONMENT "${_lua_path};LD_LIBRARY_PATH=$<TARGET_FILE_DIR:rover-mdp>"
+  ENVIRONMENT_MODIFICATION "ROVER_MDP_LIBRARY=unset:"
+  FAIL_REGULAR_EXPRESSION "${_lua_fail}"
+  TIMEOUT 120
+  LABELS "lua")

@@ -1,0 +1,83 @@
+# Python binding tests (pytest), the Python examples and the binding benchmark.
+#
+# Every test runs /usr/bin/python3 (Debian's interpreter, which sees
+# python3-numpy, python3-pytest and python3-matplotlib) with
+#   ROVER_MDP_LIBRARY = the library just built,
+#   PYTHONPATH        = bindings/python of the source tree.
+
+set(ROVER_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter for the binding tests")
+
+if(NOT EXISTS "${ROVER_PYTHON}")
+  message(STATUS "rover-mdp: ${ROVER_PYTHON} not found; Python binding tests disabled")
+  return()
+endif()
+
+set(_py_src "${PROJECT_SOURCE_DIR}/bindings/python")
+set(_py_env
+  "ROVER_MDP_LIBRARY=$<TARGET_FILE:rover-mdp>"
+  "PYTHONPATH=${_py_src}"
+  "PYTHONDONTWRITEBYTECODE=1"
+  "MPLBACKEND=Agg")
+
+# Is a real gymnasium importable by this interpreter? The plain run then
+# checks the gymnasium code path; without it, the plain run checks the
+# stand-alone path and a second run uses the test-only stand-in.
+execute_process(COMMAND "${ROVER_PYTHON}" -c "import gymnasium"
+  RESULT_VARIABLE _gym_import_rc OUTPUT_QUIET ERROR_QUIET)
+if(_gym_import_rc EQUAL 0)
+  set(_expect_gym 1)
+else()
+  set(_expect_gym 0)
+endif()
+
+# pytest exits with 5 when it collects no tests; any non-zero exit fails the
+# CTest test, and the regular expression guards against a run that passes
+# with nothing in it.
+set(_pytest "${ROVER_PYTHON}" -m pytest -p no:cacheprovider -q -rs --strict-markers)
+
+add_test(NAME python-pytest
+  COMMAND ${_pytest} "${CMAKE_CURRENT_SOURCE_DIR}"
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(python-pytest PROPERTIES
+  ENVIRONMENT "${_py_env};ROVER_EXPECT_GYMNASIUM=${_expect_gym}"
+  FAIL_REGULAR_EXPRESSION "no tests ran;collected 0 items"
+  TIMEOUT 900
+  LABELS "python")
+
+if(NOT _expect_gym)
+  add_test(NAME python-gymnasium-standin
+    COMMAND ${_pytest}
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_env.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_vector_env.py"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(python-gymnasium-standin PROPERTIES
+    ENVIRONMENT "ROVER_MDP_LIBRARY=$<TARGET_FILE:rover-mdp>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/gym_standin:${_py_src};PYTHONDONTWRITEBYTECODE=1;ROVER_EXPECT_GYMNASIUM=1"
+    FAIL_REGULAR_EXPRESSION "no tests ran;collected 0 items"
+    TIMEOUT 600
+    LABELS "python")
+endif()
+
+# Examples.
+set(_examples "${PROJECT_SOURCE_DIR}/examples/python")
+add_test(NAME python-example-quickstart
+  COMMAND "${ROVER_PYTHON}" "${_examples}/quickstart.py" --quick)
+add_test(NAME python-example-gym-loop
+  COMMAND "${ROVER_PYTHON}" "${_examples}/gym_loop.py" --quick)
+add_test(NAME python-example-plots
+  COMMAND "${ROVER_PYTHON}" "${_examples}/plots.py" "${CMAKE_CURRENT_BINARY_DIR}/plots")
+set_tests_properties(python-example-quickstart python-example-gym-loop python-example-plots PROPERTIES
+  ENVIRONMENT "${_py_env}"
+  TIMEOUT 600
+  LABELS "python;example")
+
+# The C side of the evaluation benchmark, and a smoke run of the benchmark
+# script (tiny sizes: it checks that the script works, it measures nothing).
+add_executable(rover-mdp-bench-evaluate bench_evaluate.c)
+target_link_libraries(rover-mdp-bench-evaluate PRIVATE rover-mdp)
+add_test(NAME python-bench-smoke
+  COMMAND "${ROVER_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/bench_python.py" --quick
+    --c-bench "$<TARGET_FILE:rover-mdp-bench-evaluate>")
+set_tests_properties(python-bench-smoke PROPERTIES
+  ENVIRONMENT "${_py_env}"
+  TIMEOUT 600
+  LABELS "python;bench")
