@@ -14,6 +14,8 @@
 #                 small files)
 #   --merge-only  only that minimisation, from build-fuzz/fuzz-corpus/TARGET
 #
+# FUZZ_ARGS adds libFuzzer flags to the fuzzing runs (e.g. "-len_control=0").
+#
 # Each run uses one core (-jobs=1 -workers=1, nice 10), starts from the saved
 # corpus, the seeds and the regression inputs and writes a log to
 # build-fuzz/fuzz-logs/TARGET.log, whose last "#N ... cov: ... ft: ..." line
@@ -42,7 +44,7 @@ while [ $# -gt 0 ]; do
     --merge-only) merge=1; merge_only=1 ;;
     --time) seconds=$2; shift ;;
     params|files|api) targets+=("$1") ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "fuzz.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
@@ -77,6 +79,8 @@ fi
 
 # Leaks are checked per input; -rss_limit_mb guards the 16 MiB documents.
 common=(-jobs=1 -workers=1 -timeout=30 -rss_limit_mb=3072 -max_len=65536 -print_final_stats=1)
+# shellcheck disable=SC2206
+common+=(${FUZZ_ARGS:-})
 
 for t in "${targets[@]}"; do
   work=$build/fuzz-corpus/$t
@@ -103,7 +107,7 @@ for t in "${targets[@]}"; do
   set -e
   cat "$jobdir"/fuzz-*.log >"$logs/$t.log" 2>/dev/null || cp "$logs/$t.driver.log" "$logs/$t.log"
   end=$(date +%s)
-  last=$(grep -aE '^#[0-9]+ .*cov: ' "$logs/$t.log" | tail -1 || true)
+  last=$(grep -aE '^#[0-9]+[[:space:]].*cov: ' "$logs/$t.log" | tail -1 || true)
   echo "fuzz.sh: $t exit $rc after $((end - start))s; last status: ${last:-none (see the log)}"
   grep -aE '^stat::' "$logs/$t.log" || true
   ls "$art" | sed 's/^/fuzz.sh:   artifact: /' || true
@@ -116,6 +120,6 @@ for t in "${targets[@]}"; do
     echo "fuzz.sh: $t corpus minimised to $(ls "$corpus/$t" | wc -l) files, $(du -sb "$corpus/$t" | cut -f1) bytes"
     # Coverage of what CI replays: the saved corpus, the seeds, the regressions.
     (cd "$logs" && nice -n 10 "$build/tests/fuzz/fuzz_$t" -runs=0 "$corpus/$t" "$seeds/$t" "$regress/$t" 2>&1 |
-       grep -aE '^#[0-9]+ +(INITED|DONE)' | tail -1 | sed "s/^/fuzz.sh: $t saved corpus replay: /")
+       grep -aE '^#[0-9]+[[:space:]]+(INITED|DONE)' | tail -1 | sed "s/^/fuzz.sh: $t saved corpus replay: /") || true
   fi
 done

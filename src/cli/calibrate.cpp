@@ -179,12 +179,12 @@ public:
             fit.se[k] = s.se;
             // Squared misfits (standard deviations at a quarter weight), plus
             // a steep penalty for leaving the acceptance band of
-            // docs/reproduction.md (means within 2, sds within 3 here, a
+            // docs/reproduction.md (means within 2.5, sds within 3.5 here, a
             // margin inside the 3.0 and 4.0 that the tests demand).
             const double dm = std::fabs(s.mean - kPaperMean[k]), ds = std::fabs(s.sd - kPaperSd[k]);
             loss += dm * dm + 0.25 * ds * ds;
-            if (dm > 2.0) loss += 20.0 * (dm - 2.0) * (dm - 2.0);
-            if (ds > 3.0) loss += 5.0 * (ds - 3.0) * (ds - 3.0);
+            if (dm > 2.5) loss += 50.0 * (dm - 2.5) * (dm - 2.5);
+            if (ds > 3.5) loss += 20.0 * (ds - 3.5) * (ds - 3.5);
             if (s.mean > best) {
                 best = s.mean;
                 fit.best = k;

@@ -23,7 +23,7 @@ const std::array<ParamInfo, kParamCount> kTable = {{
     {"picture_time_min", "h", 1e-3, 24.0, false, 0.175, "shortest duration of a picture"},
     {"picture_time_max", "h", 1e-3, 24.0, false, 0.233, "longest duration of a picture"},
     {"picture_energy", "Ah", 0.0, 1000.0, false, 0.03, "battery used by a picture"},
-    {"picture_storage_probability", "1", 0.0, 1.0, false, 0.0302, "probability that a picture fills one unit of storage"},
+    {"picture_storage_probability", "1", 0.0, 1.0, false, 0.0312, "probability that a picture fills one unit of storage"},
     {"spectrometer_time_min", "h", 1e-3, 24.0, false, 0.0959, "shortest duration of a spectrometer run"},
     {"spectrometer_time_max", "h", 1e-3, 24.0, false, 0.195, "longest duration of a spectrometer run"},
     {"spectrometer_energy", "Ah", 0.0, 1000.0, false, 0.284, "battery used by a spectrometer run"},
