@@ -13,7 +13,7 @@ list(SORT ROVER_DOC_PAGES)
 # Pages written for a GitHub-style renderer only (heading anchors that
 # Doxygen 1.9 does not generate, code spans across lines) would fail the
 # warning-free run; they are listed here until they are made Doxygen-clean.
-set(ROVER_DOCS_EXCLUDE_PAGES "model.md" CACHE STRING
+set(ROVER_DOCS_EXCLUDE_PAGES "" CACHE STRING
     "Pages of docs/ left out of the Doxygen reference (semicolon list of file names)")
 foreach(page IN LISTS ROVER_DOCS_EXCLUDE_PAGES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${page})

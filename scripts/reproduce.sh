@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/configure.sh
-if ! cmake --build build --target help | grep -q 'rover-mdp-cli'; then
+# grep reads the whole list (no -q), so that the pipe never breaks under pipefail.
+if ! cmake --build build --target help | grep 'rover-mdp-cli' > /dev/null; then
     echo "reproduce.sh: this tree has no rover-mdp command yet (src/cli, target rover-mdp-cli)." >&2
     exit 1
 fi

@@ -32,7 +32,9 @@ target_include_directories(rover_core
     ${PCG_INCLUDE_DIR})
 target_link_libraries(rover_core PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers Threads::Threads)
 target_compile_definitions(rover_core PRIVATE ROVER_BUILDING_LIBRARY)
-target_compile_options(rover_core PRIVATE -Wall -Wextra -Wpedantic)
+# No fused multiply-adds: an FMA rounds differently, and the same seed must give
+# the same trajectory (battery to the last bit) on every platform and compiler.
+target_compile_options(rover_core PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
 set_target_properties(rover_core PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   C_VISIBILITY_PRESET hidden

@@ -60,11 +60,13 @@ public:
         done_ = false;
     }
 
-    bool in_window() const { return s_.time <= m_->window_high && s_.time >= m_->window_low; }
+    // Non-short-circuit operators: both comparisons are cheap, and a branch
+    // on data this unpredictable costs more than evaluating them.
+    bool in_window() const { return (s_.time <= m_->window_high) & (s_.time >= m_->window_low); }
 
     // Inside the solar window the battery is full whatever an action uses;
     // outside it an action starts only if the battery holds its largest cost.
-    bool affordable(double energy) const { return in_window() || s_.battery >= energy; }
+    bool affordable(double energy) const { return in_window() | (s_.battery >= energy); }
 
     double site_value() const {
         return s_.at_site ? s_.importance * m_->reward[s_.pictures][s_.spectrometer ? 1 : 0] : 0.0;
@@ -178,15 +180,17 @@ private:
     bool advance(double tau, double energy, double recharge) {
         const double t0 = s_.time;
         const double t1 = t0 > tau ? t0 - tau : 0.0;
-        const double net = recharge - energy / tau;
         const double cap = m_->battery_capacity;
         double b = s_.battery;
+        // The net rate is needed only for the parts outside the window.
         if (t0 > m_->window_high) {  // morning part
+            const double net = recharge - energy / tau;
             double len = t0 - std::max(t1, m_->window_high);
             b = std::clamp(b + net * len, 0.0, cap);
         }
         if (t0 >= m_->window_low && t1 <= m_->window_high) b = cap;  // touches the window
         if (t1 < m_->window_low) {  // afternoon part
+            const double net = recharge - energy / tau;
             double len = std::min(t0, m_->window_low) - t1;
             b = std::clamp(b + net * len, 0.0, cap);
         }
