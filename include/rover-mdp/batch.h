@@ -43,7 +43,9 @@ typedef struct rover_batch rover_batch;
  * @param abstraction An abstraction for abstract-state outputs, or NULL (copied).
  * @param n Number of environments, 1..ROVER_MAX_BATCH.
  * @param mode A rover_batch_mode.
- * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT or ROVER_E_NO_MEMORY.
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_MISMATCH (abstraction
+ *         made for a model with other ranges), ROVER_E_LIMIT or
+ *         ROVER_E_NO_MEMORY.
  */
 ROVER_API int rover_batch_create(rover_batch **out, const rover_model *model,
                                  const rover_abstraction *abstraction, size_t n, int mode);

@@ -49,7 +49,8 @@ typedef int (*rover_progress_fn)(uint64_t episodes_done, uint64_t episodes_total
  * @param model The model (its parameters are copied).
  * @param abstraction The abstraction (copied).
  * @param seed Seed of the learning episodes.
- * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT or ROVER_E_NO_MEMORY.
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_MISMATCH (abstraction
+ *         made for a model with other ranges) or ROVER_E_NO_MEMORY.
  */
 ROVER_API int rover_learner_create(rover_learner **out, const rover_model *model,
                                    const rover_abstraction *abstraction, uint64_t seed);

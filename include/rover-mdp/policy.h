@@ -101,7 +101,8 @@ ROVER_API int rover_abstraction_index(const rover_abstraction *abstraction, cons
  *                    whose ranges match the simulator's.
  * @param sim The simulator.
  * @param[out] out Receives the abstract state index.
- * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_MISMATCH when the
+ *         abstraction was made for a model with other ranges.
  */
 ROVER_API int rover_abstraction_index_sim(const rover_abstraction *abstraction, const rover_sim *sim,
                                           size_t *out);
@@ -182,8 +183,9 @@ ROVER_API int rover_policy_kind_get(const rover_policy *policy, int *out);
  * @param policy The policy.
  * @param sim The simulator.
  * @param[out] out Receives a rover_choice.
- * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_CALLBACK if a callback
- *         policy returned an invalid value.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_MISMATCH when the
+ *         policy's abstraction was made for a model with other ranges;
+ *         ROVER_E_CALLBACK if a callback policy returned an invalid value.
  */
 ROVER_API int rover_policy_choose(const rover_policy *policy, const rover_sim *sim, int *out);
 
@@ -240,7 +242,9 @@ ROVER_API int rover_policy_abstraction(const rover_policy *policy, rover_abstrac
  * @param policy The policy.
  * @param model The model the policy is meant for.
  * @param path Destination path.
- * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (callback policy); ROVER_E_IO.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (callback policy);
+ *         ROVER_E_MISMATCH (a tabular policy whose abstraction does not fit
+ *         @p model); ROVER_E_IO.
  */
 ROVER_API int rover_policy_save(const rover_policy *policy, const rover_model *model, const char *path);
 
