@@ -167,7 +167,9 @@ ROVER_API int rover_learner_policy(const rover_learner *learner, rover_policy **
  * takes its greedy policy.
  * @param learner The learner.
  * @param path Destination path.
- * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT or ROVER_E_IO.
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT (a learner too
+ *         large for the loaders' file size limit; nothing is written) or
+ *         ROVER_E_IO.
  */
 ROVER_API int rover_learner_save(const rover_learner *learner, const char *path);
 

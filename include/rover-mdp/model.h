@@ -144,7 +144,8 @@ ROVER_API int rover_model_to_json(const rover_model *model, char *buf, size_t ca
  * it, so a failure never leaves a half-written file in its place.
  * @param model The model.
  * @param path Destination path.
- * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT or ROVER_E_IO.
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT (the text would
+ *         exceed the loaders' file size limit) or ROVER_E_IO.
  */
 ROVER_API int rover_model_save(const rover_model *model, const char *path);
 

@@ -244,7 +244,8 @@ ROVER_API int rover_policy_abstraction(const rover_policy *policy, rover_abstrac
  * @param path Destination path.
  * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (callback policy);
  *         ROVER_E_MISMATCH (a tabular policy whose abstraction does not fit
- *         @p model); ROVER_E_IO.
+ *         @p model); ROVER_E_LIMIT (the file would exceed the loaders' size
+ *         limit; nothing is written); ROVER_E_IO.
  */
 ROVER_API int rover_policy_save(const rover_policy *policy, const rover_model *model, const char *path);
 

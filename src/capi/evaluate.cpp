@@ -41,7 +41,11 @@ Summary summarize_array(const double *v, std::size_t n, const char *name) {
         }
         m.add(v[i]);
     }
-    return summarize(m);
+    Summary s = summarize(m);
+    if (!std::isfinite(s.mean) || !std::isfinite(s.sd)) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string("the mean or variance of '") + name + "' overflows a double");
+    }
+    return s;
 }
 
 // Boost.Math reports an argument outside a distribution's domain by

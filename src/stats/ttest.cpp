@@ -35,7 +35,10 @@ TTest ttest(const Summary &a, const Summary &b, bool welch, double confidence) {
         const double pooled = ((na - 1.0) * va + (nb - 1.0) * vb) / df;
         se = std::sqrt(pooled * (1.0 / na + 1.0 / nb));
     }
-    if (!(se > 0.0) || !std::isfinite(se)) {
+    if (!std::isfinite(se) || !std::isfinite(df)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "the samples' variances overflow a double: the t statistic cannot be computed");
+    }
+    if (!(se > 0.0)) {
         fail(ROVER_E_INVALID_ARGUMENT, "both samples have zero variance: the t statistic is undefined");
     }
     TTest r{};
