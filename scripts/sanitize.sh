@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
 # Sanitizer runs of the test suite (docs/hardening.md).
 #
-#   scripts/sanitize.sh [asan] [tsan] [--full]     (default: asan tsan)
+#   scripts/sanitize.sh [asan] [tsan] [--full] [--bindings]   (default: asan tsan)
 #
 # asan  configures build-asan with -DROVER_SANITIZE=address,undefined
 #       (RelWithDebInfo, tests on, gcc) and runs every test that executes the
 #       library's code in a sanitized process: labels c, fuzz-replay,
 #       hardening, cli and reference. The "statistical" reproduction runs of
-#       the paper's tables are left out unless --full is given (they only
-#       repeat code paths the unit tests cover, at 10x the cost under ASan).
-#       python and lua tests are left out: they load the library into a
-#       non-sanitized interpreter (see docs/hardening.md for the LD_PRELOAD
-#       recipe and why CI does not use it). So are bench, package, install,
-#       consumer, abi, symbols, headers and docs, which test build products,
-#       not memory behaviour.
+#       the paper's tables are left out unless --full is given (long Monte
+#       Carlo runs over the code paths the unit tests already cover).
+#       python and lua tests load the library into a non-sanitized
+#       interpreter: they run only with --bindings, with the ASan runtime and
+#       libstdc++ preloaded (LD_PRELOAD), leak detection off (the interpreters
+#       keep memory at exit) and the quarantine off (the Python memory-growth
+#       tests measure RSS); python-bench-smoke is left out. bench, package,
+#       install, consumer, abi, symbols, headers and docs test build
+#       products, not memory behaviour, and are left out.
 # tsan  configures build-tsan with -DROVER_SANITIZE=thread and runs the tests
 #       labelled "threads" (tests/c/test_threads.c and
 #       tests/fuzz/stress_threads.c).
@@ -26,12 +28,14 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=${ROVER_JOBS:-2}
 full=0
+bindings=0
 runs=()
 for a in "$@"; do
   case $a in
     asan|tsan) runs+=("$a") ;;
     --full) full=1 ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    --bindings) bindings=1 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) echo "sanitize.sh: unknown argument $a" >&2; exit 2 ;;
   esac
 done
@@ -103,5 +107,11 @@ for r in "${runs[@]}"; do
   fi
   build_for_tests "$dir" "$labels" "$exclude"
   ctest --test-dir "$dir" -L "$labels" -LE "$exclude" -j"$jobs" --output-on-failure
+  if [ "$r" = asan ] && [ $bindings = 1 ]; then
+    preload="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libstdc++.so)"
+    LD_PRELOAD="$preload" \
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:quarantine_size_mb=0:thread_local_quarantine_size_kb=0 \
+      ctest --test-dir "$dir" -L '^(python|lua)$' -LE '^bench$' --output-on-failure
+  fi
   echo "sanitize.sh: $r passed in $(( $(date +%s) - start )) s"
 done

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The C tests under valgrind memcheck (docs/hardening.md).
 #
-#   scripts/valgrind.sh [BUILD_DIR] [--full]
+#   scripts/valgrind.sh [BUILD_DIR] [--full] [--no-build]
 #
-# BUILD_DIR is a configured and built, non-sanitized build with tests on
-# (default: build, the one scripts/test.sh makes; it is built here if
-# needed). Every CTest test labelled c, fuzz-replay or hardening (and not
+# BUILD_DIR is a configured, non-sanitized gcc build with tests on (default:
+# build, the one scripts/test.sh makes; it is brought up to date here unless
+# --no-build). Not a clang build: valgrind 3.19 (Debian 12) cannot read the
+# DWARF 5 debug information of clang 14 and gives up. Every CTest test labelled c, fuzz-replay or hardening (and not
 # statistical, unless --full) is run as
 #
 #   valgrind --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=1 ...
@@ -18,10 +19,12 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$root/build
 full=0
+nobuild=0
 for a in "$@"; do
   case $a in
     --full) full=1 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    --no-build) nobuild=1 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) build=$(cd "$a" && pwd) ;;
   esac
 done
@@ -30,8 +33,12 @@ if grep -q 'ROVER_SANITIZE:STRING=.\+' "$build/CMakeCache.txt" 2>/dev/null; then
   echo "valgrind.sh: $build is a sanitizer build; valgrind needs a plain one" >&2
   exit 2
 fi
+if grep -q 'CMAKE_C_COMPILER_ID:.*=Clang\|CMAKE_C_COMPILER:.*clang' "$build/CMakeCache.txt" 2>/dev/null; then
+  echo "valgrind.sh: $build is a clang build; valgrind cannot read its DWARF 5 (use a gcc build)" >&2
+  exit 2
+fi
 [ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON
-cmake --build "$build" -j"${ROVER_JOBS:-2}"
+[ $nobuild = 1 ] || cmake --build "$build" -j"${ROVER_JOBS:-2}"
 
 mkdir -p "$build/valgrind"
 ctest --test-dir "$build" --show-only=json-v1 >"$build/valgrind/tests.json"
