@@ -91,6 +91,7 @@ double get(const rover_model *m, const char *name) {
 
 struct Fit {
     std::array<double, 10> mean{}, sd{}, se{};
+    double room_mean = NAN;  // the time-varying policy's mean (NaN: not evaluated)
     double loss = INFINITY;
     int best = -1;
     bool valid = false;
@@ -114,6 +115,10 @@ public:
         rover_model *m;
         if (rover_model_clone(&m, start) != ROVER_OK) library_error("copying the start model");
         base_.reset(m);
+        if (o.room_min > 0.0) {
+            if (o.room_thresholds.size() != 6) throw std::runtime_error("the time-varying policy needs 6 thresholds");
+            room_thresholds_ = o.room_thresholds;
+        }
         for (int i = 0; i < 6; ++i) reward_shape_[i] = get(m, kRewardNames[i]);
         for (const FreeVar &f : free_) {
             double v = f.name == "reward_scale"          ? 1.0
@@ -126,6 +131,14 @@ public:
     }
 
     const std::vector<double> &start_point() const { return x0_; }
+
+    // The thresholds of the time-varying policy, as "1,3,5,4,1,1" (empty
+    // when the room requirement is off).
+    std::string room_text() const {
+        std::string out;
+        for (int t : room_thresholds_) out += (out.empty() ? "" : ",") + std::to_string(t);
+        return out;
+    }
 
     // The candidate model for point x; nullptr if a value is refused (the
     // search treats that point as infinitely bad).
@@ -192,9 +205,38 @@ public:
         }
         // The paper's optimum is 3; being off it is a real misfit.
         if (fit.best != 3 && fit.best != 4) loss += 100.0;
+        // Room for the learner: the paper's learned policy beats every
+        // threshold because its threshold varies with the time of day. A
+        // model in which no such policy gains much would make that result
+        // impossible, so a fixed time-varying policy, evaluated on the same
+        // episodes, must beat the best threshold by room_min.
+        if (!room_thresholds_.empty()) {
+            fit.room_mean = evaluate_room(m);
+            const double short_by = opt_.room_min - (fit.room_mean - best);
+            if (short_by > 0.0) loss += 20.0 * short_by * short_by;
+        }
         fit.loss = loss;
         fit.valid = true;
         return fit;
+    }
+
+    // Mean return of the time-varying threshold policy on the paper's
+    // abstraction (6 time bins x 10 importance values).
+    double evaluate_room(const rover_model *m) const {
+        rover_abstraction *a;
+        if (rover_abstraction_create(&a, m, 6, 1, 1, 1) != ROVER_OK) library_error("creating the abstraction");
+        std::array<std::int32_t, 60> table{};
+        for (int t = 0; t < 6; ++t)
+            for (int i = 0; i < 10; ++i) table[static_cast<std::size_t>(t * 10 + i)] = i >= room_thresholds_[t] ? 1 : 0;
+        rover_policy *p;
+        int rc = rover_policy_create_tabular(&p, a, table.data(), table.size());
+        rover_abstraction_destroy(a);
+        if (rc != ROVER_OK) library_error("creating the time-varying policy");
+        rover_summary s;
+        rc = rover_evaluate(m, p, opt_.episodes, opt_.seed, opt_.threads, &s, nullptr, 0);
+        rover_policy_destroy(p);
+        if (rc != ROVER_OK) library_error("evaluating the time-varying policy");
+        return s.mean;
     }
 
     double loss(const std::vector<double> &x) const {
@@ -208,6 +250,7 @@ private:
         bool probability;
     };
     std::vector<FreeVar> free_;
+    std::vector<int> room_thresholds_;  // empty: no room requirement
     std::vector<double> x0_, v0_;  // start point and the start values it stands for
     ModelPtr base_;
     std::array<double, 6> reward_shape_{};
@@ -319,7 +362,12 @@ int run_calibrate(const CalibrateOptions &o) {
                 std::printf("%s{\"threshold\": %d, \"mean\": %.17g, \"sd\": %.17g, \"se\": %.17g, \"paper_mean\": %.1f, \"paper_sd\": %.1f}",
                             k ? ", " : "", k, fit.mean[k], fit.sd[k], fit.se[k], kPaperMean[k], kPaperSd[k]);
             }
-            std::printf("],\n \"params\": %s}\n", json.c_str());
+            std::printf("],\n");
+            if (!std::isnan(fit.room_mean)) {
+                std::printf(" \"room\": {\"thresholds\": [%s], \"mean\": %.17g, \"edge\": %.17g, \"required\": %.17g},\n",
+                            pr.room_text().c_str(), fit.room_mean, fit.room_mean - fit.mean[fit.best], o.room_min);
+            }
+            std::printf(" \"params\": %s}\n", json.c_str());
         } else {
             std::printf("calibration: %llu candidates, %llu episodes per threshold, seed %llu; loss %.2f\n",
                         static_cast<unsigned long long>(o.iterations), static_cast<unsigned long long>(o.episodes),
@@ -328,7 +376,12 @@ int run_calibrate(const CalibrateOptions &o) {
             for (int k = 0; k < 10; ++k) {
                 std::printf("%9d  %10.1f  %11.1f  %9.1f  %9.1f\n", k, kPaperMean[k], fit.mean[k], kPaperSd[k], fit.sd[k]);
             }
-            std::printf("best threshold: %d\n\nfitted parameters:\n%s\n", fit.best, json.c_str());
+            std::printf("best threshold: %d\n", fit.best);
+            if (!std::isnan(fit.room_mean)) {
+                std::printf("time-varying thresholds %s: mean %.1f, %+.2f over the best threshold (required: %+.2f)\n",
+                            pr.room_text().c_str(), fit.room_mean, fit.room_mean - fit.mean[fit.best], o.room_min);
+            }
+            std::printf("\nfitted parameters:\n%s\n", json.c_str());
         }
         return 0;
     } catch (const std::exception &e) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace rover_cli {
 
@@ -18,6 +19,12 @@ struct CalibrateOptions {
     // Comma-separated names of the parameters the search moves ("reward_scale"
     // scales the whole reward table); empty: the documented default set.
     std::string free_parameters;
+    // Room for the learner (docs/reproduction.md): a fixed policy whose
+    // threshold varies with the time of day (one threshold per time bin of the
+    // paper's abstraction, comma-separated) must beat the best constant
+    // threshold by at least `room_min`; 0 turns the term off.
+    std::vector<int> room_thresholds = {1, 3, 5, 4, 1, 1};
+    double room_min = 6.0;
 };
 
 // Runs the search and prints the fit; returns a process exit code

@@ -18,6 +18,8 @@ struct CalibrateText {
     std::string threads = "0";
     std::string format;
     std::string free;
+    std::string room_thresholds;
+    std::string room_min;
 };
 
 int run(const CalibrateText &t) {
@@ -30,6 +32,20 @@ int run(const CalibrateText &t) {
     o.threads = parse_threads(t.threads);
     o.format = parse_format(t.format, {"table", "json"});
     o.free_parameters = t.free;
+    o.room_thresholds.clear();
+    std::size_t start = 0;
+    while (true) {
+        std::size_t end = t.room_thresholds.find(',', start);
+        std::string item = t.room_thresholds.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        o.room_thresholds.push_back(static_cast<int>(parse_uint("--room-thresholds", item, 0, 10)));
+        if (end == std::string::npos) break;
+        start = end + 1;
+    }
+    if (o.room_thresholds.size() != 6) {
+        throw UsageError("--room-thresholds: expected 6 thresholds (one per 2-hour time bin), got " +
+                         std::to_string(o.room_thresholds.size()));
+    }
+    o.room_min = parse_real("--room-min", t.room_min, 0.0, 1000.0);
     return run_calibrate(o);
 }
 
@@ -42,6 +58,8 @@ void register_calibrate(CLI::App &app, Action &action) {
     t->iterations = std::to_string(defaults.iterations);
     t->seed = std::to_string(defaults.seed);
     t->format = defaults.format;
+    for (int v : defaults.room_thresholds) t->room_thresholds += (t->room_thresholds.empty() ? "" : ",") + std::to_string(v);
+    t->room_min = "6";  // CalibrateOptions::room_min
     CLI::App *sub = app.add_subcommand("calibrate", "Fit the model's parameters to the paper's Table 2");
     sub->add_option("--params", t->params, "Starting parameter file (JSON); default: the built-in defaults")
         ->type_name("FILE")
@@ -57,6 +75,14 @@ void register_calibrate(CLI::App &app, Action &action) {
                     "Comma-separated parameters the search moves (reward_per_picture and reward_spectrometer set the "
                     "additive reward table); default: the documented set")
         ->type_name("LIST");
+    sub->add_option("--room-thresholds", t->room_thresholds,
+                    "Thresholds per time bin (6 bins, comma-separated, 0 to 10) of the time-varying policy that must "
+                    "beat every constant threshold (default: " + t->room_thresholds + ")")
+        ->type_name("LIST");
+    sub->add_option("--room-min", t->room_min,
+                    "How much that policy must beat the best threshold by, 0 to 1000; 0 turns the requirement off "
+                    "(default: " + t->room_min + ")")
+        ->type_name("X");
     add_seed_option(sub, t->seed);
     add_threads_option(sub, t->threads);
     add_format_option(sub, t->format, {"table", "json"});

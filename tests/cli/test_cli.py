@@ -121,9 +121,17 @@ def group_help():
         # smoke test of the option plumbing only (the search is the lead's calibrate.cpp)
         out = ok("calibrate", "--iterations", "2", "--episodes", "200", "--format", "json")
         try:
-            json.loads(out)
+            fit = json.loads(out)
+            room = fit.get("room", {})
+            check(room.get("thresholds") == [1, 3, 5, 4, 1, 1], f"calibrate: default room thresholds, got {room}")
+            check(is_num(room.get("mean")) and is_num(room.get("edge")), f"calibrate: room mean/edge, got {room}")
         except ValueError as e:
             check(False, f"calibrate --format json: invalid JSON ({e})")
+        out = ok("calibrate", "--iterations", "1", "--episodes", "200", "--room-min", "0", "--format", "json")
+        check("room" not in json.loads(out), "calibrate --room-min 0: no room requirement expected")
+        fails(2, ["calibrate", "--room-thresholds", "1,3,5"], "--room-thresholds", "6 thresholds")
+        fails(2, ["calibrate", "--room-thresholds", "1,3,5,4,1,11"], "--room-thresholds")
+        fails(2, ["calibrate", "--room-min", "-1"], "--room-min")
         fails(2, ["calibrate", "--iterations", "0"], "--iterations")
         fails(2, ["calibrate", "--episodes", "0"], "--episodes")
         fails(2, ["calibrate", "--format", "csv"], "--format")
