@@ -65,7 +65,10 @@ add_test(NAME python-example-gym-loop
   COMMAND "${ROVER_PYTHON}" "${_examples}/gym_loop.py" --quick)
 add_test(NAME python-example-plots
   COMMAND "${ROVER_PYTHON}" "${_examples}/plots.py" "${CMAKE_CURRENT_BINARY_DIR}/plots")
-set_tests_properties(python-example-quickstart python-example-gym-loop python-example-plots PROPERTIES
+add_test(NAME python-example-model-anatomy
+  COMMAND "${ROVER_PYTHON}" "${_examples}/model_anatomy.py" --quick)
+set_tests_properties(python-example-quickstart python-example-gym-loop python-example-plots
+  python-example-model-anatomy PROPERTIES
   ENVIRONMENT "${_py_env}"
   TIMEOUT 600
   LABELS "python;example")
