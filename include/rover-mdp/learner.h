@@ -124,6 +124,28 @@ ROVER_API int rover_learner_episodes(const rover_learner *learner, uint64_t *out
 ROVER_API int rover_learner_state_count(const rover_learner *learner, size_t *out);
 
 /**
+ * @brief A copy of the learner's abstraction (the one it was created with, or
+ *        the one stored in the file it was loaded from).
+ * @param learner The learner.
+ * @param[out] out Receives a new abstraction handle, owned by the caller
+ *                 (release it with rover_abstraction_destroy()); it stays
+ *                 valid after the learner is destroyed. Untouched on failure.
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT or ROVER_E_NO_MEMORY.
+ */
+ROVER_API int rover_learner_abstraction(const rover_learner *learner, rover_abstraction **out);
+
+/**
+ * @brief The seed of the learning episodes: the one given to
+ *        rover_learner_create(), or the one stored in the file read by
+ *        rover_learner_load(). Periodic evaluations of the progress report
+ *        use this seed + 1.
+ * @param learner The learner.
+ * @param[out] out Receives the seed. Untouched on failure.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_learner_seed(const rover_learner *learner, uint64_t *out);
+
+/**
  * @brief Copy the Q table.
  * @param learner The learner.
  * @param[out] out Caller-owned array receiving Q row by row:

@@ -157,6 +157,35 @@ ROVER_API int rover_sim_decide(rover_sim *sim, int choice, double *reward, int *
 ROVER_API int rover_sim_observe(const rover_sim *sim, double *out, size_t len);
 
 /**
+ * @brief Apply one primitive action and read the state it leads to, in one
+ *        call: rover_sim_step() followed by rover_sim_observe().
+ *
+ * For callers that pay for every call into the library (bindings through an
+ * FFI): an environment step then costs one crossing instead of two. The
+ * reward, the done flag and the observation are bit for bit those of the two
+ * separate calls.
+ *
+ * Every argument is checked before the simulator moves: a failing call (an
+ * unknown action, a short or missing @p obs, a finished episode) changes
+ * neither the simulator nor any output.
+ * @param sim The simulator.
+ * @param action A rover_action.
+ * @param[out] reward Receives the reward of this step (may be NULL).
+ * @param[out] done Receives 1 if the day is over after this step, else 0 (may be NULL).
+ * @param[out] obs Caller-owned array receiving the state after the step in
+ *                 the ROVER_OBS_* order, or NULL (with @p obs_len 0) to skip
+ *                 the observation, which makes the call rover_sim_step().
+ * @param obs_len Length of @p obs: at least ROVER_OBS_SIZE, or 0 when @p obs
+ *                is NULL.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT for an unknown action, an
+ *         @p obs_len smaller than ROVER_OBS_SIZE with a non-NULL @p obs, or a
+ *         NULL @p obs with a non-zero @p obs_len; ROVER_E_STATE if the
+ *         episode is already over. Nothing changes on failure.
+ */
+ROVER_API int rover_sim_step_observe(rover_sim *sim, int action, double *reward, int *done, double *obs,
+                                     size_t obs_len);
+
+/**
  * @brief Whether the day is over.
  * @param sim The simulator.
  * @param[out] out Receives 1 if the episode has ended, else 0.

@@ -133,6 +133,18 @@ int rover_learner_state_count(const rover_learner *learner, size_t *out) {
     return guard(__func__, [&] { require(out, "out") = learner_of(learner).abstraction().states; });
 }
 
+int rover_learner_abstraction(const rover_learner *learner, rover_abstraction **out) {
+    return guard(__func__, [&] {
+        const McLearner &l = learner_of(learner);
+        require(out, "out");
+        *out = new rover_abstraction{l.abstraction()};
+    });
+}
+
+int rover_learner_seed(const rover_learner *learner, uint64_t *out) {
+    return guard(__func__, [&] { require(out, "out") = learner_of(learner).seed(); });
+}
+
 int rover_learner_q(const rover_learner *learner, double *out, size_t len) {
     return guard(__func__, [&] {
         const McLearner &l = learner_of(learner);

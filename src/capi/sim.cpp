@@ -6,10 +6,28 @@ using namespace rover::capi;
 
 namespace {
 
+void check_live(const Simulator &s) {
+    if (s.done()) fail(ROVER_E_STATE, "the episode is over; call rover_sim_reset() or rover_sim_reset_next() first");
+}
+
 Simulator &live(rover_sim *sim) {
     Simulator &s = require(sim, "sim").sim;
-    if (s.done()) fail(ROVER_E_STATE, "the episode is over; call rover_sim_reset() or rover_sim_reset_next() first");
+    check_live(s);
     return s;
+}
+
+void check_action(int action) {
+    if (action < 0 || action >= ROVER_ACTION_COUNT) {
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "action = " + std::to_string(action) + " is not a rover_action (0 leave, 1 picture, 2 spectrometer, 3 wait)");
+    }
+}
+
+void check_obs_len(const char *name, std::size_t len) {
+    if (len < ROVER_OBS_SIZE) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string(name) + " = " + std::to_string(len) +
+                                           " is smaller than ROVER_OBS_SIZE = " + std::to_string(ROVER_OBS_SIZE));
+    }
 }
 
 void report(double r, bool done, double *reward, int *done_out) {
@@ -43,13 +61,29 @@ int rover_sim_reset_next(rover_sim *sim) {
 
 int rover_sim_step(rover_sim *sim, int action, double *reward, int *done) {
     return guard(__func__, [&] {
-        if (action < 0 || action >= ROVER_ACTION_COUNT) {
-            fail(ROVER_E_INVALID_ARGUMENT, "action = " + std::to_string(action) +
-                                               " is not a rover_action (0 leave, 1 picture, 2 spectrometer, 3 wait)");
-        }
+        check_action(action);
         Simulator &s = live(sim);
         double r = s.step(static_cast<Action>(action));
         report(r, s.done(), reward, done);
+    });
+}
+
+int rover_sim_step_observe(rover_sim *sim, int action, double *reward, int *done, double *obs, size_t obs_len) {
+    return guard(__func__, [&] {
+        check_action(action);
+        Simulator &s = require(sim, "sim").sim;
+        // The observation is checked before the step, not after it: a bad
+        // buffer must not leave the caller with a step taken and no state.
+        if (obs) {
+            check_obs_len("obs_len", obs_len);
+        } else if (obs_len != 0) {
+            fail(ROVER_E_INVALID_ARGUMENT, "argument 'obs' is NULL but obs_len = " + std::to_string(obs_len) +
+                                               " (pass obs_len = 0 to skip the observation)");
+        }
+        check_live(s);
+        double r = s.step(static_cast<Action>(action));
+        report(r, s.done(), reward, done);
+        if (obs) observe(s.state(), obs);
     });
 }
 
@@ -79,10 +113,7 @@ int rover_sim_observe(const rover_sim *sim, double *out, size_t len) {
     return guard(__func__, [&] {
         const Simulator &s = require(sim, "sim").sim;
         require(out, "out");
-        if (len < ROVER_OBS_SIZE) {
-            fail(ROVER_E_INVALID_ARGUMENT,
-                 "len = " + std::to_string(len) + " is smaller than ROVER_OBS_SIZE = " + std::to_string(ROVER_OBS_SIZE));
-        }
+        check_obs_len("len", len);
         observe(s.state(), out);
     });
 }

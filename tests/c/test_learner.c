@@ -675,6 +675,98 @@ static void create_errors_and_snapshot(void **state) {
     rover_model_destroy(other);
 }
 
+static void check_same_abstraction(const rover_abstraction *x, const rover_abstraction *y, const rover_model *m) {
+    uint32_t bx[4] = {0}, by[4] = {1, 1, 1, 1};
+    CHECK_OK(rover_abstraction_bins(x, bx));
+    CHECK_OK(rover_abstraction_bins(y, by));
+    assert_memory_equal(bx, by, sizeof bx);
+    size_t nx = 0, ny = 1;
+    CHECK_OK(rover_abstraction_state_count(x, &nx));
+    CHECK_OK(rover_abstraction_state_count(y, &ny));
+    assert_int_equal(nx, ny);
+    /* Same index for every state of a few stochastic days. */
+    rover_sim *sim = NULL;
+    CHECK_OK(rover_sim_create(&sim, m, 17));
+    uint64_t rs = 3;
+    for (int day = 0; day < 5; ++day) {
+        for (int done = 0; !done;) {
+            size_t ix = 0, iy = 1;
+            CHECK_OK(rover_abstraction_index_sim(x, sim, &ix));
+            CHECK_OK(rover_abstraction_index_sim(y, sim, &iy));
+            assert_int_equal(ix, iy);
+            CHECK_OK(rover_sim_step(sim, (int)(test_rand(&rs) % ROVER_ACTION_COUNT), NULL, &done));
+        }
+        CHECK_OK(rover_sim_reset_next(sim));
+    }
+    rover_sim_destroy(sim);
+}
+
+static void abstraction_and_seed(void **state) {
+    (void)state;
+    rover_model *m = stochastic_model();
+    rover_abstraction *a = NULL;
+    CHECK_OK(rover_abstraction_create(&a, m, 4, 2, 1, 3)); /* not the paper's: 240 states */
+    const uint64_t seeds[] = {0, 1, 4, 0xFEEDFACE12345678ULL, UINT64_MAX};
+    for (size_t i = 0; i < sizeof seeds / sizeof seeds[0]; ++i) {
+        rover_learner *l = NULL;
+        CHECK_OK(rover_learner_create(&l, m, a, seeds[i]));
+        uint64_t seed = 12345;
+        CHECK_OK(rover_learner_seed(l, &seed));
+        assert_true(seed == seeds[i]);
+        /* Learning changes neither the seed nor the abstraction. */
+        CHECK_OK(rover_learner_run(l, 20));
+        CHECK_OK(rover_learner_seed(l, &seed));
+        assert_true(seed == seeds[i]);
+        rover_abstraction *copy = (rover_abstraction *)&copy;
+        CHECK_OK(rover_learner_abstraction(l, &copy));
+        assert_true(copy != (rover_abstraction *)&copy && copy != a);
+        check_same_abstraction(copy, a, m);
+        /* A copy owned by the caller: it outlives the learner, and a second
+           call gives another handle. */
+        rover_abstraction *again = NULL;
+        CHECK_OK(rover_learner_abstraction(l, &again));
+        assert_true(again != copy);
+        rover_learner_destroy(l);
+        check_same_abstraction(copy, again, m);
+        /* It can make a new learner and policies, like the original. */
+        rover_learner *l2 = NULL;
+        CHECK_OK(rover_learner_create(&l2, m, copy, seeds[i]));
+        rover_abstraction_destroy(copy);
+        rover_abstraction_destroy(again);
+        size_t n = 0;
+        CHECK_OK(rover_learner_state_count(l2, &n));
+        assert_int_equal(n, 240);
+        rover_learner_destroy(l2);
+    }
+    rover_abstraction_destroy(a);
+    rover_model_destroy(m);
+}
+
+static void abstraction_and_seed_errors(void **state) {
+    (void)state;
+    rover_model *m = stochastic_model();
+    rover_abstraction *a = abstraction(m, 6);
+    rover_learner *l = NULL;
+    CHECK_OK(rover_learner_create(&l, m, a, 9));
+    rover_abstraction *out = (rover_abstraction *)&out;
+    uint64_t seed = 777;
+    EXPECT_ERROR(rover_learner_abstraction(NULL, &out), ROVER_E_INVALID_ARGUMENT, "rover_learner_abstraction");
+    EXPECT_MESSAGE_HAS("'learner'");
+    EXPECT_ERROR(rover_learner_abstraction(l, NULL), ROVER_E_INVALID_ARGUMENT, "rover_learner_abstraction");
+    EXPECT_MESSAGE_HAS("'out'");
+    EXPECT_ERROR(rover_learner_abstraction(NULL, NULL), ROVER_E_INVALID_ARGUMENT, "rover_learner_abstraction");
+    assert_true(out == (rover_abstraction *)&out);
+    EXPECT_ERROR(rover_learner_seed(NULL, &seed), ROVER_E_INVALID_ARGUMENT, "rover_learner_seed");
+    EXPECT_MESSAGE_HAS("'learner'");
+    EXPECT_ERROR(rover_learner_seed(l, NULL), ROVER_E_INVALID_ARGUMENT, "rover_learner_seed");
+    EXPECT_MESSAGE_HAS("'out'");
+    EXPECT_ERROR(rover_learner_seed(NULL, NULL), ROVER_E_INVALID_ARGUMENT, "rover_learner_seed");
+    assert_true(seed == 777);
+    rover_learner_destroy(l);
+    rover_abstraction_destroy(a);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(one_decision_update),
@@ -690,6 +782,8 @@ int main(void) {
         cmocka_unit_test(settings),
         cmocka_unit_test(table_sizes),
         cmocka_unit_test(create_errors_and_snapshot),
+        cmocka_unit_test(abstraction_and_seed),
+        cmocka_unit_test(abstraction_and_seed_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -127,6 +127,10 @@ static void null_sim_functions(void **state) {
     NULL_ARG(rover_sim_decide(NULL, ROVER_CHOICE_LEAVE, &r, &d), "rover_sim_decide", "sim");
     NULL_ARG(rover_sim_observe(NULL, obs, ROVER_OBS_SIZE), "rover_sim_observe", "sim");
     NULL_ARG(rover_sim_observe(f->sim, NULL, ROVER_OBS_SIZE), "rover_sim_observe", "out");
+    NULL_ARG(rover_sim_step_observe(NULL, ROVER_ACTION_WAIT, &r, &d, obs, ROVER_OBS_SIZE), "rover_sim_step_observe",
+             "sim");
+    NULL_ARG(rover_sim_step_observe(f->sim, ROVER_ACTION_WAIT, &r, &d, NULL, ROVER_OBS_SIZE),
+             "rover_sim_step_observe", "obs");
     NULL_ARG(rover_sim_is_done(NULL, &d), "rover_sim_is_done", "sim");
     NULL_ARG(rover_sim_is_done(f->sim, NULL), "rover_sim_is_done", "out");
     NULL_ARG(rover_sim_total_reward(NULL, &r), "rover_sim_total_reward", "sim");
@@ -242,6 +246,12 @@ static void null_learner_and_batch_functions(void **state) {
     NULL_ARG(rover_learner_episodes(f->l, NULL), "rover_learner_episodes", "out");
     NULL_ARG(rover_learner_state_count(NULL, &sn), "rover_learner_state_count", "learner");
     NULL_ARG(rover_learner_state_count(f->l, NULL), "rover_learner_state_count", "out");
+    rover_abstraction *aout = (rover_abstraction *)&aout;
+    NULL_ARG(rover_learner_abstraction(NULL, &aout), "rover_learner_abstraction", "learner");
+    NULL_ARG(rover_learner_abstraction(f->l, NULL), "rover_learner_abstraction", "out");
+    assert_true(aout == (rover_abstraction *)&aout);
+    NULL_ARG(rover_learner_seed(NULL, &n), "rover_learner_seed", "learner");
+    NULL_ARG(rover_learner_seed(f->l, NULL), "rover_learner_seed", "out");
     NULL_ARG(rover_learner_q(NULL, q, 120), "rover_learner_q", "learner");
     NULL_ARG(rover_learner_q(f->l, NULL, 120), "rover_learner_q", "out");
     NULL_ARG(rover_learner_set_q(NULL, q, 120), "rover_learner_set_q", "learner");
@@ -285,6 +295,8 @@ static void wrong_sizes(void **state) {
     rover_summary s;
     double ret[10];
     EXPECT_ERROR(rover_sim_observe(f->sim, obs, ROVER_OBS_SIZE - 1), ROVER_E_INVALID_ARGUMENT, "len");
+    EXPECT_ERROR(rover_sim_step_observe(f->sim, ROVER_ACTION_WAIT, NULL, NULL, obs, ROVER_OBS_SIZE - 1),
+                 ROVER_E_INVALID_ARGUMENT, "obs_len");
     EXPECT_ERROR(rover_abstraction_index(f->a, obs, 0, &n), ROVER_E_INVALID_ARGUMENT, "len");
     EXPECT_ERROR(rover_learner_q(f->l, q, 119), ROVER_E_INVALID_ARGUMENT, "len");
     EXPECT_ERROR(rover_learner_visits(f->l, v, 0), ROVER_E_INVALID_ARGUMENT, "len");
@@ -383,6 +395,8 @@ static void invalid_actions_and_choices(void **state) {
     fixture *f = *state;
     EXPECT_ERROR(rover_sim_step(f->sim, ROVER_ACTION_COUNT, NULL, NULL), ROVER_E_INVALID_ARGUMENT, "action");
     EXPECT_ERROR(rover_sim_step(f->sim, -1, NULL, NULL), ROVER_E_INVALID_ARGUMENT, "action");
+    EXPECT_ERROR(rover_sim_step_observe(f->sim, ROVER_ACTION_COUNT, NULL, NULL, NULL, 0), ROVER_E_INVALID_ARGUMENT,
+                 "action");
     EXPECT_ERROR(rover_sim_decide(f->sim, ROVER_CHOICE_COUNT, NULL, NULL), ROVER_E_INVALID_ARGUMENT, "choice");
     EXPECT_ERROR(rover_sim_decide(f->sim, -1, NULL, NULL), ROVER_E_INVALID_ARGUMENT, "choice");
     int32_t table[60] = {0};
@@ -413,6 +427,8 @@ static void finished_episodes(void **state) {
     int done = 0;
     while (!done) CHECK_OK(rover_sim_step(f->sim, ROVER_ACTION_WAIT, NULL, &done));
     EXPECT_ERROR(rover_sim_step(f->sim, ROVER_ACTION_WAIT, NULL, NULL), ROVER_E_STATE, "rover_sim_step");
+    EXPECT_ERROR(rover_sim_step_observe(f->sim, ROVER_ACTION_WAIT, NULL, NULL, NULL, 0), ROVER_E_STATE,
+                 "rover_sim_step_observe");
     EXPECT_ERROR(rover_sim_investigate(f->sim, NULL, NULL, NULL), ROVER_E_STATE, "rover_sim_investigate");
     EXPECT_ERROR(rover_sim_decide(f->sim, ROVER_CHOICE_LEAVE, NULL, NULL), ROVER_E_STATE, "rover_sim_decide");
     /* Reading a finished episode is fine. */

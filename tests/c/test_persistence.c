@@ -329,6 +329,18 @@ static void learner_round_trip(void **state) {
     CHECK_OK(rover_learner_state_count(l, &n1));
     CHECK_OK(rover_learner_state_count(back, &n2));
     assert_int_equal(n1, n2);
+    uint64_t seed = 0;
+    CHECK_OK(rover_learner_seed(back, &seed));
+    assert_true(seed == 0xFEEDFACE12345678ULL);
+    rover_abstraction *ab = NULL;
+    CHECK_OK(rover_learner_abstraction(back, &ab));
+    uint32_t bins[4] = {0};
+    CHECK_OK(rover_abstraction_bins(ab, bins));
+    assert_int_equal(bins[0], 6);
+    assert_int_equal(bins[1], 1);
+    assert_int_equal(bins[2], 1);
+    assert_int_equal(bins[3], 3);
+    rover_abstraction_destroy(ab);
     /* Learning continues identically (same seed, same episode index). */
     CHECK_OK(rover_learner_run(l, 200));
     CHECK_OK(rover_learner_run(back, 200));

@@ -839,6 +839,203 @@ static void observe_buffer(void **state) {
     rover_model_destroy(m);
 }
 
+/* The same action sequence through rover_sim_step_observe(). */
+static void record_fused(rover_sim *sim, uint64_t action_seed, trajectory *t) {
+    memset(t, 0, sizeof *t);
+    int done = 0;
+    while (!done && t->n < TRAJ_MAX) {
+        int a = (int)(test_rand(&action_seed) % ROVER_ACTION_COUNT);
+        CHECK_OK(rover_sim_step_observe(sim, a, &t->reward[t->n], &done, t->obs[t->n], ROVER_OBS_SIZE));
+        t->done[t->n] = done;
+        t->n++;
+    }
+    assert_true(done);
+}
+
+/* Whole episodes: rewards, done flags and observations bit for bit equal to
+   rover_sim_step() + rover_sim_observe(), and so are the totals and counts. */
+static void step_observe_equals_step_then_observe(void **state) {
+    (void)state;
+    rover_model *models[2] = {stochastic_model(), NULL};
+    CHECK_OK(rover_model_create(&models[1])); /* the defaults, whatever they are */
+    trajectory *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    assert_non_null(a);
+    assert_non_null(b);
+    for (int k = 0; k < 2; ++k) {
+        rover_sim *split = new_sim(models[k], 42), *fused = new_sim(models[k], 42);
+        for (uint64_t episode = 0; episode < 200; ++episode) {
+            if (episode > 0) {
+                CHECK_OK(rover_sim_reset_next(split));
+                CHECK_OK(rover_sim_reset_next(fused));
+            }
+            record(split, episode + 1, a);
+            record_fused(fused, episode + 1, b);
+            assert_true(same_trajectory(a, b));
+            CHECK_DBL_EQ(total_reward(fused), total_reward(split));
+            assert_int_equal(step_count(fused), step_count(split));
+            assert_int_equal(test_is_done(fused), 1);
+        }
+        /* A mixed sequence keeps the two in step as well. */
+        CHECK_OK(rover_sim_reset(split, 7, 3));
+        CHECK_OK(rover_sim_reset(fused, 7, 3));
+        uint64_t rs = 99;
+        for (int done = 0; !done;) {
+            int act = (int)(test_rand(&rs) % ROVER_ACTION_COUNT);
+            double r1 = NAN, r2 = NAN;
+            int d1 = -1, d2 = -1;
+            test_obs o1, o2;
+            CHECK_OK(rover_sim_step(split, act, &r1, &d1));
+            CHECK_OK(rover_sim_observe(split, o1.v, ROVER_OBS_SIZE));
+            if (test_rand(&rs) & 1) {
+                CHECK_OK(rover_sim_step_observe(fused, act, &r2, &d2, o2.v, ROVER_OBS_SIZE));
+            } else {
+                CHECK_OK(rover_sim_step(fused, act, &r2, &d2));
+                CHECK_OK(rover_sim_observe(fused, o2.v, ROVER_OBS_SIZE));
+            }
+            assert_memory_equal(&r1, &r2, sizeof r1);
+            assert_int_equal(d1, d2);
+            assert_memory_equal(&o1, &o2, sizeof o1);
+            done = d1;
+        }
+        rover_sim_destroy(split);
+        rover_sim_destroy(fused);
+    }
+    free(a);
+    free(b);
+    rover_model_destroy(models[0]);
+    rover_model_destroy(models[1]);
+}
+
+/* Optional outputs: NULL reward and done; obs NULL with obs_len 0 is a plain
+   step; a longer buffer gets ROVER_OBS_SIZE values and no more. */
+static void step_observe_optional_outputs(void **state) {
+    (void)state;
+    rover_model *m = stochastic_model();
+    trajectory *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    assert_non_null(a);
+    assert_non_null(b);
+    rover_sim *s1 = new_sim(m, 5), *s2 = new_sim(m, 5);
+    record(s1, 11, a);
+    uint64_t rs = 11;
+    int done = 0;
+    b->n = 0;
+    while (!done) {
+        int act = (int)(test_rand(&rs) % ROVER_ACTION_COUNT);
+        CHECK_OK(rover_sim_step_observe(s2, act, NULL, NULL, NULL, 0));
+        CHECK_OK(rover_sim_is_done(s2, &done));
+        CHECK_OK(rover_sim_observe(s2, b->obs[b->n], ROVER_OBS_SIZE));
+        b->n++;
+    }
+    assert_int_equal(a->n, b->n);
+    assert_memory_equal(a->obs, b->obs, a->n * sizeof a->obs[0]);
+    CHECK_DBL_EQ(total_reward(s2), total_reward(s1));
+
+    CHECK_OK(rover_sim_reset(s1, 5, 1));
+    CHECK_OK(rover_sim_reset(s2, 5, 1));
+    double buf[ROVER_OBS_SIZE + 2];
+    for (int i = 0; i < ROVER_OBS_SIZE + 2; ++i) buf[i] = -7.0;
+    double r = NAN;
+    CHECK_OK(rover_sim_step_observe(s2, ROVER_ACTION_PICTURE, &r, NULL, buf, ROVER_OBS_SIZE + 2));
+    CHECK_DBL_EQ(r, test_step(s1, ROVER_ACTION_PICTURE, -1));
+    test_obs o = test_observe(s1);
+    assert_memory_equal(buf, o.v, sizeof o.v);
+    CHECK_DBL_EQ(buf[ROVER_OBS_SIZE], -7.0);
+    CHECK_DBL_EQ(buf[ROVER_OBS_SIZE + 1], -7.0);
+    int d = -1;
+    CHECK_OK(rover_sim_step_observe(s2, ROVER_ACTION_WAIT, NULL, &d, buf, ROVER_OBS_SIZE));
+    assert_int_equal(d, 0);
+    free(a);
+    free(b);
+    rover_sim_destroy(s1);
+    rover_sim_destroy(s2);
+    rover_model_destroy(m);
+}
+
+/* Every refusal: its status, a message naming the function and the culprit,
+   no output written, and a simulator that has not moved (its episode then
+   continues exactly as one that never saw the bad calls). */
+static void step_observe_errors_change_nothing(void **state) {
+    (void)state;
+    rover_model *m = stochastic_model();
+    rover_sim *sim = new_sim(m, 3), *ref = new_sim(m, 3);
+    test_step(sim, ROVER_ACTION_PICTURE, 0);
+    test_step(ref, ROVER_ACTION_PICTURE, 0);
+    test_obs before = test_observe(sim);
+    uint64_t steps = step_count(sim);
+    double total = total_reward(sim);
+    double obs[ROVER_OBS_SIZE + 1];
+    double r = 42.0;
+    int d = 42;
+    for (int i = 0; i <= ROVER_OBS_SIZE; ++i) obs[i] = -3.0;
+
+    EXPECT_ERROR(rover_sim_step_observe(NULL, ROVER_ACTION_WAIT, &r, &d, obs, ROVER_OBS_SIZE),
+                 ROVER_E_INVALID_ARGUMENT, "rover_sim_step_observe");
+    EXPECT_MESSAGE_HAS("'sim'");
+    const int bad_actions[] = {-1, ROVER_ACTION_COUNT, 100, -2147483647 - 1};
+    for (size_t i = 0; i < sizeof bad_actions / sizeof bad_actions[0]; ++i) {
+        EXPECT_ERROR(rover_sim_step_observe(sim, bad_actions[i], &r, &d, obs, ROVER_OBS_SIZE),
+                     ROVER_E_INVALID_ARGUMENT, "rover_sim_step_observe");
+        EXPECT_MESSAGE_HAS("action");
+    }
+    const size_t short_lens[] = {0, 1, ROVER_OBS_SIZE - 1};
+    for (size_t i = 0; i < sizeof short_lens / sizeof short_lens[0]; ++i) {
+        for (int a = 0; a < ROVER_ACTION_COUNT; ++a) {
+            EXPECT_ERROR(rover_sim_step_observe(sim, a, &r, &d, obs, short_lens[i]), ROVER_E_INVALID_ARGUMENT,
+                         "rover_sim_step_observe");
+            EXPECT_MESSAGE_HAS("obs_len");
+        }
+    }
+    const size_t null_lens[] = {1, ROVER_OBS_SIZE, SIZE_MAX};
+    for (size_t i = 0; i < sizeof null_lens / sizeof null_lens[0]; ++i) {
+        EXPECT_ERROR(rover_sim_step_observe(sim, ROVER_ACTION_WAIT, &r, &d, NULL, null_lens[i]),
+                     ROVER_E_INVALID_ARGUMENT, "rover_sim_step_observe");
+        EXPECT_MESSAGE_HAS("'obs'");
+    }
+    CHECK_DBL_EQ(r, 42.0);
+    assert_int_equal(d, 42);
+    for (int i = 0; i <= ROVER_OBS_SIZE; ++i) CHECK_DBL_EQ(obs[i], -3.0);
+    test_obs after = test_observe(sim);
+    assert_memory_equal(&before, &after, sizeof before);
+    assert_int_equal(step_count(sim), steps);
+    CHECK_DBL_EQ(total_reward(sim), total);
+
+    /* No random number was drawn: the rest of the episode is the reference's. */
+    trajectory *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    assert_non_null(a);
+    assert_non_null(b);
+    record_fused(sim, 8, a);
+    record(ref, 8, b);
+    assert_true(same_trajectory(a, b));
+    free(a);
+    free(b);
+
+    /* A finished episode: ROVER_E_STATE, and still nothing written. */
+    assert_int_equal(test_is_done(sim), 1);
+    before = test_observe(sim);
+    steps = step_count(sim);
+    total = total_reward(sim);
+    for (int act = 0; act < ROVER_ACTION_COUNT; ++act) {
+        EXPECT_ERROR(rover_sim_step_observe(sim, act, &r, &d, obs, ROVER_OBS_SIZE), ROVER_E_STATE,
+                     "rover_sim_step_observe");
+        EXPECT_MESSAGE_HAS("reset");
+        EXPECT_ERROR(rover_sim_step_observe(sim, act, &r, &d, NULL, 0), ROVER_E_STATE, "rover_sim_step_observe");
+    }
+    CHECK_DBL_EQ(r, 42.0);
+    assert_int_equal(d, 42);
+    for (int i = 0; i <= ROVER_OBS_SIZE; ++i) CHECK_DBL_EQ(obs[i], -3.0);
+    after = test_observe(sim);
+    assert_memory_equal(&before, &after, sizeof before);
+    assert_int_equal(step_count(sim), steps);
+    CHECK_DBL_EQ(total_reward(sim), total);
+    /* A reset makes it usable again. */
+    CHECK_OK(rover_sim_reset_next(sim));
+    CHECK_OK(rover_sim_step_observe(sim, ROVER_ACTION_WAIT, &r, &d, obs, ROVER_OBS_SIZE));
+    assert_int_equal(d, 0);
+    rover_sim_destroy(sim);
+    rover_sim_destroy(ref);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(start_state),
@@ -863,6 +1060,9 @@ int main(void) {
         cmocka_unit_test(decide),
         cmocka_unit_test(determinism),
         cmocka_unit_test(observe_buffer),
+        cmocka_unit_test(step_observe_equals_step_then_observe),
+        cmocka_unit_test(step_observe_optional_outputs),
+        cmocka_unit_test(step_observe_errors_change_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
