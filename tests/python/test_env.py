@@ -98,6 +98,35 @@ def test_reset_seed_is_simulator_episode(model):
                 break
 
 
+def test_primitive_full_step_is_bit_identical_to_step_then_observe(model):
+    """The primitive/full step is one fused library call (rover_sim_step_observe):
+    over whole episodes it gives exactly the bits of Simulator.step + observe."""
+    env = rm.RoverEnv(model)
+    sim = rm.Simulator(model)
+    rng = np.random.default_rng(3)
+    env.reset(seed=11)
+    sim.reset(11, 0)
+    for episode in range(30):
+        if episode:
+            env.reset()
+            sim.reset_next()
+        first, _, _, _, _ = env.step(3)
+        sim.step(3)
+        kept = first.copy()
+        term = False
+        while not term:
+            a = int(rng.integers(4))
+            o, r, term, trunc, _ = env.step(a)
+            r2, d2 = sim.step(a)
+            assert o.tobytes() == sim.observe_array().tobytes()
+            assert np.float64(r).tobytes() == np.float64(r2).tobytes()
+            assert term is d2 and not trunc
+        assert first.tobytes() == kept.tobytes()  # each step returns its own array
+        assert env.total_reward == sim.total_reward
+    with pytest.raises(rm.StateError):
+        env.step(0)
+
+
 def test_resets_without_seed_walk_the_episodes(model):
     env = rm.RoverEnv(model, actions="macro")
     sim = rm.Simulator(model)

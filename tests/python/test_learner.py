@@ -184,6 +184,35 @@ def test_learner_with_other_abstraction(model):
         rm.Learner(other, ab)
 
 
+def test_seed_and_abstraction(tmp_path, model):
+    assert rm.Learner(model).seed == 0
+    big = rm.Learner(model, seed=2**64 - 1)
+    assert big.seed == 2**64 - 1
+    assert big.abstraction.bins == (6, 1, 1, 1) and big.abstraction.n_states == 60
+    ab = rm.Abstraction(model, time_bins=3, difficulty_bins=3)
+    lr = rm.Learner(model, ab, seed=7)
+    lr.run(100)
+    assert lr.seed == 7
+    copy = lr.abstraction
+    assert isinstance(copy, rm.Abstraction) and copy.bins == ab.bins == (3, 1, 1, 3)
+    assert lr.abstraction is not copy  # a new copy on every access
+    path = tmp_path / "learner.json"
+    lr.save(path)
+    back = rm.Learner.load(path, model)
+    assert back.seed == 7 and back.abstraction.bins == (3, 1, 1, 3)
+    # The copy belongs to the caller: it outlives the learner and can make another.
+    lr.close()
+    sim = rm.Simulator(model, 1)
+    assert copy.index_sim(sim) == ab.index_sim(sim)
+    again = rm.Learner(model, copy, seed=back.seed)
+    again.run(100)
+    assert np.array_equal(again.q, back.q)  # same model, abstraction and seed: the same learning
+    with pytest.raises(rm.ClosedError):
+        lr.seed
+    with pytest.raises(rm.ClosedError):
+        lr.abstraction
+
+
 def test_learner_close(model):
     lr = rm.Learner(model)
     lr.close()

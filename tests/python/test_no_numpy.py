@@ -45,6 +45,14 @@ SCRIPT = textwrap.dedent(
     while not term:
         obs, r, term, trunc, info = env.step(env.action_space.sample())
         assert env.observation_space.contains(obs)
+    # The tuple path of the fused step: the values of step + observe.
+    sim.reset(3, 1)
+    env.reset()
+    term = False
+    while not term:
+        obs, r, term, trunc, info = env.step(2)
+        assert (r, term) == sim.step(2) and obs == tuple(sim.observe_array())
+    assert lr.seed == 1 and lr.abstraction.bins == (6, 1, 1, 1)
     try:
         rm.RoverVectorEnv(2)
     except RuntimeError as e:

@@ -205,6 +205,7 @@ _PROTOTYPES = {
 # call). Everything else goes through CDLL and releases the GIL.
 _HOT = (
     "rover_sim_step",
+    "rover_sim_step_observe",
     "rover_sim_decide",
     "rover_sim_observe",
     "rover_sim_reset",

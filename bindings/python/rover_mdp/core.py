@@ -1126,7 +1126,6 @@ class Learner(_Handle):
             if tmp_m is not None:
                 tmp_m.close()
         self._h = h
-        self._seed = seed
         for name, value in (("alpha", alpha), ("epsilon", epsilon), ("initial_q", initial_q)):
             if value is not None:
                 self.set(name, value)
@@ -1143,7 +1142,6 @@ class Learner(_Handle):
         warning = _lib.last_error()
         self = cls.__new__(cls)
         self._h = h
-        self._seed = None
         if warning:
             warnings.warn(warning, ModelMismatchWarning, stacklevel=2)
         return self
@@ -1268,6 +1266,21 @@ class Learner(_Handle):
         out = c_size_t()
         check(lib.rover_learner_state_count(self._handle(), byref(out)))
         return out.value
+
+    @property
+    def seed(self) -> int:
+        """Seed of the learning episodes: the one given to Learner(), or the
+        one stored in the file for Learner.load()."""
+        out = c_uint64()
+        check(lib.rover_learner_seed(self._handle(), byref(out)))
+        return out.value
+
+    @property
+    def abstraction(self) -> Abstraction:
+        """A copy of the learner's abstraction (a new object on each access)."""
+        h = _new_handle()
+        check(lib.rover_learner_abstraction(self._handle(), byref(h)))
+        return Abstraction._adopt(h)
 
     @property
     def q(self):

@@ -228,6 +228,10 @@ class RoverEnv(_EnvBase):
             buf = self._obs
             self._obs_copy = lambda: tuple(buf)
         self._c_act = lib_decide if self._macro else lib_step
+        # A ctypes call costs about as much as the step itself, so the mode
+        # that has a fused C call (primitive actions, full observation) uses it.
+        self._fused = not self._macro and not self._abstract
+        self._c_step_observe = _lib.hot.rover_sim_step_observe
         self._c_observe = _lib.hot.rover_sim_observe
         self._c_index = _lib.hot.rover_abstraction_index_sim
 
@@ -272,16 +276,22 @@ class RoverEnv(_EnvBase):
                 None, f"action = {action!r} is outside the action space Discrete({self._n_actions})"
             )
         h = self._sim_h
-        rc = self._c_act(h, action, self._reward_p, self._done_p)
-        if rc:
-            self._step_failed(rc)
-        self._elapsed += 1
-        if self._abstract:
-            self._c_index(self._abs_h, h, self._index_p)
-            obs = self._index.value
-        else:
-            self._c_observe(h, self._obs_p, 7)
+        if self._fused:
+            rc = self._c_step_observe(h, action, self._reward_p, self._done_p, self._obs_p, 7)
+            if rc:
+                self._step_failed(rc)
             obs = self._obs_copy()
+        else:
+            rc = self._c_act(h, action, self._reward_p, self._done_p)
+            if rc:
+                self._step_failed(rc)
+            if self._abstract:
+                self._c_index(self._abs_h, h, self._index_p)
+                obs = self._index.value
+            else:
+                self._c_observe(h, self._obs_p, 7)
+                obs = self._obs_copy()
+        self._elapsed += 1
         max_steps = self.max_episode_steps
         return (
             obs,
