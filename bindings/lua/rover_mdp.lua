@@ -145,6 +145,8 @@ int rover_learner_set_progress(rover_learner *learner, rover_progress_fn fn, uin
 int rover_learner_run(rover_learner *learner, uint64_t episodes);
 int rover_learner_episodes(const rover_learner *learner, uint64_t *out);
 int rover_learner_state_count(const rover_learner *learner, size_t *out);
+int rover_learner_abstraction(const rover_learner *learner, rover_abstraction **out);
+int rover_learner_seed(const rover_learner *learner, uint64_t *out);
 int rover_learner_q(const rover_learner *learner, double *out, size_t len);
 int rover_learner_visits(const rover_learner *learner, uint64_t *out, size_t len);
 int rover_learner_policy(const rover_learner *learner, rover_policy **out);
@@ -683,6 +685,21 @@ function Learner:n_states()
   local out = size1()
   check(C.rover_learner_state_count(self:_h(), out))
   return tonumber(out[0])
+end
+
+--- Seed of the learning episodes (the creation seed, or the loaded file's), as
+-- a uint64_t cdata: seeds go up to 2^64 - 1, beyond what a Lua number holds.
+function Learner:seed()
+  local out = u64_1()
+  check(C.rover_learner_seed(self:_h(), out))
+  return out[0]
+end
+
+--- A copy of the learner's abstraction, owned by the caller.
+function Learner:abstraction()
+  local pp = Abstraction._pptr()
+  check(C.rover_learner_abstraction(self:_h(), pp))
+  return Abstraction._wrap(pp[0])
 end
 
 local function run_c(h, episodes) return C.rover_learner_run(h, episodes) end
