@@ -156,7 +156,7 @@ int rover_learner_load(rover_learner **out, const rover_model *model, const char
 ]]
 
 local ABI_VERSION = 1
-local HEADER_VERSION_NUMBER = 10000 -- 1.0.0
+local HEADER_VERSION_NUMBER = 10100 -- 1.1.0: uses functions of ROVER_MDP_1.1
 local OBS_SIZE = 7
 local LOAD_ALLOW_MODEL_MISMATCH = 1
 

@@ -313,7 +313,8 @@ static inline void test_rmdir(const char *dir) {
     char path[4096];
     while ((e = readdir(d)) != NULL) {
         if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        int n = snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (n < 0 || (size_t)n >= sizeof path) continue; /* a truncated name would remove another file */
         if (unlink(path) != 0) rmdir(path);
     }
     closedir(d);

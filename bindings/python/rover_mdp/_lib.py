@@ -44,7 +44,7 @@ from . import errors
 
 #: ABI major and release of the headers this binding was written against.
 ABI_VERSION = 1
-HEADER_VERSION_NUMBER = 10000  # 1.0.0
+HEADER_VERSION_NUMBER = 10100  # 1.1.0: uses functions of ROVER_MDP_1.1
 
 OBS_SIZE = 7
 ACTION_COUNT = 4
