@@ -3,6 +3,7 @@
 // the search is deterministic: the same start, seed and budget give the same
 // fit on every machine. Uses only the public C API.
 #include "calibrate.hpp"
+#include "common.hpp"
 
 #include <rover-mdp/rover.h>
 
@@ -58,18 +59,6 @@ bool is_probability(const std::string &name) {
     return name == "picture_storage_probability" || name.rfind("spectrometer_success_", 0) == 0;
 }
 
-std::vector<std::string> split(const std::string &s) {
-    std::vector<std::string> out;
-    std::size_t start = 0;
-    while (start <= s.size()) {
-        std::size_t end = s.find(',', start);
-        if (end == std::string::npos) end = s.size();
-        if (end > start) out.push_back(s.substr(start, end - start));
-        start = end + 1;
-    }
-    return out;
-}
-
 const char *const kRewardNames[] = {"reward_pictures0_spectrometer0", "reward_pictures1_spectrometer0",
                                     "reward_pictures2_spectrometer0", "reward_pictures0_spectrometer1",
                                     "reward_pictures1_spectrometer1", "reward_pictures2_spectrometer1"};
@@ -103,7 +92,8 @@ public:
         if (o.free_parameters.empty()) {
             for (const Free &f : kDefaultFree) free_.push_back({f.name, f.probability});
         } else {
-            for (const std::string &n : split(o.free_parameters)) {
+            for (const std::string &n : split_list(o.free_parameters)) {
+                if (n.empty()) continue;  // "a,,b" and a trailing comma have always been accepted here
                 double v;
                 bool pseudo = n == "reward_scale" || n == "reward_per_picture" || n == "reward_spectrometer";
                 if (!pseudo && rover_model_get(start, n.c_str(), &v) != ROVER_OK) {

@@ -33,13 +33,8 @@ int run(const CalibrateText &t) {
     o.format = parse_format(t.format, {"table", "json"});
     o.free_parameters = t.free;
     o.room_thresholds.clear();
-    std::size_t start = 0;
-    while (true) {
-        std::size_t end = t.room_thresholds.find(',', start);
-        std::string item = t.room_thresholds.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    for (const std::string &item : split_list(t.room_thresholds)) {
         o.room_thresholds.push_back(static_cast<int>(parse_uint("--room-thresholds", item, 0, 10)));
-        if (end == std::string::npos) break;
-        start = end + 1;
     }
     if (o.room_thresholds.size() != 6) {
         throw UsageError("--room-thresholds: expected 6 thresholds (one per 2-hour time bin), got " +

@@ -151,6 +151,17 @@ std::uint32_t parse_threads(const std::string &text) {
     return static_cast<std::uint32_t>(parse_uint("--threads", text, 0, ROVER_MAX_THREADS));
 }
 
+std::vector<std::string> split_list(const std::string &text) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    for (;;) {
+        std::size_t end = text.find(',', start);
+        out.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+        if (end == std::string::npos) return out;
+        start = end + 1;
+    }
+}
+
 std::string parse_format(const std::string &text, const std::vector<std::string> &allowed) {
     std::string list;
     for (const auto &a : allowed) {

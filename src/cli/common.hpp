@@ -57,6 +57,10 @@ double parse_real(const std::string &option, const std::string &text, double lo,
 // --threads: 0 (one per core) .. ROVER_MAX_THREADS.
 std::uint32_t parse_threads(const std::string &text);
 
+// The comma-separated items of a list option, empty items included (so that
+// a caller can refuse "1,,2" or a trailing comma).
+std::vector<std::string> split_list(const std::string &text);
+
 // --format: one of the allowed names.
 std::string parse_format(const std::string &text, const std::vector<std::string> &allowed);
 
