@@ -59,16 +59,17 @@ def per_bin_policy(abstraction, thresholds):
     return rm.TabularPolicy(abstraction, choices)
 
 
-def best_time_varying(model, start, episodes, seed):
-    """Coordinate search over per-bin thresholds 0..9; every candidate is
-    evaluated on the same episodes (common random numbers)."""
+def best_time_varying(model, start, start_value, episodes, seed):
+    """Coordinate search over per-bin thresholds 0..9 from the constant
+    threshold `start` (whose mean on these episodes is `start_value`); every
+    candidate is evaluated on the same episodes (common random numbers)."""
     abstraction = rm.Abstraction(model, time_bins=TIME_BINS)
 
     def value(th):
         return rm.evaluate(model, per_bin_policy(abstraction, th), episodes, seed=seed, returns=False).mean
 
     best = [start] * TIME_BINS
-    best_value = value(best)
+    best_value = start_value  # the per-bin table of a constant threshold is that threshold
     improved = True
     while improved:
         improved = False
@@ -106,7 +107,7 @@ def main(argv):
     constant = {k: rm.evaluate(model, rm.ThresholdPolicy(k), a.episodes, seed=a.seed, returns=False).mean
                 for k in range(10)}
     start = max(constant, key=constant.get)
-    thresholds, value = best_time_varying(model, start, a.episodes, a.seed)
+    thresholds, value = best_time_varying(model, start, constant[start], a.episodes, a.seed)
     print(f"\nbest constant threshold: {start}, mean {constant[start]:.2f} ({a.episodes} episodes, seed {a.seed})")
     print(f"best per-time-bin thresholds found: {' '.join(map(str, thresholds))}, mean {value:.2f}, "
           f"{value - constant[start]:+.2f} over the best constant threshold")
