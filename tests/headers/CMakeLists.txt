@@ -39,6 +39,11 @@ foreach(header IN LISTS ROVER_PUBLIC_HEADERS ROVER_GENERATED_HEADERS)
     add_test(NAME ${test_name}
       COMMAND ${compiler} ${flags} ${_rover_hdr_includes} -c ${tu} -o ${tu}.o)
     set_tests_properties(${test_name} PROPERTIES LABELS "headers")
+    # Again with the experimental tier visible (experimental.h): its guarded
+    # declarations must meet the same standard.
+    add_test(NAME ${test_name}.experimental
+      COMMAND ${compiler} ${flags} -DROVER_MDP_EXPERIMENTAL ${_rover_hdr_includes} -c ${tu} -o ${tu}.x.o)
+    set_tests_properties(${test_name}.experimental PROPERTIES LABELS "headers")
   endforeach()
 endforeach()
 
