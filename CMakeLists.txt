@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 
 project(rover-mdp
-  VERSION 1.1.0
+  VERSION 1.2.0
   DESCRIPTION "Planetary rover control as a Markov decision process: simulator, policies and Monte Carlo learning behind a stable C ABI"
   HOMEPAGE_URL "https://example.invalid/rover-mdp"
   LANGUAGES C CXX)

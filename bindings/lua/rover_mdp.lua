@@ -153,10 +153,59 @@ int rover_learner_policy(const rover_learner *learner, rover_policy **out);
 int rover_learner_save(const rover_learner *learner, const char *path);
 int rover_learner_load(rover_learner **out, const rover_model *model, const char *path,
                        uint32_t flags);
+
+typedef struct rover_evaluate_options {
+    unsigned int version;
+    uint64_t seed;
+    uint32_t threads;
+    double *returns;
+    size_t returns_len;
+    uint64_t first_episode;
+} rover_evaluate_options;
+int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                       const rover_evaluate_options *opts, rover_summary *out);
+typedef struct rover_compare_options {
+    unsigned int version;
+    int kind;
+    double confidence;
+    uint64_t seed;
+    uint32_t threads;
+} rover_compare_options;
+int rover_compare_ext(const rover_model *model, const rover_policy *a, const rover_policy *b,
+                      uint64_t episodes, const rover_compare_options *opts, rover_ttest_result *out);
+typedef struct rover_learner_options {
+    unsigned int version;
+    int algorithm;
+    int actions;
+    const rover_abstraction *abstraction;
+    uint64_t seed;
+    double alpha;
+    double epsilon;
+    double initial_q;
+} rover_learner_options;
+int rover_learner_options_init(rover_learner_options *opts, unsigned int version);
+int rover_learner_create_ext(rover_learner **out, const rover_model *model,
+                             const rover_learner_options *opts);
+typedef struct rover_load_report {
+    unsigned int version;
+    int model_mismatch;
+    uint64_t file_fingerprint;
+    uint64_t model_fingerprint;
+    char message[512];
+} rover_load_report;
+int rover_policy_load_ext(rover_policy **out, const rover_model *model, const char *path, uint32_t flags,
+                          rover_load_report *report);
+int rover_learner_load_ext(rover_learner **out, const rover_model *model, const char *path, uint32_t flags,
+                           rover_load_report *report);
 ]]
 
 local ABI_VERSION = 1
-local HEADER_VERSION_NUMBER = 10100 -- 1.1.0: uses functions of ROVER_MDP_1.1
+local HEADER_VERSION_NUMBER = 10200 -- 1.2.0: uses functions of ROVER_MDP_1.2
+-- Versions of the option structs declared above (include/rover-mdp/*.h).
+local EVALUATE_OPTIONS_VERSION = 1
+local COMPARE_OPTIONS_VERSION = 1
+local LEARNER_OPTIONS_VERSION = 1
+local LOAD_REPORT_VERSION = 1
 local OBS_SIZE = 7
 local LOAD_ALLOW_MODEL_MISMATCH = 1
 
@@ -578,13 +627,23 @@ function Policy:save(path, model)
   check(C.rover_policy_save(self:_h(), model:_h(), path))
 end
 
+local function new_report()
+  local r = ffi.new("rover_load_report")
+  r.version = LOAD_REPORT_VERSION
+  return r
+end
+
+local function report_warning(r)
+  return r.model_mismatch ~= 0 and ffi.string(r.message) or nil
+end
+
 --- Load a policy file; returns the policy and, when allow_model_mismatch let
--- a file made for another model through, the library's warning (else nil).
+-- a file made for another model through, the load report's message (else nil).
 function M.load_policy(path, model, allow_model_mismatch)
   local pp = Policy._pptr()
-  check(C.rover_policy_load(pp, model:_h(), path, allow_model_mismatch and LOAD_ALLOW_MODEL_MISMATCH or 0))
-  local warning = ffi.string(C.rover_last_error())
-  return Policy._wrap(pp[0]), (warning ~= "" and warning or nil)
+  local r = new_report()
+  check(C.rover_policy_load_ext(pp, model:_h(), path, allow_model_mismatch and LOAD_ALLOW_MODEL_MISMATCH or 0, r))
+  return Policy._wrap(pp[0]), report_warning(r)
 end
 
 ------------------------------------------------------------------- evaluation
@@ -593,18 +652,34 @@ local function summary_table(s)
   return { episodes = tonumber(s.episodes), mean = s.mean, sd = s.sd, se = s.se, min = s.min, max = s.max }
 end
 
---- Evaluate a policy on episodes (seed, 0..episodes-1). Returns a table
--- {episodes, mean, sd, se, min, max, returns}; returns (a Lua array) only
--- when want_returns is true.
+--- Evaluate a policy. Either positional, evaluate(model, policy, episodes,
+-- seed, threads, want_returns), or with an options table as the fourth
+-- argument: evaluate(model, policy, episodes, {seed =, threads =, returns =
+-- true, first_episode =}). Returns a table {episodes, mean, sd, se, min, max,
+-- returns}; returns (a Lua array) only when asked for.
 function M.evaluate(model, policy, episodes, seed, threads, want_returns)
+  local o = ffi.new("rover_evaluate_options")
+  o.version = EVALUATE_OPTIONS_VERSION
+  if type(seed) == "table" then
+    local opts = seed
+    o.seed = u64(opts.seed or 0, "seed")
+    o.threads = opts.threads or 0
+    o.first_episode = u64(opts.first_episode or 0, "first_episode")
+    want_returns = opts.returns
+  else
+    o.seed = u64(seed or 0, "seed")
+    o.threads = threads or 0
+  end
   local out = ffi.new("rover_summary")
   local buf, n = nil, 0
   episodes = u64(episodes, "episodes")
   if want_returns then
     n = tonumber(episodes)
     buf = ffi.new("double[?]", n)
+    o.returns = buf
+    o.returns_len = n
   end
-  check(C.rover_evaluate(model:_h(), policy:_h(), episodes, u64(seed or 0, "seed"), threads or 0, out, buf, n))
+  check(C.rover_evaluate_ext(model:_h(), policy:_h(), episodes, o, out))
   local r = summary_table(out)
   if buf then
     local t = {}
@@ -634,11 +709,34 @@ function M.ttest(a, b, welch, confidence)
   return ttest_table(out)
 end
 
---- Evaluate A on (seed, i) and B on (seed + 1, i) and t-test the difference.
+local TTEST_KINDS = { student = 0, welch = 1, paired = 2 }
+
+--- Compare two policies. Positional, compare(model, a, b, episodes, seed,
+-- threads, welch): A on (seed, i), B on (seed + 1, i), Student's or Welch's
+-- test. Or with an options table as the fifth argument: {seed =, threads =,
+-- kind = "student" | "welch" | "paired", confidence =}; "paired" runs both on
+-- (seed, i) and tests the per-episode differences.
 function M.compare(model, a, b, episodes, seed, threads, welch)
+  local o = ffi.new("rover_compare_options")
+  o.version = COMPARE_OPTIONS_VERSION
+  o.confidence = 0.95
+  if type(seed) == "table" then
+    local opts = seed
+    local kind = TTEST_KINDS[opts.kind or "student"]
+    if kind == nil then
+      error(make_error(C.ROVER_E_INVALID_ARGUMENT, "kind = " .. tostring(opts.kind) .. ": use student, welch or paired"))
+    end
+    o.kind = kind
+    o.seed = u64(opts.seed or 0, "seed")
+    o.threads = opts.threads or 0
+    o.confidence = opts.confidence or 0.95
+  else
+    o.kind = welch and 1 or 0
+    o.seed = u64(seed or 0, "seed")
+    o.threads = threads or 0
+  end
   local out = ffi.new("rover_ttest_result")
-  check(C.rover_compare(model:_h(), a:_h(), b:_h(), u64(episodes, "episodes"), u64(seed or 0, "seed"),
-    threads or 0, welch and 1 or 0, out))
+  check(C.rover_compare_ext(model:_h(), a:_h(), b:_h(), u64(episodes, "episodes"), o, out))
   return ttest_table(out)
 end
 
@@ -647,8 +745,38 @@ end
 local Learner = handle_class("Learner", "rover_learner", "rover_learner_destroy")
 M.Learner = Learner
 
+local ALGORITHMS = { mc = 0 }
+local ACTION_SETS = { macro = 0, primitive = 1 }
+
+local function learner_from_options(model, opts)
+  local o = ffi.new("rover_learner_options")
+  check(C.rover_learner_options_init(o, LEARNER_OPTIONS_VERSION))
+  local function enum(map, v, what)
+    if v == nil then return nil end
+    local x = map[v]
+    if x == nil then error(make_error(C.ROVER_E_INVALID_ARGUMENT, what .. " = " .. tostring(v) .. " is not known")) end
+    return x
+  end
+  o.algorithm = enum(ALGORITHMS, opts.algorithm, "algorithm") or o.algorithm
+  o.actions = enum(ACTION_SETS, opts.actions, "actions") or o.actions
+  if opts.abstraction ~= nil then o.abstraction = opts.abstraction:_h() end
+  if opts.seed ~= nil then o.seed = u64(opts.seed, "seed") end
+  if opts.alpha ~= nil then o.alpha = opts.alpha end
+  if opts.epsilon ~= nil then o.epsilon = opts.epsilon end
+  if opts.initial_q ~= nil then o.initial_q = opts.initial_q end
+  local pp = Learner._pptr()
+  check(C.rover_learner_create_ext(pp, model:_h(), o))
+  return Learner._wrap(pp[0])
+end
+
 setmetatable(Learner, {
+  -- Learner(model, abstraction, seed), or Learner(model, {abstraction =,
+  -- seed =, alpha =, epsilon =, initial_q =, algorithm = "mc", actions =
+  -- "macro"}) (every field optional: the paper's settings).
   __call = function(_, model, abstraction, seed)
+    if type(abstraction) == "table" and getmetatable(abstraction) ~= Abstraction then
+      return learner_from_options(model, abstraction)
+    end
     local own = abstraction == nil
     if own then abstraction = Abstraction(model) end
     local pp = Learner._pptr()
@@ -659,12 +787,12 @@ setmetatable(Learner, {
   end,
 })
 
---- Load a learner file; returns the learner and the mismatch warning (or nil).
+--- Load a learner file; returns the learner and the mismatch message (or nil).
 function Learner.load(path, model, allow_model_mismatch)
   local pp = Learner._pptr()
-  check(C.rover_learner_load(pp, model:_h(), path, allow_model_mismatch and LOAD_ALLOW_MODEL_MISMATCH or 0))
-  local warning = ffi.string(C.rover_last_error())
-  return Learner._wrap(pp[0]), (warning ~= "" and warning or nil)
+  local r = new_report()
+  check(C.rover_learner_load_ext(pp, model:_h(), path, allow_model_mismatch and LOAD_ALLOW_MODEL_MISMATCH or 0, r))
+  return Learner._wrap(pp[0]), report_warning(r)
 end
 
 function Learner:set(name, value) check(C.rover_learner_set(self:_h(), name, value)) end

@@ -102,6 +102,98 @@ ROVER_API int rover_batch_step(rover_batch *batch, const int32_t *actions, size_
                                int64_t *abstract_states, double *rewards, uint8_t *terminated,
                                double *episode_returns);
 
+
+/** When a finished episode restarts (rover_batch_options::autoreset). */
+typedef enum rover_autoreset {
+    /** The step after the one that reported terminated resets that
+        environment, ignores its action and reports reward 0 (Gymnasium's
+        NEXT_STEP; the behaviour of rover_batch_create()). */
+    ROVER_AUTORESET_NEXT_STEP = 0,
+    /** The step that ends an episode also starts the next one: its reward,
+        terminated flag and episode return are those of the ending episode,
+        its observation and abstract state those of the new episode's start;
+        the ending observation goes to the step's @c final_obs (Gymnasium's
+        SAME_STEP). */
+    ROVER_AUTORESET_SAME_STEP = 1
+} rover_autoreset;
+
+/** Version of rover_batch_options these headers describe. */
+#define ROVER_BATCH_OPTIONS_VERSION 1
+
+/** Options of rover_batch_create_ext() (see @ref rover_options). */
+typedef struct rover_batch_options {
+    unsigned int version;                  /**< ROVER_BATCH_OPTIONS_VERSION. */
+    int mode;                              /**< A rover_batch_mode (default ROVER_BATCH_PRIMITIVE). */
+    const rover_abstraction *abstraction;  /**< For abstract-state outputs (copied), or NULL (default). */
+    int autoreset;                         /**< A rover_autoreset (default ROVER_AUTORESET_NEXT_STEP). */
+} rover_batch_options;
+
+/** Initialiser of rover_batch_options: every member at its default. */
+#define ROVER_BATCH_OPTIONS_INIT {ROVER_BATCH_OPTIONS_VERSION, ROVER_BATCH_PRIMITIVE, NULL, ROVER_AUTORESET_NEXT_STEP}
+
+/**
+ * @brief Initialise batch options to their defaults.
+ * @param[out] opts The struct to fill.
+ * @param version ROVER_BATCH_OPTIONS_VERSION.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (NULL, unknown version).
+ */
+ROVER_API int rover_batch_options_init(rover_batch_options *opts, unsigned int version);
+
+/**
+ * @brief Create a batch of @p n simulators from options; call
+ *        rover_batch_reset() before stepping.
+ * @param[out] out Receives the handle, owned by the caller (release it with
+ *                 rover_batch_destroy()). Untouched on failure.
+ * @param model The model (its parameters are copied).
+ * @param n Number of environments, 1..ROVER_MAX_BATCH.
+ * @param opts Options, or NULL for the defaults.
+ * @return As rover_batch_create(); ROVER_E_INVALID_ARGUMENT also for an
+ *         unknown autoreset mode.
+ */
+ROVER_API int rover_batch_create_ext(rover_batch **out, const rover_model *model, size_t n,
+                                     const rover_batch_options *opts);
+
+/** Version of rover_batch_step_args these headers describe. */
+#define ROVER_BATCH_STEP_ARGS_VERSION 1
+
+/**
+ * @brief The arrays of one rover_batch_step_ext() call.
+ *
+ * Every array is caller-owned and environment-major with N rows (N *
+ * ROVER_OBS_SIZE doubles for observations); every output may be NULL when
+ * not wanted. Set @c version with ROVER_BATCH_STEP_ARGS_INIT; outputs added
+ * in later versions are then NULL, that is, not written.
+ */
+typedef struct rover_batch_step_args {
+    unsigned int version;        /**< ROVER_BATCH_STEP_ARGS_VERSION. */
+    const int32_t *actions;      /**< In: N actions (rover_action or rover_choice per the mode). */
+    size_t n;                    /**< In: N, the batch size. */
+    double *obs;                 /**< Out: observations after the step. */
+    int64_t *abstract_states;    /**< Out: abstract states after the step (needs an abstraction). */
+    double *rewards;             /**< Out: rewards of the step. */
+    uint8_t *terminated;         /**< Out: 1 where the day ended on this step. */
+    double *episode_returns;     /**< Out: the episode's total reward so far (the final return where terminated is 1). */
+    /** Out: where terminated[i] is 1, row i receives the observation at the
+        end of the day (rows of other environments are left untouched). In
+        the NEXT_STEP mode it equals that step's @c obs row. */
+    double *final_obs;
+} rover_batch_step_args;
+
+/** Initialiser of rover_batch_step_args: no arrays. */
+#define ROVER_BATCH_STEP_ARGS_INIT {ROVER_BATCH_STEP_ARGS_VERSION, NULL, 0, NULL, NULL, NULL, NULL, NULL, NULL}
+
+/**
+ * @brief Step every environment once, with the arrays in a struct.
+ *
+ * In the NEXT_STEP mode the outputs equal those of rover_batch_step() with
+ * the same arrays. Every action is checked before any environment moves.
+ * @param batch The batch (reset at least once).
+ * @param args The arrays.
+ * @return As rover_batch_step(); ROVER_E_INVALID_ARGUMENT also for an
+ *         unknown args version.
+ */
+ROVER_API int rover_batch_step_ext(rover_batch *batch, const rover_batch_step_args *args);
+
 #ifdef __cplusplus
 }
 #endif

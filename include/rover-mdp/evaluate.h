@@ -65,6 +65,72 @@ ROVER_API int rover_evaluate(const rover_model *model, const rover_policy *polic
  */
 ROVER_API int rover_summarize(const double *values, size_t n, rover_summary *out);
 
+
+/**
+ * @defgroup rover_options Options structs
+ * @brief Versioned argument structs for the calls that grow (ROVER_MDP_1.2).
+ *
+ * Each struct starts with an `unsigned int version` member. Initialise it
+ * with its `..._OPTIONS_INIT` macro or its `..._options_init()` function,
+ * then set the members you need: the library reads only the members that
+ * the struct's version has, so a program built against these headers keeps
+ * working with every later 1.x library, and members added later take their
+ * defaults. A version newer than the library knows is refused with
+ * ROVER_E_INVALID_ARGUMENT and a message naming both. Passing NULL for an
+ * options pointer means every default.
+ * @{
+ */
+
+/** Version of rover_evaluate_options these headers describe. */
+#define ROVER_EVALUATE_OPTIONS_VERSION 1
+
+/** Options of rover_evaluate_ext(). */
+typedef struct rover_evaluate_options {
+    unsigned int version;  /**< ROVER_EVALUATE_OPTIONS_VERSION. */
+    uint64_t seed;         /**< Seed of the episodes' streams (default 0). */
+    uint32_t threads;      /**< 0 (default: one per core) to ROVER_MAX_THREADS; the result does not depend on it. */
+    double *returns;       /**< Caller-owned array receiving each episode's return in order, or NULL (default). */
+    size_t returns_len;    /**< Length of @c returns; at least the episode count when @c returns is set. */
+    /** Index of the first episode: the call runs episodes (seed, first_episode + i)
+        for i = 0..episodes-1 (default 0). Splitting a range of episodes over
+        several calls (or machines) and running them all gives every episode's
+        return exactly once, the same as one call would. */
+    uint64_t first_episode;
+} rover_evaluate_options;
+
+/** Initialiser of rover_evaluate_options: every member at its default. */
+#define ROVER_EVALUATE_OPTIONS_INIT {ROVER_EVALUATE_OPTIONS_VERSION, 0, 0, NULL, 0, 0}
+
+/**
+ * @brief Initialise evaluation options to their defaults (as
+ *        ROVER_EVALUATE_OPTIONS_INIT does, for languages without the macro).
+ * @param[out] opts The struct to fill.
+ * @param version ROVER_EVALUATE_OPTIONS_VERSION.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (NULL, unknown version).
+ */
+ROVER_API int rover_evaluate_options_init(rover_evaluate_options *opts, unsigned int version);
+
+/**
+ * @brief Evaluate a policy on @p episodes episodes, with options.
+ *
+ * With default options the result is that of
+ * rover_evaluate(model, policy, episodes, 0, 0, out, NULL, 0); with
+ * @c seed, @c threads and @c returns set, that of rover_evaluate() with the
+ * same arguments, bit for bit.
+ * @param model The model (borrowed for the call).
+ * @param policy The policy (borrowed for the call); see rover_evaluate().
+ * @param episodes Number of episodes, 1..ROVER_MAX_EPISODES.
+ * @param opts Options, or NULL for the defaults.
+ * @param[out] out Receives the statistics. Untouched on failure.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (also when first_episode +
+ *         episodes would pass 2^64); ROVER_E_MISMATCH; ROVER_E_CALLBACK;
+ *         ROVER_E_NO_MEMORY.
+ */
+ROVER_API int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                                 const rover_evaluate_options *opts, rover_summary *out);
+
+/** @} */
+
 #ifdef __cplusplus
 }
 #endif

@@ -208,6 +208,96 @@ ROVER_API int rover_learner_save(const rover_learner *learner, const char *path)
 ROVER_API int rover_learner_load(rover_learner **out, const rover_model *model, const char *path,
                                  uint32_t flags);
 
+
+/** Learning algorithms (rover_learner_options::algorithm). */
+typedef enum rover_learner_algorithm {
+    /** The paper's first-visit Monte Carlo control, the learner of
+        rover_learner_create(). The values of further algorithms are
+        reserved for the learners of later releases. */
+    ROVER_LEARNER_MC = 0
+} rover_learner_algorithm;
+
+/** Action sets a learner (or a planner) decides over. */
+typedef enum rover_action_set {
+    ROVER_ACTIONS_MACRO = 0,    /**< The paper's two-action view: leave or investigate on arrival (rover_choice). */
+    ROVER_ACTIONS_PRIMITIVE = 1 /**< The four primitive actions at every step (rover_action). */
+} rover_action_set;
+
+/** Version of rover_learner_options these headers describe. */
+#define ROVER_LEARNER_OPTIONS_VERSION 1
+
+/** Options of rover_learner_create_ext() (see @ref rover_options). */
+typedef struct rover_learner_options {
+    unsigned int version;  /**< ROVER_LEARNER_OPTIONS_VERSION. */
+    int algorithm;         /**< A rover_learner_algorithm (default ROVER_LEARNER_MC). */
+    /** A rover_action_set (default ROVER_ACTIONS_MACRO). ROVER_LEARNER_MC
+        learns over the macro only; ROVER_ACTIONS_PRIMITIVE is refused with
+        ROVER_E_INVALID_ARGUMENT until a learner over the primitive actions
+        is available. */
+    int actions;
+    /** The abstraction (copied; borrowed for the call), or NULL (default)
+        for the paper's: 6 time bins x 10 importance values. */
+    const rover_abstraction *abstraction;
+    uint64_t seed;         /**< Seed of the learning episodes (default 0). */
+    double alpha;          /**< Learning rate, in (0, 1] (default 0.01, the paper's). */
+    double epsilon;        /**< Exploration probability, in [0, 1] (default 0.3, the paper's). */
+    double initial_q;      /**< Initial value of every Q entry, finite (default 0). */
+} rover_learner_options;
+
+/** Initialiser of rover_learner_options: the paper's settings. */
+#define ROVER_LEARNER_OPTIONS_INIT \
+    {ROVER_LEARNER_OPTIONS_VERSION, ROVER_LEARNER_MC, ROVER_ACTIONS_MACRO, NULL, 0, 0.01, 0.3, 0.0}
+
+/**
+ * @brief Initialise learner options to their defaults (the paper's settings).
+ * @param[out] opts The struct to fill.
+ * @param version ROVER_LEARNER_OPTIONS_VERSION.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (NULL, unknown version).
+ */
+ROVER_API int rover_learner_options_init(rover_learner_options *opts, unsigned int version);
+
+/**
+ * @brief Create a learner from options.
+ *
+ * With the defaults and a seed s this is the learner of
+ * rover_learner_create(model, paper abstraction, s): it learns the same Q
+ * table, bit for bit.
+ * @param[out] out Receives the handle, owned by the caller (release it with
+ *                 rover_learner_destroy()). Untouched on failure.
+ * @param model The model (its parameters are copied).
+ * @param opts Options, or NULL for the defaults.
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT (a setting out of range, an
+ *         unknown algorithm or action set, one the algorithm does not
+ *         support), ROVER_E_MISMATCH (abstraction made for a model with other
+ *         ranges) or ROVER_E_NO_MEMORY.
+ */
+ROVER_API int rover_learner_create_ext(rover_learner **out, const rover_model *model,
+                                       const rover_learner_options *opts);
+
+/**
+ * @brief The learner's current settings as options (the abstraction member
+ *        is set to NULL: read it with rover_learner_abstraction()).
+ * @param learner The learner.
+ * @param[in,out] opts Its @c version set by the caller (as by
+ *                rover_learner_options_init()); the members of that version
+ *                are filled.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_learner_options_get(const rover_learner *learner, rover_learner_options *opts);
+
+/**
+ * @brief Load a learner, reporting a model mismatch through @p report
+ *        instead of the error channel (see rover_policy_load_ext()).
+ * @param[out] out Receives the learner, owned by the caller. Untouched on failure.
+ * @param model The model to continue learning on.
+ * @param path The file.
+ * @param flags 0 or ROVER_LOAD_ALLOW_MODEL_MISMATCH.
+ * @param[in,out] report Its @c version set by the caller; filled on success. May be NULL.
+ * @return As rover_learner_load(); ROVER_E_INVALID_ARGUMENT for an unknown report version.
+ */
+ROVER_API int rover_learner_load_ext(rover_learner **out, const rover_model *model, const char *path, uint32_t flags,
+                                     rover_load_report *report);
+
 #ifdef __cplusplus
 }
 #endif

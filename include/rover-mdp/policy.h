@@ -267,6 +267,47 @@ ROVER_API int rover_policy_save(const rover_policy *policy, const rover_model *m
 ROVER_API int rover_policy_load(rover_policy **out, const rover_model *model, const char *path,
                                 uint32_t flags);
 
+
+/** Version of rover_load_report these headers describe. */
+#define ROVER_LOAD_REPORT_VERSION 1
+
+/**
+ * @brief What a successful load has to report (ROVER_MDP_1.2).
+ *
+ * The caller sets @c version (ROVER_LOAD_REPORT_INIT); the loader fills the
+ * rest. The *_ext loaders report through this struct only: a successful call
+ * never leaves a message in rover_last_error().
+ */
+typedef struct rover_load_report {
+    unsigned int version;        /**< In: ROVER_LOAD_REPORT_VERSION. */
+    /** Out: 1 when the file was made for another model (its fingerprint
+        differs from the model's), which ROVER_LOAD_ALLOW_MODEL_MISMATCH
+        allowed; 0 otherwise. */
+    int model_mismatch;
+    uint64_t file_fingerprint;   /**< Out: the model fingerprint the file records (0 if it is not 16 hex digits). */
+    uint64_t model_fingerprint;  /**< Out: the fingerprint of the model given to the loader. */
+    char message[512];           /**< Out: a sentence on what there is to report, NUL-terminated; empty when nothing. */
+} rover_load_report;
+
+/** Initialiser of rover_load_report. */
+#define ROVER_LOAD_REPORT_INIT {ROVER_LOAD_REPORT_VERSION, 0, 0, 0, {0}}
+
+/**
+ * @brief Load a policy, reporting a model mismatch through @p report
+ *        instead of the error channel.
+ *
+ * Exactly rover_policy_load(), except that on success rover_last_error() is
+ * left as it was and what there is to report is in @p report.
+ * @param[out] out Receives the policy, owned by the caller. Untouched on failure.
+ * @param model The model the policy will be used with.
+ * @param path The file.
+ * @param flags 0 or ROVER_LOAD_ALLOW_MODEL_MISMATCH.
+ * @param[in,out] report Its @c version set by the caller; filled on success. May be NULL.
+ * @return As rover_policy_load(); ROVER_E_INVALID_ARGUMENT for an unknown report version.
+ */
+ROVER_API int rover_policy_load_ext(rover_policy **out, const rover_model *model, const char *path, uint32_t flags,
+                                    rover_load_report *report);
+
 #ifdef __cplusplus
 }
 #endif

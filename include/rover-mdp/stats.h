@@ -17,7 +17,11 @@ extern "C" {
 /** Which two-sample t-test to run. */
 typedef enum rover_ttest_kind {
     ROVER_TTEST_STUDENT = 0, /**< Student's test with pooled (equal) variances: the paper's "standard" test. */
-    ROVER_TTEST_WELCH = 1    /**< Welch's test with unequal variances and Welch-Satterthwaite degrees of freedom. */
+    ROVER_TTEST_WELCH = 1,   /**< Welch's test with unequal variances and Welch-Satterthwaite degrees of freedom. */
+    /** Paired test on per-episode differences, for two policies run on the
+        same episodes (common random numbers); only rover_compare_ext()
+        takes it (ROVER_MDP_1.2). */
+    ROVER_TTEST_PAIRED = 2
 } rover_ttest_kind;
 
 /** Result of a two-sample t-test of A against B. The layout is frozen within an ABI major. */
@@ -98,6 +102,56 @@ ROVER_API int rover_t_two_sided_p(double t, double df, double *out);
 ROVER_API int rover_compare(const rover_model *model, const rover_policy *a, const rover_policy *b,
                             uint64_t episodes, uint64_t seed, uint32_t threads, int kind,
                             rover_ttest_result *out);
+
+
+/** Version of rover_compare_options these headers describe. */
+#define ROVER_COMPARE_OPTIONS_VERSION 1
+
+/** Options of rover_compare_ext() (see @ref rover_options). */
+typedef struct rover_compare_options {
+    unsigned int version; /**< ROVER_COMPARE_OPTIONS_VERSION. */
+    /** A rover_ttest_kind (default ROVER_TTEST_STUDENT). With Student or
+        Welch, A runs episodes (seed, i) and B the independent episodes
+        (seed + 1, i), as rover_compare() does. With ROVER_TTEST_PAIRED both
+        run episodes (seed, i): common random numbers, which removes the
+        day-to-day variation that the two policies share from the test. */
+    int kind;
+    double confidence;    /**< Level of the interval of the difference, in (0, 1) (default 0.95). */
+    uint64_t seed;        /**< Seed (default 0). */
+    uint32_t threads;     /**< As for rover_evaluate() (default 0); the result does not depend on it. */
+} rover_compare_options;
+
+/** Initialiser of rover_compare_options: every member at its default. */
+#define ROVER_COMPARE_OPTIONS_INIT {ROVER_COMPARE_OPTIONS_VERSION, ROVER_TTEST_STUDENT, 0.95, 0, 0}
+
+/**
+ * @brief Initialise comparison options to their defaults.
+ * @param[out] opts The struct to fill.
+ * @param version ROVER_COMPARE_OPTIONS_VERSION.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (NULL, unknown version).
+ */
+ROVER_API int rover_compare_options_init(rover_compare_options *opts, unsigned int version);
+
+/**
+ * @brief Compare two policies and test the difference, with options.
+ *
+ * With Student or Welch and confidence 0.95 the result equals rover_compare()
+ * with the same seed, threads and kind, bit for bit. With ROVER_TTEST_PAIRED
+ * the result's @c a and @c b are the summaries of the two policies on the
+ * same episodes, @c difference is the mean of the per-episode differences
+ * A - B (mean(A) - mean(B) up to rounding), @c t, @c df = n - 1, the
+ * p-value and the interval come from those differences.
+ * @param model The model.
+ * @param a Policy A.
+ * @param b Policy B.
+ * @param episodes Episodes per policy, 2..ROVER_MAX_EPISODES.
+ * @param opts Options, or NULL for the defaults.
+ * @param[out] out Receives the result. Untouched on failure.
+ * @return As rover_compare(); ROVER_E_INVALID_ARGUMENT also when every
+ *         paired difference is the same (the t statistic is undefined).
+ */
+ROVER_API int rover_compare_ext(const rover_model *model, const rover_policy *a, const rover_policy *b,
+                                uint64_t episodes, const rover_compare_options *opts, rover_ttest_result *out);
 
 #ifdef __cplusplus
 }

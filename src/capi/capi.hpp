@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eval/evaluate.hpp"
+#include "io/policy_io.hpp"
 #include "learn/mc_learner.hpp"
 #include "model/error.hpp"
 #include "policy/abstraction.hpp"
@@ -47,6 +48,7 @@ struct rover_batch {
     std::vector<rover::Simulator> sims;
     std::vector<std::uint8_t> pending_reset;  // next-step autoreset
     int mode;
+    int autoreset = ROVER_AUTORESET_NEXT_STEP;
     bool was_reset = false;
 };
 
@@ -86,7 +88,16 @@ int guard(const char *function, Body &&body) noexcept {
 }
 
 void check_episodes(std::uint64_t episodes, std::uint64_t min_episodes = 1);
+// Versioned structs (options, reports, step arguments): 1..known are read,
+// anything else (0: never initialised; above: newer headers than this
+// library) is refused with a message naming both. Every struct is at its
+// version 1, so the callers copy it whole; the release that adds a version 2
+// must copy only the members of the caller's version (a version-1 struct is
+// shorter than the library's).
+void check_struct_version(unsigned version, unsigned known, const char *type);
 void check_threads(std::uint32_t threads);
+// Copies an io::LoadReport into the caller's struct (already version-checked).
+void fill_report(const io::LoadReport &from, rover_load_report &to) noexcept;
 void to_c(const Summary &s, rover_summary &out);
 Summary from_c(const rover_summary &s, const char *name);
 

@@ -24,11 +24,29 @@ void check_episodes(std::uint64_t episodes, std::uint64_t min_episodes) {
     }
 }
 
+void check_struct_version(unsigned version, unsigned known, const char *type) {
+    if (version == 0) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string(type) + " has version 0: initialise it with its _INIT macro or _init() function");
+    }
+    if (version > known) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string(type) + " version " + std::to_string(version) +
+                                           " is newer than this library knows (" + std::to_string(known) +
+                                           "): the program was built against newer headers");
+    }
+}
+
 void check_threads(std::uint32_t threads) {
     if (threads > ROVER_MAX_THREADS) {
         fail(ROVER_E_INVALID_ARGUMENT, "threads = " + std::to_string(threads) + " is outside [0, " +
                                            std::to_string(ROVER_MAX_THREADS) + "] (0: one per core)");
     }
+}
+
+void fill_report(const io::LoadReport &from, rover_load_report &to) noexcept {
+    to.model_mismatch = from.model_mismatch ? 1 : 0;
+    to.file_fingerprint = from.file_fingerprint;
+    to.model_fingerprint = from.model_fingerprint;
+    std::snprintf(to.message, sizeof to.message, "%s", from.warning.c_str());
 }
 
 void to_c(const Summary &s, rover_summary &out) {

@@ -11,6 +11,13 @@ using namespace rover::capi;
 
 namespace {
 
+void check_paired(int kind) {
+    if (kind != ROVER_TTEST_STUDENT && kind != ROVER_TTEST_WELCH && kind != ROVER_TTEST_PAIRED) {
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "kind = " + std::to_string(kind) + " is not a rover_ttest_kind (0 Student, 1 Welch, 2 paired)");
+    }
+}
+
 void check_kind(int kind) {
     if (kind != ROVER_TTEST_STUDENT && kind != ROVER_TTEST_WELCH) {
         fail(ROVER_E_INVALID_ARGUMENT, "kind = " + std::to_string(kind) + " is not a rover_ttest_kind (0 Student, 1 Welch)");
@@ -149,6 +156,77 @@ int rover_compare(const rover_model *model, const rover_policy *a, const rover_p
         Summary sa = evaluate(m.model, pa, episodes, seed, threads, nullptr);
         Summary sb = evaluate(m.model, pb, episodes, seed + 1, threads, nullptr);
         to_c(checked_ttest(sa, sb, kind == ROVER_TTEST_WELCH, 0.95), *out);
+    });
+}
+
+int rover_evaluate_options_init(rover_evaluate_options *opts, unsigned int version) {
+    return guard(__func__, [&] {
+        require(opts, "opts");
+        check_struct_version(version, ROVER_EVALUATE_OPTIONS_VERSION, "rover_evaluate_options");
+        *opts = rover_evaluate_options ROVER_EVALUATE_OPTIONS_INIT;
+        opts->version = version;
+    });
+}
+
+int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                       const rover_evaluate_options *opts, rover_summary *out) {
+    return guard(__func__, [&] {
+        const rover_model &m = require(model, "model");
+        const Policy &p = require(policy, "policy").policy;
+        require(out, "out");
+        rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
+        if (opts) {
+            check_struct_version(opts->version, ROVER_EVALUATE_OPTIONS_VERSION, "rover_evaluate_options");
+            o = *opts;
+        }
+        check_episodes(episodes);
+        check_threads(o.threads);
+        if (o.returns && o.returns_len < episodes) {
+            fail(ROVER_E_INVALID_ARGUMENT, "returns_len = " + std::to_string(o.returns_len) +
+                                               " is smaller than episodes = " + std::to_string(episodes));
+        }
+        if (o.first_episode > UINT64_MAX - episodes) {
+            fail(ROVER_E_INVALID_ARGUMENT, "first_episode = " + std::to_string(o.first_episode) + " plus episodes = " +
+                                               std::to_string(episodes) + " passes the last episode index 2^64 - 1");
+        }
+        to_c(evaluate(m.model, p, episodes, o.seed, o.threads, o.returns, o.first_episode), *out);
+    });
+}
+
+int rover_compare_options_init(rover_compare_options *opts, unsigned int version) {
+    return guard(__func__, [&] {
+        require(opts, "opts");
+        check_struct_version(version, ROVER_COMPARE_OPTIONS_VERSION, "rover_compare_options");
+        *opts = rover_compare_options ROVER_COMPARE_OPTIONS_INIT;
+        opts->version = version;
+    });
+}
+
+int rover_compare_ext(const rover_model *model, const rover_policy *a, const rover_policy *b, uint64_t episodes,
+                      const rover_compare_options *opts, rover_ttest_result *out) {
+    return guard(__func__, [&] {
+        const rover_model &m = require(model, "model");
+        const Policy &pa = require(a, "a").policy;
+        const Policy &pb = require(b, "b").policy;
+        require(out, "out");
+        rover_compare_options o = ROVER_COMPARE_OPTIONS_INIT;
+        if (opts) {
+            check_struct_version(opts->version, ROVER_COMPARE_OPTIONS_VERSION, "rover_compare_options");
+            o = *opts;
+        }
+        check_episodes(episodes, 2);
+        check_threads(o.threads);
+        check_paired(o.kind);
+        if (!(o.confidence > 0.0 && o.confidence < 1.0)) {
+            fail(ROVER_E_INVALID_ARGUMENT, "confidence = " + format_double(o.confidence) + " must lie in (0, 1)");
+        }
+        if (o.kind == ROVER_TTEST_PAIRED) {
+            to_c(paired_ttest(evaluate_paired(m.model, pa, pb, episodes, o.seed, o.threads), o.confidence), *out);
+            return;
+        }
+        Summary sa = evaluate(m.model, pa, episodes, o.seed, o.threads, nullptr);
+        Summary sb = evaluate(m.model, pb, episodes, o.seed + 1, o.threads, nullptr);
+        to_c(checked_ttest(sa, sb, o.kind == ROVER_TTEST_WELCH, o.confidence), *out);
     });
 }
 

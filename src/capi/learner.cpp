@@ -24,6 +24,14 @@ void check_len(std::size_t len, std::size_t need, bool exact) {
     }
 }
 
+void check_settings(double alpha, double epsilon, double initial_q) {
+    if (!(alpha > 0.0 && alpha <= 1.0)) fail(ROVER_E_INVALID_ARGUMENT, "alpha = " + format_double(alpha) + " is outside (0, 1]");
+    if (!(epsilon >= 0.0 && epsilon <= 1.0)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "epsilon = " + format_double(epsilon) + " is outside [0, 1]");
+    }
+    if (!std::isfinite(initial_q)) fail(ROVER_E_INVALID_ARGUMENT, "initial_q = " + format_double(initial_q) + " is not finite");
+}
+
 }  // namespace
 
 extern "C" {
@@ -211,6 +219,89 @@ int rover_learner_load(rover_learner **out, const rover_model *model, const char
         else set_error("rover_learner_load", report.warning.c_str());
     }
     return rc;
+}
+
+int rover_learner_options_init(rover_learner_options *opts, unsigned int version) {
+    return guard(__func__, [&] {
+        require(opts, "opts");
+        check_struct_version(version, ROVER_LEARNER_OPTIONS_VERSION, "rover_learner_options");
+        *opts = rover_learner_options ROVER_LEARNER_OPTIONS_INIT;
+        opts->version = version;
+    });
+}
+
+int rover_learner_create_ext(rover_learner **out, const rover_model *model, const rover_learner_options *opts) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        const rover_model &m = require(model, "model");
+        rover_learner_options o = ROVER_LEARNER_OPTIONS_INIT;
+        if (opts) {
+            check_struct_version(opts->version, ROVER_LEARNER_OPTIONS_VERSION, "rover_learner_options");
+            o = *opts;
+        }
+        if (o.algorithm != ROVER_LEARNER_MC) {
+            fail(ROVER_E_INVALID_ARGUMENT, "algorithm = " + std::to_string(o.algorithm) +
+                                               " is not a rover_learner_algorithm of this release (0 first-visit Monte Carlo)");
+        }
+        if (o.actions == ROVER_ACTIONS_PRIMITIVE) {
+            fail(ROVER_E_INVALID_ARGUMENT,
+                 "actions = ROVER_ACTIONS_PRIMITIVE: first-visit Monte Carlo (ROVER_LEARNER_MC) learns over the "
+                 "investigate/leave view only (ROVER_ACTIONS_MACRO)");
+        }
+        if (o.actions != ROVER_ACTIONS_MACRO) {
+            fail(ROVER_E_INVALID_ARGUMENT,
+                 "actions = " + std::to_string(o.actions) + " is not a rover_action_set (0 macro, 1 primitive)");
+        }
+        check_settings(o.alpha, o.epsilon, o.initial_q);
+        std::optional<Abstraction> paper;
+        const Abstraction *a = nullptr;
+        if (o.abstraction) {
+            a = &o.abstraction->abstraction;
+            if (!a->fits(*m.model)) fail(ROVER_E_MISMATCH, "the abstraction was made for a model with other ranges");
+        } else {
+            paper.emplace(*m.model, 6, 1, 1, 1);
+            a = &*paper;
+        }
+        auto l = std::make_unique<rover_learner>();
+        l->learner = std::make_unique<McLearner>(m.model, *a, o.seed);
+        l->learner->settings.alpha = o.alpha;
+        l->learner->settings.epsilon = o.epsilon;
+        if (o.initial_q != 0.0) l->learner->reset_q(o.initial_q);
+        *out = l.release();
+    });
+}
+
+int rover_learner_options_get(const rover_learner *learner, rover_learner_options *opts) {
+    return guard(__func__, [&] {
+        const McLearner &l = learner_of(learner);
+        require(opts, "opts");
+        check_struct_version(opts->version, ROVER_LEARNER_OPTIONS_VERSION, "rover_learner_options");
+        rover_learner_options o = ROVER_LEARNER_OPTIONS_INIT;
+        o.version = opts->version;
+        o.seed = l.seed();
+        o.alpha = l.settings.alpha;
+        o.epsilon = l.settings.epsilon;
+        o.initial_q = l.settings.initial_q;
+        *opts = o;
+    });
+}
+
+int rover_learner_load_ext(rover_learner **out, const rover_model *model, const char *path, uint32_t flags,
+                           rover_load_report *report) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        const rover_model &m = require(model, "model");
+        require(path, "path");
+        if (report) check_struct_version(report->version, ROVER_LOAD_REPORT_VERSION, "rover_load_report");
+        if (flags & ~ROVER_LOAD_ALLOW_MODEL_MISMATCH) fail(ROVER_E_INVALID_ARGUMENT, "unknown bits in 'flags'");
+        io::LoadOptions opt;
+        opt.allow_model_mismatch = (flags & ROVER_LOAD_ALLOW_MODEL_MISMATCH) != 0;
+        io::LoadReport r;
+        auto h = std::make_unique<rover_learner>();
+        h->learner = io::load_learner(m.model, path, opt, r);
+        if (report) fill_report(r, *report);
+        *out = h.release();
+    });
 }
 
 }  // extern "C"

@@ -216,4 +216,21 @@ int rover_policy_load(rover_policy **out, const rover_model *model, const char *
     return rc;
 }
 
+int rover_policy_load_ext(rover_policy **out, const rover_model *model, const char *path, uint32_t flags,
+                          rover_load_report *report) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        require(path, "path");
+        if (report) check_struct_version(report->version, ROVER_LOAD_REPORT_VERSION, "rover_load_report");
+        if (flags & ~ROVER_LOAD_ALLOW_MODEL_MISMATCH) fail(ROVER_E_INVALID_ARGUMENT, "unknown bits in 'flags'");
+        io::LoadOptions opt;
+        opt.allow_model_mismatch = (flags & ROVER_LOAD_ALLOW_MODEL_MISMATCH) != 0;
+        io::LoadReport r;
+        Policy p = io::load_policy(model_of(model), path, opt, r);
+        auto h = std::make_unique<rover_policy>(rover_policy{std::move(p)});
+        if (report) fill_report(r, *report);
+        *out = h.release();
+    });
+}
+
 }  // extern "C"

@@ -55,11 +55,13 @@ void check_fits(const Model &m, const Policy &p) {
 
 namespace {
 
+// Block boundaries depend on the episode count only.
+std::uint64_t block_size(std::uint64_t episodes) { return std::max<std::uint64_t>(256, (episodes + 4095) / 4096); }
+
 template <class Pol>
 Summary evaluate_with(const ModelPtr &model, const Pol &policy, std::uint64_t episodes, std::uint64_t seed,
-                      unsigned threads, double *returns) {
-    // Block boundaries depend on the episode count only.
-    const std::uint64_t block = std::max<std::uint64_t>(256, (episodes + 4095) / 4096);
+                      unsigned threads, double *returns, std::uint64_t first) {
+    const std::uint64_t block = block_size(episodes);
     const std::uint64_t blocks = (episodes + block - 1) / block;
     std::vector<Moments> parts(blocks);
     parallel_blocks(blocks, resolve_threads(threads), [&](std::uint64_t b) {
@@ -67,7 +69,7 @@ Summary evaluate_with(const ModelPtr &model, const Pol &policy, std::uint64_t ep
         Moments m;
         const std::uint64_t end = std::min(episodes, (b + 1) * block);
         for (std::uint64_t e = b * block; e < end; ++e) {
-            double g = run_episode(sim, policy, seed, e);
+            double g = run_episode(sim, policy, seed, first + e);
             if (returns) returns[e] = g;
             m.add(g);
         }
@@ -78,13 +80,56 @@ Summary evaluate_with(const ModelPtr &model, const Pol &policy, std::uint64_t ep
     return summarize(all);
 }
 
+struct PairedMoments {
+    Moments a, b, d;
+};
+
+template <class PolA, class PolB>
+PairedSummary evaluate_pair_with(const ModelPtr &model, const PolA &pa, const PolB &pb, std::uint64_t episodes,
+                                 std::uint64_t seed, unsigned threads, std::uint64_t first) {
+    const std::uint64_t block = block_size(episodes);
+    const std::uint64_t blocks = (episodes + block - 1) / block;
+    std::vector<PairedMoments> parts(blocks);
+    parallel_blocks(blocks, resolve_threads(threads), [&](std::uint64_t b) {
+        Simulator sim(model);
+        PairedMoments m;
+        const std::uint64_t end = std::min(episodes, (b + 1) * block);
+        for (std::uint64_t e = b * block; e < end; ++e) {
+            double ga = run_episode(sim, pa, seed, first + e);
+            double gb = run_episode(sim, pb, seed, first + e);
+            m.a.add(ga);
+            m.b.add(gb);
+            m.d.add(ga - gb);
+        }
+        parts[b] = m;
+    });
+    PairedMoments all;
+    for (const PairedMoments &m : parts) {
+        all.a.merge(m.a);
+        all.b.merge(m.b);
+        all.d.merge(m.d);
+    }
+    return PairedSummary{summarize(all.a), summarize(all.b), summarize(all.d)};
+}
+
 }  // namespace
 
 Summary evaluate(const ModelPtr &model, const Policy &policy, std::uint64_t episodes, std::uint64_t seed,
-                 unsigned threads, double *returns) {
+                 unsigned threads, double *returns, std::uint64_t first) {
     check_fits(*model, policy);
     return std::visit(
-        [&](const auto &p) { return evaluate_with(model, p, episodes, seed, threads, returns); }, policy);
+        [&](const auto &p) { return evaluate_with(model, p, episodes, seed, threads, returns, first); }, policy);
+}
+
+PairedSummary evaluate_paired(const ModelPtr &model, const Policy &a, const Policy &b, std::uint64_t episodes,
+                              std::uint64_t seed, unsigned threads, std::uint64_t first) {
+    check_fits(*model, a);
+    check_fits(*model, b);
+    return std::visit(
+        [&](const auto &pa, const auto &pb) {
+            return evaluate_pair_with(model, pa, pb, episodes, seed, threads, first);
+        },
+        a, b);
 }
 
 }  // namespace rover

@@ -43,8 +43,18 @@ double run_episode(Simulator &sim, const Pol &policy, std::uint64_t seed, std::u
 // Checks that the policy's abstraction fits the model (ROVER_E_MISMATCH).
 void check_fits(const Model &m, const Policy &p);
 
-// Episodes (seed, 0..episodes-1); returns[i] receives episode i if not null.
+// Episodes (seed, first..first+episodes-1); returns[i] receives episode
+// first + i if not null. The caller checks that the range does not wrap.
 Summary evaluate(const ModelPtr &model, const Policy &policy, std::uint64_t episodes, std::uint64_t seed,
-                 unsigned threads, double *returns);
+                 unsigned threads, double *returns, std::uint64_t first = 0);
+
+// Both policies on the same episodes (common random numbers): the summaries
+// of A, of B and of the per-episode differences A - B. A's and B's equal
+// those of evaluate() on the same episodes, bit for bit.
+struct PairedSummary {
+    Summary a, b, difference;
+};
+PairedSummary evaluate_paired(const ModelPtr &model, const Policy &a, const Policy &b, std::uint64_t episodes,
+                              std::uint64_t seed, unsigned threads, std::uint64_t first = 0);
 
 }  // namespace rover

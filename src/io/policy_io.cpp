@@ -72,11 +72,25 @@ void check_header(const json &doc, const char *format, const std::string &origin
     }
 }
 
+std::uint64_t parse_fingerprint(const std::string &hex) {
+    if (hex.size() != 16) return 0;
+    std::uint64_t v = 0;
+    for (char c : hex) {
+        int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : -1;
+        if (d < 0) return 0;
+        v = v << 4 | static_cast<std::uint64_t>(d);
+    }
+    return v;
+}
+
 void check_fingerprint(const json &doc, const Model &m, const std::string &origin, LoadOptions opt,
                        LoadReport &report) {
     const std::string fp = get_member(doc, "model_fingerprint", json::value_t::string, origin).get<std::string>();
     const std::string mine = fingerprint_hex(m.params.fingerprint());
+    report.model_fingerprint = m.params.fingerprint();
+    report.file_fingerprint = parse_fingerprint(fp);
     if (fp == mine) return;
+    report.model_mismatch = true;
     std::string msg = origin + ": made for the model with fingerprint " + fp + ", but this model's is " + mine;
     if (!opt.allow_model_mismatch) fail(ROVER_E_MISMATCH, msg + " (allow it explicitly to load anyway)");
     report.warning = "warning: " + msg;

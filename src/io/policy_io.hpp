@@ -13,9 +13,13 @@ struct LoadOptions {
     bool allow_model_mismatch = false;
 };
 
-// The warning left when a mismatch was allowed (empty otherwise).
+// What a successful load has to report: a mismatch that was allowed
+// (warning empty otherwise), and the fingerprints compared.
 struct LoadReport {
     std::string warning;
+    bool model_mismatch = false;
+    std::uint64_t file_fingerprint = 0;  // 0 when the file's is not 16 hex digits
+    std::uint64_t model_fingerprint = 0;
 };
 
 void save_policy(const Policy &p, const Model &m, const std::string &path);

@@ -55,4 +55,31 @@ TTest ttest(const Summary &a, const Summary &b, bool welch, double confidence) {
     return r;
 }
 
+TTest paired_ttest(const PairedSummary &s, double confidence) {
+    const Summary &d = s.difference;
+    if (d.episodes < 2) fail(ROVER_E_INVALID_ARGUMENT, "a paired test needs at least 2 pairs");
+    if (!(confidence > 0.0 && confidence < 1.0)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "confidence = " + format_double(confidence) + " must lie in (0, 1)");
+    }
+    if (!std::isfinite(d.mean) || !std::isfinite(d.sd)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "the differences' variance overflows a double: the t statistic cannot be computed");
+    }
+    if (!(d.se > 0.0)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "every paired difference is the same: the t statistic is undefined");
+    }
+    const double df = static_cast<double>(d.episodes) - 1.0;
+    TTest r{};
+    r.a = s.a;
+    r.b = s.b;
+    r.difference = d.mean;
+    r.t = d.mean / d.se;
+    r.df = df;
+    r.p_value = t_two_sided_p(r.t, df);
+    const double h = t_quantile(0.5 + confidence / 2.0, df) * d.se;
+    r.ci_low = d.mean - h;
+    r.ci_high = d.mean + h;
+    r.confidence = confidence;
+    return r;
+}
+
 }  // namespace rover

@@ -286,6 +286,51 @@ test("t-test and compare", function()
   raises("ROVER_E_INVALID_ARGUMENT", rover.ttest, { 1 }, { 1, 2 })
 end)
 
+test("options tables (the ROVER_MDP_1.2 calls)", function()
+  local m = rover.Model()
+  local p3, p6 = rover.ThresholdPolicy(3), rover.ThresholdPolicy(6)
+  -- evaluate: the options table gives the positional call's result; first_episode shifts the range.
+  local pos = rover.evaluate(m, p3, 500, 9, 1, true)
+  local opt = rover.evaluate(m, p3, 500, { seed = 9, threads = 2, returns = true })
+  assert(pos.mean == opt.mean and pos.sd == opt.sd)
+  local tail = rover.evaluate(m, p3, 499, { seed = 9, first_episode = 1, returns = true })
+  for i = 1, 499 do assert(tail.returns[i] == pos.returns[i + 1]) end
+  raises("ROVER_E_INVALID_ARGUMENT", rover.evaluate, m, p3, 10, { first_episode = 0xFFFFFFFFFFFFFFFFULL })
+  -- compare: positional and table forms agree; paired runs both on the same episodes.
+  local c1 = rover.compare(m, p3, p6, 800, 4, 1, true)
+  local c2 = rover.compare(m, p3, p6, 800, { seed = 4, kind = "welch" })
+  assert(c1.t == c2.t and c1.df == c2.df)
+  local pr = rover.compare(m, p3, p6, 800, { seed = 4, kind = "paired", confidence = 0.9 })
+  local ea = rover.evaluate(m, p3, 800, 4)
+  assert(pr.a.mean == ea.mean and pr.df == 799 and pr.confidence == 0.9)
+  assert(math.abs(pr.difference - (pr.a.mean - pr.b.mean)) < 1e-9)
+  raises("ROVER_E_INVALID_ARGUMENT", rover.compare, m, p3, p3, 100, { kind = "paired" })
+  raises("ROVER_E_INVALID_ARGUMENT", rover.compare, m, p3, p6, 100, { kind = "bayes" })
+  -- Learner options: the defaults are the paper's learner.
+  local a, b = rover.Learner(m, nil, 5), rover.Learner(m, { seed = 5 })
+  a:run(300)
+  b:run(300)
+  local qa, qb = a:q(), b:q()
+  for s = 1, #qa do assert(qa[s][1] == qb[s][1] and qa[s][2] == qb[s][2]) end
+  local fine = rover.Learner(m, { abstraction = rover.Abstraction(m, 12, 2), alpha = 0.1, initial_q = 1.5 })
+  assert(fine:n_states() == 240 and fine:get("alpha") == 0.1 and fine:get("initial_q") == 1.5)
+  raises("ROVER_E_INVALID_ARGUMENT", rover.Learner, m, { actions = "primitive" })
+  raises("ROVER_E_INVALID_ARGUMENT", rover.Learner, m, { algorithm = "td" })
+  raises("ROVER_E_INVALID_ARGUMENT", rover.Learner, m, { epsilon = 2 })
+  -- Loaders: the mismatch message comes from the load report.
+  local path = tmpname()
+  a:save(path)
+  local other = rover.Model { wait_recharge_rate = 0.2 }
+  local _, none = rover.load_policy(path, m)
+  assert(none == nil)
+  local pol, warning = rover.load_policy(path, other, true)
+  assert(pol and warning:find("fingerprint"), tostring(warning))
+  local l2, w2 = rover.Learner.load(path, other, true)
+  assert(l2:episodes() == 300 and w2:find("fingerprint"))
+  raises("ROVER_E_MISMATCH", rover.load_policy, path, other)
+  os.remove(path)
+end)
+
 test("close, close twice, use after close", function()
   local m = rover.Model()
   local objs = { m, rover.Simulator(m, 1), rover.Abstraction(m), rover.ThresholdPolicy(2), rover.Learner(m) }

@@ -90,6 +90,93 @@ class TTestResult_c(Structure):
     ]
 
 
+class EvaluateOptions_c(Structure):
+    """struct rover_evaluate_options (evaluate.h), version 1."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint),
+        ("seed", c_uint64),
+        ("threads", c_uint32),
+        ("returns", POINTER(c_double)),
+        ("returns_len", c_size_t),
+        ("first_episode", c_uint64),
+    ]
+
+
+class CompareOptions_c(Structure):
+    """struct rover_compare_options (stats.h), version 1."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint),
+        ("kind", c_int),
+        ("confidence", c_double),
+        ("seed", c_uint64),
+        ("threads", c_uint32),
+    ]
+
+
+class LearnerOptions_c(Structure):
+    """struct rover_learner_options (learner.h), version 1."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint),
+        ("algorithm", c_int),
+        ("actions", c_int),
+        ("abstraction", c_void_p),
+        ("seed", c_uint64),
+        ("alpha", c_double),
+        ("epsilon", c_double),
+        ("initial_q", c_double),
+    ]
+
+
+class BatchOptions_c(Structure):
+    """struct rover_batch_options (batch.h), version 1."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint),
+        ("mode", c_int),
+        ("abstraction", c_void_p),
+        ("autoreset", c_int),
+    ]
+
+
+class BatchStepArgs_c(Structure):
+    """struct rover_batch_step_args (batch.h), version 1."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint),
+        ("actions", POINTER(c_int32)),
+        ("n", c_size_t),
+        ("obs", POINTER(c_double)),
+        ("abstract_states", POINTER(c_int64)),
+        ("rewards", POINTER(c_double)),
+        ("terminated", POINTER(c_uint8)),
+        ("episode_returns", POINTER(c_double)),
+        ("final_obs", POINTER(c_double)),
+    ]
+
+
+class LoadReport_c(Structure):
+    """struct rover_load_report (policy.h), version 1."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint),
+        ("model_mismatch", c_int),
+        ("file_fingerprint", c_uint64),
+        ("model_fingerprint", c_uint64),
+        ("message", ctypes.c_char * 512),
+    ]
+
+
+EVALUATE_OPTIONS_VERSION = COMPARE_OPTIONS_VERSION = LEARNER_OPTIONS_VERSION = 1
+BATCH_OPTIONS_VERSION = BATCH_STEP_ARGS_VERSION = LOAD_REPORT_VERSION = 1
+TTEST_PAIRED = 2
+LEARNER_MC = 0
+ACTIONS_MACRO, ACTIONS_PRIMITIVE = 0, 1
+AUTORESET_NEXT_STEP, AUTORESET_SAME_STEP = 0, 1
+
+
 # typedef int (*rover_policy_fn)(const double *obs, size_t obs_len, size_t abstract_state, void *user_data);
 POLICY_FN = CFUNCTYPE(c_int, POINTER(c_double), c_size_t, c_size_t, c_void_p)
 # typedef int (*rover_progress_fn)(uint64_t, uint64_t, double, double, void *);
@@ -196,6 +283,19 @@ _PROTOTYPES = {
     "rover_batch_size": (c_int, [H, P_SZ]),
     "rover_batch_reset": (c_int, [H, c_uint64, P_D, c_size_t, P_I64, c_size_t]),
     "rover_batch_step": (c_int, [H, P_I32, c_size_t, P_D, P_I64, P_D, P_U8, P_D]),
+    # ROVER_MDP_1.2: the options structs
+    "rover_evaluate_options_init": (c_int, [POINTER(EvaluateOptions_c), ctypes.c_uint]),
+    "rover_evaluate_ext": (c_int, [H, H, c_uint64, POINTER(EvaluateOptions_c), P_SUM]),
+    "rover_compare_options_init": (c_int, [POINTER(CompareOptions_c), ctypes.c_uint]),
+    "rover_compare_ext": (c_int, [H, H, H, c_uint64, POINTER(CompareOptions_c), P_TT]),
+    "rover_learner_options_init": (c_int, [POINTER(LearnerOptions_c), ctypes.c_uint]),
+    "rover_learner_create_ext": (c_int, [P_H, H, POINTER(LearnerOptions_c)]),
+    "rover_learner_options_get": (c_int, [H, POINTER(LearnerOptions_c)]),
+    "rover_learner_load_ext": (c_int, [P_H, H, c_char_p, c_uint32, POINTER(LoadReport_c)]),
+    "rover_policy_load_ext": (c_int, [P_H, H, c_char_p, c_uint32, POINTER(LoadReport_c)]),
+    "rover_batch_options_init": (c_int, [POINTER(BatchOptions_c), ctypes.c_uint]),
+    "rover_batch_create_ext": (c_int, [P_H, H, c_size_t, POINTER(BatchOptions_c)]),
+    "rover_batch_step_ext": (c_int, [H, POINTER(BatchStepArgs_c)]),
 }
 
 
