@@ -1,9 +1,14 @@
 cmake_minimum_required(VERSION 3.25)
 
+# The project's home page, for the packages' Homepage field, the copyright
+# file and rover-mdp.pc. Empty (the default): those fields are left out
+# rather than filled with a placeholder.
+set(ROVER_HOMEPAGE "" CACHE STRING "Home page URL of rover-mdp (empty: none is recorded)")
+
 project(rover-mdp
   VERSION 1.2.0
   DESCRIPTION "Planetary rover control as a Markov decision process: simulator, policies and Monte Carlo learning behind a stable C ABI"
-  HOMEPAGE_URL "https://example.invalid/rover-mdp"
+  HOMEPAGE_URL "${ROVER_HOMEPAGE}"
   LANGUAGES C CXX)
 
 # The ABI major is the SONAME suffix. Bump it, and regenerate the ABI
@@ -13,6 +18,15 @@ set(ROVER_ABI_VERSION 1)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 include(GNUInstallDirs)
+# Where the HTML reference and the pages of docs/ are installed (component
+# doc, package rover-mdp-doc); the command's --help and manual pages name it.
+set(ROVER_INSTALL_DOCDIR "${CMAKE_INSTALL_DATAROOTDIR}/doc/rover-mdp-doc"
+    CACHE STRING "Where the HTML reference and the pages of docs/ go (component doc)")
+if(IS_ABSOLUTE "${ROVER_INSTALL_DOCDIR}")
+  set(ROVER_INSTALL_FULL_DOCDIR "${ROVER_INSTALL_DOCDIR}")
+else()
+  set(ROVER_INSTALL_FULL_DOCDIR "${CMAKE_INSTALL_PREFIX}/${ROVER_INSTALL_DOCDIR}")
+endif()
 include(CTest)
 
 option(ROVER_BUILD_STATIC "Also build the static library librover-mdp.a" OFF)

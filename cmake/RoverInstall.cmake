@@ -5,6 +5,7 @@
 #   cli          the rover-mdp command                           -> rover-mdp
 #   python       the rover_mdp Python package                    -> python3-rover-mdp
 #   lua          the rover_mdp LuaJIT module                     -> lua-rover-mdp
+#   doc          HTML reference, docs/*.md, CHANGELOG.md         -> rover-mdp-doc
 # Debian package names in cmake/RoverPackaging.cmake.
 include(CMakePackageConfigHelpers)
 
@@ -14,6 +15,10 @@ set(ROVER_INSTALL_PYTHONDIR "lib/python3/dist-packages"
     CACHE STRING "Where the rover_mdp Python package goes (Debian's dist-packages layout)")
 set(ROVER_INSTALL_LUADIR "${CMAKE_INSTALL_DATADIR}/lua/5.1"
     CACHE STRING "Where rover_mdp.lua goes (LuaJIT is a Lua 5.1)")
+set(ROVER_INSTALL_BASH_COMPLETIONDIR "${CMAKE_INSTALL_DATADIR}/bash-completion/completions"
+    CACHE STRING "Where the bash completion of rover-mdp goes (bash-completion loads it on demand)")
+# ROVER_INSTALL_DOCDIR (the documentation package's directory, which the
+# manual pages and --help name) is set in the top-level CMakeLists.txt.
 
 install(TARGETS rover-mdp
   EXPORT rover-mdp-targets
@@ -36,6 +41,22 @@ if(TARGET rover-mdp-static)
     NAMESPACE rover-mdp::
     DESTINATION ${ROVER_INSTALL_CMAKEDIR}
     COMPONENT development)
+  # CPack strips shared libraries and executables (CPACK_STRIP_FILES), not
+  # archives: strip the packaged one too, with the options dh_strip uses for
+  # static libraries (cmake --install --strip does it as well).
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+    set(_rover_static_path "${CMAKE_INSTALL_LIBDIR}/$<TARGET_FILE_NAME:rover-mdp-static>")
+  else()
+    set(_rover_static_path "\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/$<TARGET_FILE_NAME:rover-mdp-static>")
+  endif()
+  install(CODE "if(CMAKE_INSTALL_DO_STRIP)
+  execute_process(COMMAND \"${CMAKE_STRIP}\" --strip-debug --remove-section=.comment --remove-section=.note
+                          --enable-deterministic-archives
+                          \"\$ENV{DESTDIR}${_rover_static_path}\" RESULT_VARIABLE _rover_rc)
+  if(NOT _rover_rc EQUAL 0)
+    message(FATAL_ERROR \"strip of the static library failed\")
+  endif()
+endif()" COMPONENT development)
 endif()
 
 install(FILES ${ROVER_PUBLIC_HEADERS} ${ROVER_GENERATED_HEADERS}
@@ -47,6 +68,13 @@ install(EXPORT rover-mdp-targets
   DESTINATION ${ROVER_INSTALL_CMAKEDIR}
   COMPONENT development)
 
+# The C++ runtime a C-only consumer of the static library links by name
+# (rover-mdp-config.cmake); empty for a compiler whose runtime is not known.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(ROVER_CXX_RUNTIME_LIBS "stdc++;m")
+else()
+  set(ROVER_CXX_RUNTIME_LIBS "")
+endif()
 configure_package_config_file(
   ${PROJECT_SOURCE_DIR}/cmake/rover-mdp-config.cmake.in
   ${PROJECT_BINARY_DIR}/cmake/rover-mdp-config.cmake
@@ -73,16 +101,32 @@ install(SCRIPT ${PROJECT_BINARY_DIR}/cmake/RoverInstallPkgConfig.cmake COMPONENT
 # to know that it exists.
 if(TARGET rover-mdp-cli)
   set(ROVER_HAVE_CLI ON)
-  # Its manual page, made from its --help output (cmake/RoverManPage.cmake).
-  set(_rover_man ${PROJECT_BINARY_DIR}/man/rover-mdp.1.gz)
-  add_custom_command(OUTPUT ${_rover_man}
-    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rover-mdp-cli> -DOUT=${_rover_man}
-            -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake
-    DEPENDS rover-mdp-cli ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake
-    COMMENT "Manual page rover-mdp.1 from rover-mdp --help"
+  # Its manual pages (rover-mdp.1 and one per subcommand) and its bash
+  # completion, made from its --help output (cmake/RoverManPage.cmake,
+  # cmake/RoverCompletion.cmake). The pages point at the installed docs of
+  # rover-mdp-doc.
+  set(ROVER_MAN_DIR ${PROJECT_BINARY_DIR}/man)
+  set(_rover_man_stamp ${ROVER_MAN_DIR}/rover-mdp.1.gz)
+  add_custom_command(OUTPUT ${_rover_man_stamp}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${ROVER_MAN_DIR}
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rover-mdp-cli> -DOUTDIR=${ROVER_MAN_DIR}
+            -DVERSION=${PROJECT_VERSION} -DDOCDIR=${ROVER_INSTALL_FULL_DOCDIR}
+            -P ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake
+    DEPENDS rover-mdp-cli ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake ${PROJECT_SOURCE_DIR}/cmake/RoverCliHelp.cmake
+    COMMENT "Manual pages rover-mdp.1 and rover-mdp-*.1 from rover-mdp --help"
     VERBATIM)
-  add_custom_target(rover-mdp-man ALL DEPENDS ${_rover_man})
-  install(FILES ${_rover_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT cli)
+  add_custom_target(rover-mdp-man ALL DEPENDS ${_rover_man_stamp})
+  install(DIRECTORY ${ROVER_MAN_DIR}/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT cli
+    FILES_MATCHING PATTERN "*.1.gz")
+  set(ROVER_COMPLETION_FILE ${PROJECT_BINARY_DIR}/completion/rover-mdp)
+  add_custom_command(OUTPUT ${ROVER_COMPLETION_FILE}
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rover-mdp-cli> -DOUT=${ROVER_COMPLETION_FILE}
+            -P ${PROJECT_SOURCE_DIR}/cmake/RoverCompletion.cmake
+    DEPENDS rover-mdp-cli ${PROJECT_SOURCE_DIR}/cmake/RoverCompletion.cmake ${PROJECT_SOURCE_DIR}/cmake/RoverCliHelp.cmake
+    COMMENT "bash completion of rover-mdp from rover-mdp --help"
+    VERBATIM)
+  add_custom_target(rover-mdp-completion ALL DEPENDS ${ROVER_COMPLETION_FILE})
+  install(FILES ${ROVER_COMPLETION_FILE} DESTINATION ${ROVER_INSTALL_BASH_COMPLETIONDIR} COMPONENT cli)
 else()
   set(ROVER_HAVE_CLI OFF)
 endif()
@@ -107,3 +151,30 @@ if(EXISTS ${ROVER_LUA_MODULE})
 else()
   set(ROVER_HAVE_LUA OFF)
 endif()
+
+# Documentation: the Doxygen HTML reference (the 'docs' target, which must
+# have been built: scripts/package.sh builds it first), the pages of docs/
+# with their pictures, and the README. OPTIONAL: a build without the
+# reference still installs the pages.
+if(ROVER_BUILD_DOCS)
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/docs/html
+    DESTINATION ${ROVER_INSTALL_DOCDIR}
+    COMPONENT doc
+    OPTIONAL)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/
+    DESTINATION ${ROVER_INSTALL_DOCDIR}
+    COMPONENT doc
+    FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.json")
+  install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${ROVER_INSTALL_DOCDIR} COMPONENT doc)
+  # The doc-base registration of the HTML reference (Debian's documentation index).
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/debian/doc/rover-mdp-doc.doc-base.in
+                 ${PROJECT_BINARY_DIR}/debian/rover-mdp-doc.doc-base @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/debian/rover-mdp-doc.doc-base
+    DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc-base
+    RENAME rover-mdp-doc
+    COMPONENT doc)
+  set(ROVER_HAVE_DOC ON)
+else()
+  set(ROVER_HAVE_DOC OFF)
+endif()
+

@@ -1,23 +1,16 @@
-# cmake -DCLI=<rover-mdp> -DOUT=<rover-mdp.1.gz> -DVERSION=<v> -P RoverManPage.cmake
-# Writes the manual page of the command from its own --help output (the
-# overview and every subcommand's), so the page cannot drift from the
-# program. Built by the target rover-mdp-man (cmake/RoverInstall.cmake).
+# cmake -DCLI=<rover-mdp> -DOUTDIR=<dir> -DVERSION=<v> -DDOCDIR=<dir> -P RoverManPage.cmake
+# Writes the manual pages of the command from its own --help output:
+# rover-mdp.1.gz (the overview and every subcommand's help) and, as git does,
+# rover-mdp-<subcommand>.1.gz for each subcommand (with its own
+# subcommands' help), so the pages cannot drift from the program. Built by the
+# target rover-mdp-man (cmake/RoverInstall.cmake).
 cmake_minimum_required(VERSION 3.25)
-foreach(var CLI OUT VERSION)
+foreach(var CLI OUTDIR VERSION DOCDIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "RoverManPage.cmake: -D${var}=... is missing")
   endif()
 endforeach()
-
-function(help out)
-  execute_process(COMMAND ${CLI} ${ARGN} --help
-    OUTPUT_VARIABLE text ERROR_VARIABLE err RESULT_VARIABLE rc
-    ENCODING UTF-8)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "`${CLI} ${ARGN} --help` failed (${rc}): ${err}")
-  endif()
-  set(${out} "${text}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/RoverCliHelp.cmake)
 
 # Text for a no-fill block: roff must not see a backslash, a leading dot or
 # quote as markup; '-' is written \- so options print as ASCII hyphens.
@@ -29,50 +22,76 @@ function(roff_literal out text)
   set(${out} "${text}" PARENT_SCOPE)
 endfunction()
 
-help(overview)
+function(roff_text out text)
+  string(REPLACE "\\" "\\e" text "${text}")
+  string(REPLACE "-" "\\-" text "${text}")
+  set(${out} "${text}" PARENT_SCOPE)
+endfunction()
+
+# The one-line summary of a help text: its first line.
+function(first_line out text)
+  string(REGEX MATCH "^[^\n]*" line "${text}")
+  set(${out} "${line}" PARENT_SCOPE)
+endfunction()
+
+function(write_page name text)
+  file(WRITE "${OUTDIR}/${name}" "${text}")
+  # gzip -9n: no name or time stamp inside, as Debian wants.
+  execute_process(COMMAND gzip -9nf "${OUTDIR}/${name}" RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "gzip failed on ${OUTDIR}/${name}")
+  endif()
+endfunction()
+
+file(MAKE_DIRECTORY "${OUTDIR}")
+string(TIMESTAMP date "%Y-%m-%d" UTC)
+roff_text(docdir_roff "${DOCDIR}")
+set(see_docs "The HTML reference and the pages of docs/ are in \\fI${docdir_roff}\\fR (package rover\\-mdp\\-doc).\n")
+
+rover_help(overview)
+first_line(first "${overview}")
 # First line: "rover-mdp <version>: <summary>".
-string(REGEX MATCH "^[^\n]*" first "${overview}")
 string(REGEX REPLACE "^rover-mdp [^:]*: *" "" summary "${first}")
 if(summary STREQUAL "" OR summary STREQUAL first)
   set(summary "planetary rover MDP simulator, policies and learner")
 endif()
-string(REPLACE "-" "\\-" summary "${summary}")
+roff_text(summary "${summary}")
+rover_help_subcommands(subcommands "${overview}")
 
-# Subcommands: the indented names under "Subcommands:".
-set(subcommands "")
-if(overview MATCHES "\nSubcommands:\n(.*)$")
-  string(REPLACE "\n" ";" lines "${CMAKE_MATCH_1}")
-  foreach(line IN LISTS lines)
-    if(line MATCHES "^  +([a-z][a-z0-9-]*)( |$)")
-      list(APPEND subcommands "${CMAKE_MATCH_1}")
-    elseif(line MATCHES "^[^ ]")
-      break()
-    endif()
-  endforeach()
-endif()
-
-string(TIMESTAMP date "%Y-%m-%d" UTC)
 roff_literal(body "${overview}")
 set(page ".TH ROVER\\-MDP 1 \"${date}\" \"rover\\-mdp ${VERSION}\" \"User Commands\"\n")
 string(APPEND page ".SH NAME\nrover\\-mdp \\- ${summary}\n")
 string(APPEND page ".SH SYNOPSIS\n.B rover\\-mdp\n[\\fIOPTIONS\\fR] \\fISUBCOMMAND\\fR [\\fIARGS\\fR]\n")
 string(APPEND page ".SH DESCRIPTION\n.nf\n${body}\n.fi\n")
+set(see_also "")
 if(subcommands)
   string(APPEND page ".SH SUBCOMMANDS\n")
   foreach(sub IN LISTS subcommands)
-    help(text ${sub})
-    roff_literal(text "${text}")
+    rover_help(text ${sub})
+    roff_literal(lit "${text}")
     string(REPLACE "-" "\\-" title "${sub}")
-    string(APPEND page ".SS ${title}\n.nf\n${text}\n.fi\n")
+    string(APPEND page ".SS ${title}\n.nf\n${lit}\n.fi\n")
+    list(APPEND see_also "\\fBrover\\-mdp\\-${title}\\fR(1)")
+
+    # The subcommand's own page, with its subcommands' help.
+    first_line(sub_summary "${text}")
+    roff_text(sub_summary "${sub_summary}")
+    string(TOUPPER "${title}" upper)
+    set(sp ".TH ROVER\\-MDP\\-${upper} 1 \"${date}\" \"rover\\-mdp ${VERSION}\" \"User Commands\"\n")
+    string(APPEND sp ".SH NAME\nrover\\-mdp\\-${title} \\- ${sub_summary}\n")
+    string(APPEND sp ".SH SYNOPSIS\n.B rover\\-mdp ${title}\n[\\fIOPTIONS\\fR]\n")
+    string(APPEND sp ".SH DESCRIPTION\n.nf\n${lit}\n.fi\n")
+    rover_help_subcommands(subsubs "${text}")
+    foreach(ss IN LISTS subsubs)
+      rover_help(sstext ${sub} ${ss})
+      roff_literal(sslit "${sstext}")
+      string(REPLACE "-" "\\-" sstitle "${ss}")
+      string(APPEND sp ".SS ${title} ${sstitle}\n.nf\n${sslit}\n.fi\n")
+    endforeach()
+    string(APPEND sp ".SH SEE ALSO\n\\fBrover\\-mdp\\fR(1)\n.PP\n${see_docs}")
+    write_page("rover-mdp-${sub}.1" "${sp}")
   endforeach()
 endif()
-string(APPEND page ".SH SEE ALSO\nThe rover\\-mdp documentation, docs/ in the source tree.\n")
-
-get_filename_component(dir "${OUT}" DIRECTORY)
-string(REGEX REPLACE "\\.gz$" "" plain "${OUT}")
-file(WRITE "${plain}" "${page}")
-# gzip -9n: no name or time stamp inside, as Debian wants.
-execute_process(COMMAND gzip -9n -c "${plain}" OUTPUT_FILE "${OUT}" RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "gzip failed on ${plain}")
-endif()
+list(JOIN see_also ",\n" see_also)
+string(APPEND page ".SH SEE ALSO\n${see_also}\n.PP\n${see_docs}")
+write_page("rover-mdp.1" "${page}")

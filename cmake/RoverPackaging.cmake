@@ -5,8 +5,35 @@
 # the choices and the lintian results.
 
 set(ROVER_DEB_RELEASE 1 CACHE STRING "Debian revision of the packages (the part after '-')")
-set(ROVER_DEB_MAINTAINER "rover-mdp developers <rover-mdp@example.org>"
-    CACHE STRING "Maintainer field of the Debian packages")
+# The Maintainer field: who builds the packages, never a placeholder. Set
+# -DROVER_DEB_MAINTAINER="Name <address>", or it is taken, as Debian's own
+# tools do, from DEBFULLNAME and DEBEMAIL, else from the author of the last
+# commit of the source tree.
+set(_rover_maintainer_default "")
+if(DEFINED ENV{DEBEMAIL} AND NOT "$ENV{DEBEMAIL}" STREQUAL "")
+  if(DEFINED ENV{DEBFULLNAME} AND NOT "$ENV{DEBFULLNAME}" STREQUAL "")
+    set(_rover_maintainer_default "$ENV{DEBFULLNAME} <$ENV{DEBEMAIL}>")
+  elseif("$ENV{DEBEMAIL}" MATCHES "<")
+    set(_rover_maintainer_default "$ENV{DEBEMAIL}")
+  endif()
+endif()
+if(_rover_maintainer_default STREQUAL "")
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} log -1 "--format=%an <%ae>"
+      OUTPUT_VARIABLE _rover_maintainer_default OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET
+      RESULT_VARIABLE _rover_git_rc)
+    if(NOT _rover_git_rc EQUAL 0 OR NOT _rover_maintainer_default MATCHES "^[^<]+ <[^>]+@[^>]+>$")
+      set(_rover_maintainer_default "")
+    endif()
+  endif()
+endif()
+set(ROVER_DEB_MAINTAINER "${_rover_maintainer_default}"
+    CACHE STRING "Maintainer field of the Debian packages (Name <address>)")
+if(ROVER_DEB_MAINTAINER STREQUAL "")
+  message(STATUS "rover-mdp: no package maintainer known; set -DROVER_DEB_MAINTAINER=\"Name <address>\" "
+                 "(or DEBFULLNAME and DEBEMAIL) before building the Debian packages")
+endif()
 set(ROVER_DEB_VERSION "${PROJECT_VERSION}-${ROVER_DEB_RELEASE}")
 
 if(NOT CMAKE_INSTALL_PREFIX STREQUAL "/usr")
@@ -20,6 +47,7 @@ set(ROVER_DEB_development librover-mdp-dev)
 set(ROVER_DEB_cli rover-mdp)
 set(ROVER_DEB_python python3-rover-mdp)
 set(ROVER_DEB_lua lua-rover-mdp)
+set(ROVER_DEB_doc rover-mdp-doc)
 
 set(ROVER_DEB_COMPONENTS runtime development)
 if(ROVER_HAVE_CLI)
@@ -30,6 +58,9 @@ if(ROVER_HAVE_PYTHON)
 endif()
 if(ROVER_HAVE_LUA)
   list(APPEND ROVER_DEB_COMPONENTS lua)
+endif()
+if(ROVER_HAVE_DOC)
+  list(APPEND ROVER_DEB_COMPONENTS doc)
 endif()
 
 # /usr/share/doc/<package>/{copyright,changelog.Debian.gz} for each package.
@@ -58,14 +89,27 @@ foreach(line IN LISTS _rover_license_lines)
     string(APPEND _rover_license_body " ${line}\n")
   endif()
 endforeach()
+if(PROJECT_HOMEPAGE_URL STREQUAL "")
+  set(ROVER_DEB_COPYRIGHT_SOURCE "")
+else()
+  set(ROVER_DEB_COPYRIGHT_SOURCE "Source: ${PROJECT_HOMEPAGE_URL}\n")
+endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/debian/copyright.in ${ROVER_DEB_DIR}/copyright @ONLY)
+# The upstream changelog (CHANGELOG.md), as Debian installs it: changelog.gz.
+execute_process(
+  COMMAND gzip -9n -c ${PROJECT_SOURCE_DIR}/CHANGELOG.md
+  OUTPUT_FILE ${ROVER_DEB_DIR}/changelog.gz
+  RESULT_VARIABLE _rover_gzip)
+if(NOT _rover_gzip EQUAL 0)
+  message(FATAL_ERROR "gzip -9n of CHANGELOG.md failed")
+endif()
 file(APPEND ${ROVER_DEB_DIR}/copyright "${_rover_license_body}")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/cmake/debian/changelog.in
-  ${PROJECT_SOURCE_DIR}/cmake/debian/copyright.in)
+  ${PROJECT_SOURCE_DIR}/cmake/debian/copyright.in ${PROJECT_SOURCE_DIR}/CHANGELOG.md)
 
 foreach(comp IN LISTS ROVER_DEB_COMPONENTS)
-  install(FILES ${ROVER_DEB_DIR}/copyright ${ROVER_DEB_DIR}/changelog.Debian.gz
+  install(FILES ${ROVER_DEB_DIR}/copyright ${ROVER_DEB_DIR}/changelog.Debian.gz ${ROVER_DEB_DIR}/changelog.gz
     DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/${ROVER_DEB_${comp}}
     COMPONENT ${comp}
     EXCLUDE_FROM_ALL)
@@ -85,7 +129,9 @@ set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_RELEASE ${ROVER_DEB_RELEASE})
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${ROVER_DEB_MAINTAINER}")
-set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${PROJECT_HOMEPAGE_URL}")
+if(NOT PROJECT_HOMEPAGE_URL STREQUAL "")
+  set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${PROJECT_HOMEPAGE_URL}")
+endif()
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_COMPRESSION_TYPE xz)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
@@ -136,6 +182,11 @@ set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME ${ROVER_DEB_python})
 set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE all)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3, ${_rover_exact}")
+# Byte-compilation at install and its removal before removal, as dh_python3
+# does, so that purging leaves no __pycache__ behind.
+set(CPACK_DEBIAN_PYTHON_PACKAGE_CONTROL_EXTRA
+  ${PROJECT_SOURCE_DIR}/cmake/debian/python/postinst ${PROJECT_SOURCE_DIR}/cmake/debian/python/prerm)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 # NumPy is optional: with it, arrays come back as ndarrays.
 set(CPACK_DEBIAN_PYTHON_PACKAGE_RECOMMENDS python3-numpy)
 set(CPACK_COMPONENT_PYTHON_DESCRIPTION
@@ -148,5 +199,13 @@ set(CPACK_DEBIAN_LUA_PACKAGE_ARCHITECTURE all)
 set(CPACK_DEBIAN_LUA_PACKAGE_DEPENDS "luajit, ${_rover_exact}")
 set(CPACK_COMPONENT_LUA_DESCRIPTION
   "rover MDP simulator and learner - LuaJIT binding\n${_rover_long_intro}\n\nThis package contains the rover_mdp module for LuaJIT (FFI).")
+
+# Documentation.
+set(CPACK_DEBIAN_DOC_PACKAGE_NAME ${ROVER_DEB_doc})
+set(CPACK_DEBIAN_DOC_PACKAGE_SECTION doc)
+set(CPACK_DEBIAN_DOC_PACKAGE_ARCHITECTURE all)
+set(CPACK_COMPONENT_DOC_DESCRIPTION
+  "rover MDP simulator and learner - documentation\n${_rover_long_intro}\n\nThis package contains the HTML reference of the C API and the\nspecification pages: the model, the C API contract, the command line,\nthe bindings, reproduction, performance and packaging.")
+
 
 include(CPack)

@@ -26,6 +26,7 @@ packages=(
     python3-pytest
     python3-matplotlib
     luajit
+    lua5.1
     # Memory checks
     valgrind
     # Debian packages, lintian, the install test and the ABI guard

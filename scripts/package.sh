@@ -34,19 +34,42 @@ cmake -S "$src" -B "$build" \
     -DCMAKE_BUILD_TYPE=None \
     -DCMAKE_INSTALL_PREFIX=/usr \
     -DROVER_BUILD_STATIC=ON \
-    -DROVER_BUILD_DOCS=OFF \
+    -DROVER_BUILD_DOCS=ON \
     -DBUILD_TESTING=OFF
 step "build"
 cmake --build "$build" -j"$jobs"
+# The HTML reference goes into rover-mdp-doc.
+cmake --build "$build" --target docs
 
 step "package"
 rm -rf "$build/packages"
 cmake --build "$build" --target package
 debs=("$build"/packages/*.deb)
 [ -e "${debs[0]}" ] || { echo "no .deb was produced" >&2; exit 1; }
+
+# Multi-Arch (CPack 3.25 cannot write the field): the library and its
+# development files are co-installable for several architectures (every
+# file of -dev is either in the multiarch libdir or the same for every
+# architecture); the command, the bindings and the documentation satisfy the
+# dependencies of any architecture.
+step "Multi-Arch fields"
+for deb in "${debs[@]}"; do
+    pkg=$(dpkg-deb -f "$deb" Package)
+    case "$pkg" in
+        librover-mdp[0-9]*|librover-mdp-dev) ma=same ;;
+        *) ma=foreign ;;
+    esac
+    tree=$(mktemp -d)
+    dpkg-deb -R "$deb" "$tree"
+    sed -i '/^Multi-Arch:/d' "$tree/DEBIAN/control"
+    sed -i "/^Architecture:/a Multi-Arch: $ma" "$tree/DEBIAN/control"
+    dpkg-deb --root-owner-group -Zxz -b "$tree" "$deb" > /dev/null
+    rm -rf "$tree"
+    echo "$pkg: Multi-Arch: $ma"
+done
 for deb in "${debs[@]}"; do
     echo "--- $(basename "$deb")"
-    dpkg-deb -f "$deb" Package Version Architecture Depends Recommends
+    dpkg-deb -f "$deb" Package Version Architecture Multi-Arch Depends Recommends
 done
 
 step "lintian"
@@ -62,6 +85,15 @@ echo "lintian: no errors or unjustified warnings"
 
 step "install test"
 bash "$src/tests/install/run.sh" "$build/packages"
+
+# Installed for real and purged again (root only, on a machine without
+# rover-mdp packages; ROVER_PKG_SYSTEM_TEST=0 skips it).
+if [ "${ROVER_PKG_SYSTEM_TEST:-1}" != 0 ]; then
+    step "system install and purge"
+    rc=0
+    bash "$src/tests/install/system.sh" "$build/packages" || rc=$?
+    if [ "$rc" -eq 77 ]; then echo "(skipped)"; elif [ "$rc" -ne 0 ]; then exit "$rc"; fi
+fi
 
 step "ABI check"
 bash "$src/scripts/abi-check.sh" "$build/src/librover-mdp.so.$(sed -n 's/^set(ROVER_ABI_VERSION \([0-9]*\)).*/\1/p' "$src/CMakeLists.txt")"

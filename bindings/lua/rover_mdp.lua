@@ -13,7 +13,13 @@
 -- collector (ffi.gc) or at once by :close(); :close() twice is safe, and using
 -- a closed object raises an error. See docs/lua.md.
 
-local ffi = require("ffi")
+-- The FFI is LuaJIT's: under another Lua say so, instead of "module 'ffi'
+-- not found".
+local have_ffi, ffi = pcall(require, "ffi")
+if not have_ffi or type(jit) ~= "table" then
+  error("rover_mdp: this module needs LuaJIT (it binds the C library through LuaJIT's FFI, which "
+    .. tostring(_VERSION) .. " does not have); run it with luajit", 0)
+end
 local bit = require("bit")
 
 -- The subset of include/rover-mdp/*.h this binding uses, declared exactly as

@@ -27,6 +27,8 @@ if(ROVER_CLI_HAVE_CALIBRATE)
   target_compile_definitions(rover-mdp-cli PRIVATE ROVER_CLI_HAVE_CALIBRATE)
 endif()
 target_compile_options(rover-mdp-cli PRIVATE -Wall -Wextra -Wpedantic)
+# --help names the installed documentation (package rover-mdp-doc).
+target_compile_definitions(rover-mdp-cli PRIVATE "ROVER_CLI_DOCDIR=\"${ROVER_INSTALL_FULL_DOCDIR}\"")
 set_target_properties(rover-mdp-cli PROPERTIES
   OUTPUT_NAME rover-mdp
   # The build tree keeps CMake's default build RPATH (it finds

@@ -162,7 +162,9 @@ struct CompareOptions {
     std::string episodes = "500";
     std::string threads = "0";
     std::string format = "table";
+    std::string confidence = "0.95";
     bool welch = false;
+    bool paired = false;
     bool allow_mismatch = false;
 };
 
@@ -175,11 +177,19 @@ int run_compare(const CompareOptions &o) {
     Model model = load_model(o.params);
     Policy pa = make_policy(model.get(), sa, o.allow_mismatch);
     Policy pb = make_policy(model.get(), sb, o.allow_mismatch);
-    const int kind = o.welch ? ROVER_TTEST_WELCH : ROVER_TTEST_STUDENT;
-    const char *test = o.welch ? "welch" : "student";
+    if (o.welch && o.paired) throw UsageError("--welch and --paired are different tests: give one of them");
+    rover_compare_options copts = ROVER_COMPARE_OPTIONS_INIT;
+    copts.kind = o.paired ? ROVER_TTEST_PAIRED : o.welch ? ROVER_TTEST_WELCH : ROVER_TTEST_STUDENT;
+    copts.confidence = parse_real("--confidence", o.confidence, 0.0, 1.0, true, true);
+    copts.seed = seed;
+    copts.threads = threads;
+    const char *test = o.paired ? "paired" : o.welch ? "welch" : "student";
+    const char *test_name = o.paired ? "Paired" : o.welch ? "Welch" : "Student";
+    // Paired: both policies on the same episodes (common random numbers).
+    const std::uint64_t seed_b = o.paired ? seed : seed + 1;
     progress_line(strf("comparing (%llu episodes each)", static_cast<unsigned long long>(episodes)));
     rover_ttest_result r{};
-    check(rover_compare(model.get(), pa.get(), pb.get(), episodes, seed, threads, kind, &r), "comparison failed");
+    check(rover_compare_ext(model.get(), pa.get(), pb.get(), episodes, &copts, &r), "comparison failed");
     progress_done();
 
     if (format == "json") {
@@ -191,7 +201,7 @@ int run_compare(const CompareOptions &o) {
         j["seed"] = seed;
         j["test"] = test;
         j["a"] = side(sa, r.a, seed);
-        j["b"] = side(sb, r.b, seed + 1);
+        j["b"] = side(sb, r.b, seed_b);
         j["difference"] = r.difference;
         j["t"] = r.t;
         j["df"] = r.df;
@@ -208,10 +218,10 @@ int run_compare(const CompareOptions &o) {
         outf("A: %-28s mean %9.3f  sd %8.3f  n %llu  (seed %llu)\n", sa.text.c_str(), r.a.mean, r.a.sd,
              static_cast<unsigned long long>(r.a.episodes), static_cast<unsigned long long>(seed));
         outf("B: %-28s mean %9.3f  sd %8.3f  n %llu  (seed %llu)\n", sb.text.c_str(), r.b.mean, r.b.sd,
-             static_cast<unsigned long long>(r.b.episodes), static_cast<unsigned long long>(seed + 1));
+             static_cast<unsigned long long>(r.b.episodes), static_cast<unsigned long long>(seed_b));
         outf("difference A - B: %+.3f, %.0f%% CI [%+.3f, %+.3f]\n", r.difference, r.confidence * 100.0, r.ci_low,
              r.ci_high);
-        outf("%s t = %.4f, df = %.1f, two-sided p = %.4g\n", o.welch ? "Welch" : "Student", r.t, r.df, r.p_value);
+        outf("%s t = %.4f, df = %.1f, two-sided p = %.4g\n", test_name, r.t, r.df, r.p_value);
     }
     return kExitOk;
 }
@@ -251,9 +261,15 @@ void register_compare(CLI::App &app, Action &action) {
     add_params_option(sub, o->params);
     add_episodes_option(sub, o->episodes, "Episodes per policy, 2 to " + std::to_string(ROVER_MAX_EPISODES) +
                                               "; 500 is the paper's protocol");
-    add_seed_option(sub, o->seed, "; A uses seed, B uses seed + 1 (independent samples)");
+    add_seed_option(sub, o->seed, "; A uses seed, B uses seed + 1 (independent samples), or seed too with --paired");
     add_threads_option(sub, o->threads);
     sub->add_flag("--welch", o->welch, "Welch's unequal-variance t-test instead of Student's pooled test");
+    sub->add_flag("--paired", o->paired,
+                  "Both policies on the same episodes (common random numbers) and a paired t-test of the "
+                  "per-episode differences");
+    sub->add_option("--confidence", o->confidence,
+                    "Confidence level of the interval of the difference, in (0, 1) (default: " + o->confidence + ")")
+        ->type_name("X");
     add_format_option(sub, o->format, {"table", "csv", "json"});
     add_allow_mismatch_flag(sub, o->allow_mismatch);
     sub->callback([o, &action] { action = [o] { return run_compare(*o); }; });

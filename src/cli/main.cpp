@@ -137,7 +137,8 @@ int run(int argc, char **argv) {
                          "Print the library version and exit");
     app.failure_message(failure_formatter);
     app.require_subcommand(1);
-    app.footer("See docs/cli.md, or 'rover-mdp SUBCOMMAND --help'.");
+    app.footer("Documentation: " ROVER_CLI_DOCDIR " (package rover-mdp-doc), docs/ in the source tree;\n"
+               "'rover-mdp SUBCOMMAND --help' for a subcommand's options.");
 
     Action action;
     register_reproduce(app, action);

@@ -19,3 +19,11 @@ add_test(NAME cli.docs
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
                  $<TARGET_FILE:rover-mdp-cli> ${PROJECT_SOURCE_DIR}/docs/cli.md)
 set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 60)
+
+# The bash completion and the manual pages made from --help at build time.
+if(TARGET rover-mdp-completion AND TARGET rover-mdp-man)
+  add_test(NAME cli.generated
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.sh
+                   $<TARGET_FILE:rover-mdp-cli> ${ROVER_COMPLETION_FILE} ${ROVER_MAN_DIR})
+  set_tests_properties(cli.generated PROPERTIES LABELS cli TIMEOUT 120)
+endif()

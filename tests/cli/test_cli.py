@@ -222,6 +222,20 @@ def group_json():
         check(eb.get("mean") == c["b"]["mean"], "compare: B is not evaluated on seed + 1")
     w = ok_json("compare", "--a", "threshold:2", "--b", "threshold:3", "--episodes", "2000", "--welch")
     check(w.get("test") == "welch", "compare --welch json: test")
+    # Paired: both on seed's episodes, the test on the differences; a narrower
+    # interval than the independent samples' for the same episodes.
+    pr = ok_json("compare", "--a", "threshold:2", "--b", "threshold:3", "--episodes", "2000", "--seed", "5",
+                 "--paired", "--confidence", "0.9")
+    st = ok_json("compare", "--a", "threshold:2", "--b", "threshold:3", "--episodes", "2000", "--seed", "5")
+    if isinstance(pr, dict) and isinstance(st, dict):
+        check(pr.get("test") == "paired" and pr.get("df") == 1999, "compare --paired: test and df")
+        check(pr["a"]["seed"] == pr["b"]["seed"] == 5, "compare --paired: both on the seed's episodes")
+        check(pr["a"]["mean"] == st["a"]["mean"], "compare --paired: A is not evaluated on the seed")
+        ea = ok_json("evaluate", "--threshold", "3", "--episodes", "2000", "--seed", "5")
+        check(ea.get("mean") == pr["b"]["mean"], "compare --paired: B is not evaluated on the seed")
+        check(pr["ci"]["confidence"] == 0.9, "compare --confidence: level")
+        check(pr["ci"]["high"] - pr["ci"]["low"] < st["ci"]["high"] - st["ci"]["low"],
+              "compare --paired: the paired interval is not narrower")
 
     l = ok_json("learn", "--out", os.path.join(WORK, "l2.json"), "--episodes", "20000", "--time-bins", "4")
     keys(l, ["out", "episodes", "seed", "alpha", "epsilon", "initial_q", "time_bins", "states", "thresholds_per_time_bin"], "learn json")
@@ -301,6 +315,9 @@ def group_errors():
     fails(2, ["compare", "--a", "threshold:3", "--b", "threshold:12"], "--b")
     fails(2, ["compare", "--a", "threshold:x", "--b", "threshold:1"], "--a")
     fails(2, ["compare", "--a", "threshold:1", "--b", "threshold:2", "--episodes", "1"], "--episodes")
+    fails(2, ["compare", "--a", "threshold:1", "--b", "threshold:2", "--paired", "--welch"], "--paired")
+    for bad in ("0", "1", "1.5", "x"):
+        fails(2, ["compare", "--a", "threshold:1", "--b", "threshold:2", "--confidence", bad], "--confidence")
     fails(2, ["learn"], "--out")
     for opt, bad in (("--alpha", "0"), ("--alpha", "1.5"), ("--alpha", "x"), ("--epsilon", "-0.1"), ("--epsilon", "2"),
                      ("--initial-q", "nan"), ("--initial-q", "inf"), ("--time-bins", "0"), ("--time-bins", "1025"),

@@ -43,8 +43,10 @@ ok "$dev depends on $runtime (= $debver)"
 
 # Every package's contents, by path; what each must and must not hold.
 contents() { dpkg-deb -c "$1" | awk '{ print $6 }' | sed 's|^\./|/|'; }
-has() { contents "$1" | grep -qx "$2" || fail "$(basename "$1") does not contain $2"; }
-lacks() { if contents "$1" | grep -qE "$2"; then fail "$(basename "$1") must not contain $2"; fi; }
+# grep reads the whole list: with -q it would stop at the first match, and
+# the SIGPIPE of a long listing would fail the pipeline (pipefail).
+has() { contents "$1" | grep -x "$2" > /dev/null || fail "$(basename "$1") does not contain $2"; }
+lacks() { if contents "$1" | grep -E "$2" > /dev/null; then fail "$(basename "$1") must not contain $2"; fi; }
 # Debian's multiarch directory when the build was configured for /usr
 # (scripts/package.sh); whatever GNUInstallDirs chose otherwise.
 libdir=$(contents "$rt_deb" | sed -n "s|^\(.*\)/librover-mdp\.so\.$abi\$|\1|p" | head -1)
@@ -64,8 +66,16 @@ for deb in "$debdir"/*.deb; do
     pkg=$(field "$deb" Package)
     has "$deb" "/usr/share/doc/$pkg/copyright"
     has "$deb" "/usr/share/doc/$pkg/changelog.Debian.gz"
+    has "$deb" "/usr/share/doc/$pkg/changelog.gz"
+    case "$pkg" in
+        "$runtime"|"$dev") want=same ;;
+        *) want=foreign ;;
+    esac
+    [ "$(field "$deb" Multi-Arch)" = "$want" ] || fail "$pkg: Multi-Arch '$(field "$deb" Multi-Arch)', expected $want"
+    field "$deb" Maintainer | grep -qv 'example\.\(org\|invalid\|com\)' || fail "$pkg: placeholder Maintainer"
+    if field "$deb" Homepage | grep -q 'example\.'; then fail "$pkg: placeholder Homepage"; fi
 done
-ok "package contents (runtime, dev, copyright and changelog in each)"
+ok "package contents (runtime, dev; copyright, changelogs, Multi-Arch and a real maintainer in each)"
 
 # The runtime package registers the library with the ldconfig trigger and
 # says which package provides librover-mdp.so.N (shlibs).
@@ -81,7 +91,38 @@ if [ -n "$cli_deb" ]; then
     field "$cli_deb" Depends | tr ',' '\n' | grep -qx " *$runtime (= $debver) *" \
         || fail "rover-mdp Depends '$(field "$cli_deb" Depends)' lacks '$runtime (= $debver)'"
     has "$cli_deb" /usr/bin/rover-mdp
-    ok "rover-mdp package: /usr/bin/rover-mdp, depends on $runtime (= $debver)"
+    has "$cli_deb" /usr/share/man/man1/rover-mdp.1.gz
+    has "$cli_deb" /usr/share/bash-completion/completions/rover-mdp
+    # A manual page for every subcommand the installed command lists.
+    mantmp="$work/man"
+    rm -rf "$mantmp" && mkdir -p "$mantmp"
+    dpkg-deb -x "$cli_deb" "$mantmp"
+    dpkg-deb -x "$rt_deb" "$mantmp"
+    subs=$(LD_LIBRARY_PATH="$mantmp$libdir" "$mantmp/usr/bin/rover-mdp" --help \
+        | sed -n '/^Subcommands:/,/^$/s/^  \([a-z][a-z0-9-]*\) .*/\1/p')
+    [ -n "$subs" ] || fail "cannot list the subcommands of the packaged rover-mdp"
+    for sub in $subs; do has "$cli_deb" "/usr/share/man/man1/rover-mdp-$sub.1.gz"; done
+    ok "rover-mdp package: command, depends on $runtime (= $debver), man pages for $(echo $subs | wc -w) subcommands, bash completion"
+fi
+
+doc_deb=$(deb_of rover-mdp-doc)
+if [ -n "$doc_deb" ]; then
+    has "$doc_deb" /usr/share/doc/rover-mdp-doc/html/index.html
+    has "$doc_deb" /usr/share/doc/rover-mdp-doc/model.md
+    has "$doc_deb" /usr/share/doc/rover-mdp-doc/cli.md
+    has "$doc_deb" /usr/share/doc/rover-mdp-doc/README.md
+    ok "rover-mdp-doc: the HTML reference and the pages of docs/"
+fi
+
+# The packaged static library carries no debug information.
+if contents "$dev_deb" | grep -qx "$libdir/librover-mdp.a"; then
+    statmp="$work/static"
+    rm -rf "$statmp" && mkdir -p "$statmp"
+    dpkg-deb -x "$dev_deb" "$statmp"
+    if objdump -h "$statmp$libdir/librover-mdp.a" | grep -q '\.debug_info'; then
+        fail "librover-mdp.a in $dev is not stripped of its debug information"
+    fi
+    ok "$dev: librover-mdp.a stripped"
 fi
 
 root="$work/root"

@@ -31,3 +31,16 @@ set_tests_properties(lua-loading PROPERTIES
   FAIL_REGULAR_EXPRESSION "${_lua_fail}"
   TIMEOUT 120
   LABELS "lua")
+
+# Under plain Lua 5.1 (no FFI) the module says that it needs LuaJIT.
+find_program(ROVER_LUA51 NAMES lua5.1)
+if(ROVER_LUA51)
+  add_test(NAME lua-plain-lua-message
+    COMMAND "${ROVER_LUA51}" -e "require('rover_mdp')")
+  set_tests_properties(lua-plain-lua-message PROPERTIES
+    ENVIRONMENT "${_lua_env}"
+    PASS_REGULAR_EXPRESSION "rover_mdp: this module needs LuaJIT"
+    LABELS "lua")
+else()
+  message(STATUS "rover-mdp: lua5.1 not found; the plain-Lua message is not tested")
+endif()

@@ -34,9 +34,9 @@ target_link_libraries(quickstart PRIVATE rover-mdp::rover-mdp)
 target_compile_options(quickstart PRIVATE -Wall -Wextra -pedantic -Werror)
 set_target_properties(quickstart PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 
-# The static library needs the C++ runtime at link time, hence CXX.
+# The static library needs the C++ runtime at link time: this project is C
+# only, so the package's target must bring the runtime in itself.
 if(rover-mdp_static_FOUND)
-  enable_language(CXX)
   add_executable(quickstart_static ${ROVER_EXAMPLE})
   target_link_libraries(quickstart_static PRIVATE rover-mdp::rover-mdp-static)
   target_compile_options(quickstart_static PRIVATE -Wall -Wextra -pedantic -Werror)
