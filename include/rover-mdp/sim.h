@@ -209,6 +209,75 @@ ROVER_API int rover_sim_total_reward(const rover_sim *sim, double *out);
  */
 ROVER_API int rover_sim_step_count(const rover_sim *sim, uint64_t *out);
 
+/**
+ * @name Copyable state (since 1.2)
+ * A planner (rollouts, Monte Carlo tree search) branches from a state many
+ * times: rover_sim_clone() gives an independent simulator that continues
+ * exactly as the original would, and rover_sim_save_state() /
+ * rover_sim_restore_state() put the whole simulator (state, episode
+ * bookkeeping and the random stream's position) into a fixed-size value the
+ * caller owns, copies by assignment and keeps as long as it likes.
+ * @{
+ */
+
+/** Number of 64-bit words of a rover_sim_state. */
+#define ROVER_SIM_STATE_WORDS 16
+
+/**
+ * @brief A saved simulator, as written by rover_sim_save_state().
+ *
+ * Opaque: the layout of @c words is private to the library and may change
+ * between releases; the size of the struct never changes within ABI 1. The
+ * value holds a format version, the fingerprint of the model it was taken
+ * under and a checksum: rover_sim_restore_state() refuses a value from
+ * another model, another format version, or one that was altered. It holds
+ * no pointer, so it may be copied with memcpy or assignment, kept after the
+ * simulator is destroyed, and restored into any simulator of an equal model
+ * (in this process; it is not a file format).
+ */
+typedef struct rover_sim_state {
+    uint64_t words[ROVER_SIM_STATE_WORDS]; /**< Private to the library. */
+} rover_sim_state;
+
+/**
+ * @brief Create an independent copy of a simulator.
+ * The copy has the same model, state, episode, step count, total reward and
+ * random stream position: given the same actions, it produces bit for bit the
+ * same rewards and observations as the original. The two share nothing that
+ * either one modifies, so they may be used by two threads at once.
+ * @param[out] out Receives the new handle, owned by the caller (release it
+ *                 with rover_sim_destroy()). Untouched on failure.
+ * @param sim The simulator to copy (not modified).
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT or ROVER_E_NO_MEMORY.
+ */
+ROVER_API int rover_sim_clone(rover_sim **out, const rover_sim *sim);
+
+/**
+ * @brief Save the whole simulator into a caller-owned value.
+ * Restoring it later (rover_sim_restore_state()) puts a simulator of the same
+ * model back exactly here, random stream included.
+ * @param sim The simulator (not modified).
+ * @param[out] out Receives the saved state. Untouched on failure.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_sim_save_state(const rover_sim *sim, rover_sim_state *out);
+
+/**
+ * @brief Put a simulator back into a state saved by rover_sim_save_state().
+ * @param sim The simulator; its model must have the fingerprint of the model
+ *            the state was saved under (its seed and episode need not match:
+ *            they are restored too).
+ * @param state The saved state.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT for a NULL argument or a value
+ *         that is not a saved state of this format version (wrong tag,
+ *         version or checksum, or fields outside the model's ranges);
+ *         ROVER_E_MISMATCH for a state saved under another model. Nothing
+ *         changes on failure.
+ */
+ROVER_API int rover_sim_restore_state(rover_sim *sim, const rover_sim_state *state);
+
+/** @} */
+
 #ifdef __cplusplus
 }
 #endif

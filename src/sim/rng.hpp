@@ -22,6 +22,17 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
     return x ^ (x >> 31);
 }
 
+namespace detail {
+// pcg-cpp keeps the state and the increment protected and offers only a text
+// stream to read them; a member pointer taken through a derived class is the
+// standard way to reach them without that detour (no object of this type is
+// ever made).
+struct Pcg32Access : pcg32 {
+    static constexpr auto state() { return &Pcg32Access::state_; }
+    static constexpr auto increment() { return &Pcg32Access::inc_; }
+};
+}  // namespace detail
+
 class Rng {
 public:
     void seed(std::uint64_t seed, std::uint64_t episode, Stream stream) {
@@ -39,6 +50,21 @@ public:
     // Uniform integer in [0, n): floor(output * n / 2^32).
     std::uint32_t below(std::uint32_t n) {
         return static_cast<std::uint32_t>((static_cast<std::uint64_t>(next()) * n) >> 32);
+    }
+
+    // The generator's full position (PCG's 64-bit state and odd increment),
+    // for saving a simulator and restoring it exactly (rover_sim_save_state).
+    struct Raw {
+        std::uint64_t state;
+        std::uint64_t increment;
+    };
+
+    Raw raw() const { return {gen_.*detail::Pcg32Access::state(), gen_.*detail::Pcg32Access::increment()}; }
+
+    // The caller guarantees an odd increment (as PCG requires).
+    void set_raw(const Raw &r) {
+        gen_.*detail::Pcg32Access::state() = r.state;
+        gen_.*detail::Pcg32Access::increment() = r.increment;
     }
 
 private:

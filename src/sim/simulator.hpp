@@ -28,6 +28,19 @@ struct State {
     bool at_site;    // false only after the day ended during a traversal
 };
 
+// Everything a simulator's future depends on besides its model: restoring a
+// Snapshot into a simulator of the same model continues exactly as the
+// simulator it was taken from (rover_sim_save_state / rover_sim_restore_state).
+struct Snapshot {
+    State state;
+    Rng::Raw rng;
+    double total;
+    std::uint64_t steps;
+    std::uint64_t seed;
+    std::uint64_t episode;
+    bool done;
+};
+
 class Simulator {
 public:
     explicit Simulator(ModelPtr model, std::uint64_t seed = 0) : keep_(std::move(model)), m_(keep_.get()) {
@@ -168,6 +181,19 @@ public:
         if (c == Choice::investigate) r += investigate();
         r += leave();
         return r;
+    }
+
+    Snapshot snapshot() const { return {s_, rng_.raw(), total_, steps_, seed_, episode_, done_}; }
+
+    // The caller validates the snapshot against this model first.
+    void restore(const Snapshot &x) {
+        s_ = x.state;
+        rng_.set_raw(x.rng);
+        total_ = x.total;
+        steps_ = x.steps;
+        seed_ = x.seed;
+        episode_ = x.episode;
+        done_ = x.done;
     }
 
 private:
