@@ -1,9 +1,9 @@
 """Python binding of rover-mdp, the planetary-rover MDP of Bernstein,
 Zilberstein, Washington & Bresina (2001).
 
-ctypes over the stable C ABI (librover-mdp.so.1); the standard library is
-enough, NumPy is used for arrays when it is installed, gymnasium's base
-classes and spaces when it is installed. See docs/python.md.
+ctypes over the stable C ABI (librover-mdp.so.1) and NumPy; gymnasium's base
+classes and spaces are used when it is installed (stand-ins otherwise). See
+docs/python.md.
 
     >>> import rover_mdp as rm
     >>> model = rm.Model()
@@ -17,34 +17,12 @@ librover-mdp.so.1, else a build*/src/ directory above this package
 
 from . import _lib
 from ._lib import library_path
-from .core import (
-    HAVE_NUMPY,
-    OBS_NAMES,
-    Abstraction,
-    Action,
-    CallbackPolicy,
-    Choice,
-    Difficulty,
-    EvaluationResult,
-    Learner,
-    Model,
-    Observation,
-    ParamInfo,
-    Policy,
-    Progress,
-    Simulator,
-    Summary,
-    TabularPolicy,
-    ThresholdPolicy,
-    TTestResult,
-    compare,
-    evaluate,
-    load_policy,
-    param_info,
-    summarize,
-    t_two_sided_p,
-    ttest,
-)
+from .core import HAVE_NUMPY
+from .evaluation import EvaluationResult, Summary, TTestResult, compare, evaluate, summarize, t_two_sided_p, ttest
+from .learner import Learner, Progress
+from .model import Model, ParamInfo, param_info
+from .policies import Abstraction, CallbackPolicy, Policy, TabularPolicy, ThresholdPolicy, load_policy
+from .simulator import OBS_NAMES, Action, Choice, Difficulty, Observation, Simulator, SimulatorState
 from .env import AUTORESET_NEXT_STEP, HAVE_GYMNASIUM, RoverEnv, RoverVectorEnv
 from .errors import (
     CallbackError,
@@ -79,6 +57,7 @@ __all__ = [
     "param_info",
     "Model",
     "Simulator",
+    "SimulatorState",
     "Abstraction",
     "Policy",
     "ThresholdPolicy",

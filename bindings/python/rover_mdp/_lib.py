@@ -44,7 +44,10 @@ from . import errors
 
 #: ABI major and release of the headers this binding was written against.
 ABI_VERSION = 1
-HEADER_VERSION_NUMBER = 10100  # 1.1.0: uses functions of ROVER_MDP_1.1
+# 1.1.0: uses functions of ROVER_MDP_1.1. It also binds the 1.2 functions
+# (rover_sim_clone, rover_sim_save_state, rover_sim_restore_state): a library
+# without them is refused by _declare with the name of the missing function.
+HEADER_VERSION_NUMBER = 10100
 
 OBS_SIZE = 7
 ACTION_COUNT = 4
@@ -90,6 +93,15 @@ class TTestResult_c(Structure):
     ]
 
 
+SIM_STATE_WORDS = 16
+
+
+class SimState_c(Structure):
+    """struct rover_sim_state (sim.h, since 1.2): opaque words."""
+
+    _fields_ = [("words", c_uint64 * SIM_STATE_WORDS)]
+
+
 # typedef int (*rover_policy_fn)(const double *obs, size_t obs_len, size_t abstract_state, void *user_data);
 POLICY_FN = CFUNCTYPE(c_int, POINTER(c_double), c_size_t, c_size_t, c_void_p)
 # typedef int (*rover_progress_fn)(uint64_t, uint64_t, double, double, void *);
@@ -109,6 +121,7 @@ P_U8 = POINTER(c_uint8)
 P_STR = POINTER(c_char_p)
 P_SUM = POINTER(Summary_c)
 P_TT = POINTER(TTestResult_c)
+P_SS = POINTER(SimState_c)
 
 _PROTOTYPES = {
     # common.h
@@ -145,6 +158,9 @@ _PROTOTYPES = {
     "rover_sim_is_done": (c_int, [H, P_I]),
     "rover_sim_total_reward": (c_int, [H, P_D]),
     "rover_sim_step_count": (c_int, [H, P_U64]),
+    "rover_sim_clone": (c_int, [P_H, H]),
+    "rover_sim_save_state": (c_int, [H, P_SS]),
+    "rover_sim_restore_state": (c_int, [H, P_SS]),
     # policy.h
     "rover_abstraction_create": (c_int, [P_H, H, c_uint32, c_uint32, c_uint32, c_uint32]),
     "rover_abstraction_destroy": (None, [H]),

@@ -27,14 +27,12 @@ import os
 from ctypes import byref, c_double, c_int, c_size_t, c_void_p, pointer
 
 from . import _lib
-from .core import (
-    Abstraction,
-    Difficulty,
-    Model,
-    Simulator,
-    _u64,
-    np,
-)
+import numpy as np
+
+from ._common import _u64
+from .model import Model
+from .policies import Abstraction
+from .simulator import Difficulty, Simulator
 from .errors import ClosedError, InvalidArgument, StateError
 from .spaces import HAVE_GYMNASIUM, _gym, batch_space, make_box, make_discrete, make_multi_discrete
 

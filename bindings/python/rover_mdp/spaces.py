@@ -12,7 +12,7 @@ from __future__ import annotations
 import operator
 import random
 
-from .core import np
+import numpy as np
 
 try:  # pragma: no cover - depends on the environment
     import gymnasium as _gym

@@ -1,0 +1,306 @@
+"""The learner: first-visit Monte Carlo control over an abstraction (rover_learner)."""
+
+from __future__ import annotations
+
+import math
+import types
+import warnings
+from ctypes import byref, c_double, c_size_t, c_uint64
+from typing import Any, Callable, Dict, List, NamedTuple, Optional, Union
+
+import numpy as np
+
+from . import _lib
+from ._common import _double_array, _doubles_in, _Handle, _Hold, _new_handle, _typed_array, _u64
+from ._lib import check, lib
+from .errors import ModelMismatchWarning
+from .model import Model, PathLike, _model_or_default
+from .policies import Abstraction, Policy, TabularPolicy, _abstraction_or_default
+
+__all__ = ["Progress", "Learner"]
+
+
+class Progress(NamedTuple):
+    """One progress report of Learner.run."""
+
+    episodes_done: int
+    """Episodes completed, over all runs."""
+    episodes_total: int
+    """The episode count this run will reach."""
+    mean_return: float
+    """Mean return of the learning episodes since the previous report."""
+    eval_mean: float
+    """Mean return of the greedy policy on the evaluation episodes (NaN without eval_episodes)."""
+    new_episodes: int
+    """Episodes since the previous report."""
+
+
+_SETTINGS = ("alpha", "epsilon", "initial_q")
+
+
+
+class Learner(_Handle):
+    """First-visit Monte Carlo control over an abstraction (rover_learner).
+
+    Created with the paper's settings (alpha 0.01, epsilon 0.3, Q = 0);
+    ``alpha``, ``epsilon`` and ``initial_q`` are attributes (setting
+    ``initial_q`` resets Q and the episode count).
+    """
+
+    _destroy = lib.rover_learner_destroy
+
+    def __init__(
+        self,
+        model: Optional[Model] = None,
+        abstraction: Optional[Abstraction] = None,
+        seed: int = 0,
+        *,
+        alpha: Optional[float] = None,
+        epsilon: Optional[float] = None,
+        initial_q: Optional[float] = None,
+    ) -> None:
+        m, tmp_m = _model_or_default(model)
+        try:
+            a, tmp_a = _abstraction_or_default(abstraction, m)
+            try:
+                h = _new_handle()
+                with _Hold(m, a) as (mh, ah):
+                    check(lib.rover_learner_create(byref(h), mh, ah, _u64(seed)))
+            finally:
+                if tmp_a is not None:
+                    tmp_a.close()
+        finally:
+            if tmp_m is not None:
+                tmp_m.close()
+        self._h = h
+        for name, value in (("alpha", alpha), ("epsilon", epsilon), ("initial_q", initial_q)):
+            if value is not None:
+                self.set(name, value)
+
+    @classmethod
+    def load(cls, path: PathLike, model: Model, allow_model_mismatch: bool = False) -> "Learner":
+        """Load a learner saved by save(); a model mismatch is an error unless
+        ``allow_model_mismatch`` (then a ModelMismatchWarning is issued)."""
+        if not isinstance(model, Model):
+            raise TypeError("Learner.load(path, model): model must be a rover_mdp.Model")
+        flags = _lib.LOAD_ALLOW_MODEL_MISMATCH if allow_model_mismatch else 0
+        h = _new_handle()
+        with _Hold(model) as (mh,):
+            check(lib.rover_learner_load(byref(h), mh, _lib.fspath(path), flags))
+            warning = _lib.last_error()
+        self = cls.__new__(cls)
+        self._h = h
+        if warning:
+            warnings.warn(warning, ModelMismatchWarning, stacklevel=2)
+        return self
+
+    def save(self, path: PathLike) -> None:
+        """Save settings, Q, visits, episode count, abstraction and model fingerprint."""
+        check(lib.rover_learner_save(self._handle(), _lib.fspath(path)))
+
+    # -- settings -----------------------------------------------------------
+    def get(self, name: str) -> float:
+        """Value of a setting ("alpha", "epsilon" or "initial_q")."""
+        out = c_double()
+        check(lib.rover_learner_get(self._handle(), str(name).encode(), byref(out)))
+        return out.value
+
+    def set(self, name: str, value: float) -> None:
+        """Change a setting (InvalidArgument if refused; initial_q resets Q)."""
+        check(lib.rover_learner_set(self._handle(), str(name).encode(), float(value)))
+
+    @property
+    def alpha(self) -> float:
+        """Learning rate, in (0, 1]."""
+        return self.get("alpha")
+
+    @alpha.setter
+    def alpha(self, value: float) -> None:
+        self.set("alpha", value)
+
+    @property
+    def epsilon(self) -> float:
+        """Exploration probability, in [0, 1]."""
+        return self.get("epsilon")
+
+    @epsilon.setter
+    def epsilon(self, value: float) -> None:
+        self.set("epsilon", value)
+
+    @property
+    def initial_q(self) -> float:
+        """Initial Q value; setting it resets Q and the episode count."""
+        return self.get("initial_q")
+
+    @initial_q.setter
+    def initial_q(self, value: float) -> None:
+        self.set("initial_q", value)
+
+    @property
+    def settings(self) -> Dict[str, float]:
+        """alpha, epsilon and initial_q as a dict."""
+        return {n: self.get(n) for n in _SETTINGS}
+
+    # -- learning -----------------------------------------------------------
+    def run(
+        self,
+        episodes: int,
+        progress: Optional[Union[Callable[[Progress], Any], Any]] = None,
+        every: Optional[int] = None,
+        eval_episodes: int = 0,
+    ) -> List[Progress]:
+        """Run ``episodes`` more learning episodes; returns the list of
+        :data:`Progress` reports of this run (empty without ``every`` or
+        ``progress``).
+
+        ``progress`` is called with a Progress every ``every`` episodes (and
+        at the end); a truthy return value stops the run. It may also be a
+        tqdm-style bar (an object with ``update(n)``): it is advanced by the
+        episodes done, its return value ignored, and ``set_postfix`` called
+        with the mean returns when it has one. ``every`` defaults to
+        episodes // 100 when progress is given. With ``eval_episodes`` > 0
+        each report also evaluates the current greedy policy on that many
+        episodes (seed of the learner + 1).
+
+        Stopping: when the callback asks to stop, run() raises
+        :class:`rover_mdp.Cancelled` (CancelledError); Q and the episode
+        count keep every completed episode. An exception raised by the
+        callback stops the run the same way and is re-raised unchanged
+        (so Ctrl-C in a long run stops at the next report).
+        """
+        with _Hold(self) as (h,):
+            return self._run(h, episodes, progress, every, eval_episodes)
+
+    def _run(self, h: Any, episodes: int, progress: Any, every: Optional[int], eval_episodes: int) -> List[Progress]:
+        episodes = _u64(episodes, "episodes")
+        reports: List[Progress] = []
+        if progress is None and every is None:
+            check(lib.rover_learner_run(h, episodes))
+            return reports
+        if every is None:
+            every = max(1, episodes // 100)
+        every = _u64(every, "every")
+        eval_episodes = _u64(eval_episodes, "eval_episodes")
+
+        bar = None
+        fn = None
+        if progress is not None:
+            if hasattr(progress, "update") and not _is_plain_callable(progress):
+                bar = progress
+            elif callable(progress):
+                fn = progress
+            else:
+                raise TypeError("progress must be a callable or an object with update(n) (such as a tqdm bar)")
+
+        state: Dict[str, Any] = {"last": None, "error": None}
+
+        def report(done: int, total: int, mean_return: float, eval_mean: float, _user_data: Any) -> int:
+            try:
+                last = state["last"]
+                new = done - last if last is not None else done - start
+                state["last"] = done
+                p = Progress(int(done), int(total), mean_return, eval_mean, int(new))
+                reports.append(p)
+                if bar is not None:
+                    bar.update(p.new_episodes)
+                    if hasattr(bar, "set_postfix"):
+                        post = {"mean_return": round(mean_return, 2)}
+                        if not math.isnan(eval_mean):
+                            post["eval_mean"] = round(eval_mean, 2)
+                        bar.set_postfix(post, refresh=False)
+                    return 0
+                if fn is not None:
+                    return 1 if fn(p) else 0
+                return 0
+            except BaseException as exc:  # noqa: B902 - re-raised after the run returns
+                state["error"] = exc
+                return 1
+
+        start = self.episodes
+        cfunc = _lib.PROGRESS_FN(report)
+        check(lib.rover_learner_set_progress(h, cfunc, every, eval_episodes, None))
+        try:
+            rc = lib.rover_learner_run(h, episodes)
+        finally:
+            lib.rover_learner_set_progress(h, _lib.PROGRESS_FN(), 0, 0, None)
+        exc = state["error"]
+        if exc is not None:
+            if hasattr(exc, "add_note"):
+                exc.add_note("(raised inside the progress callback of Learner.run)")
+            raise exc
+        check(rc)
+        return reports
+
+    @property
+    def episodes(self) -> int:
+        """Learning episodes completed."""
+        out = c_uint64()
+        check(lib.rover_learner_episodes(self._handle(), byref(out)))
+        return out.value
+
+    @property
+    def n_states(self) -> int:
+        """Number of abstract states (rows of Q)."""
+        out = c_size_t()
+        check(lib.rover_learner_state_count(self._handle(), byref(out)))
+        return out.value
+
+    @property
+    def seed(self) -> int:
+        """Seed of the learning episodes: the one given to Learner(), or the
+        one stored in the file for Learner.load()."""
+        out = c_uint64()
+        check(lib.rover_learner_seed(self._handle(), byref(out)))
+        return out.value
+
+    @property
+    def abstraction(self) -> Abstraction:
+        """A copy of the learner's abstraction (a new object on each access)."""
+        h = _new_handle()
+        check(lib.rover_learner_abstraction(self._handle(), byref(h)))
+        return Abstraction._adopt(h)
+
+    @property
+    def q(self) -> np.ndarray:
+        """A copy of Q: (n_states, 2) float64 array, column a a Choice
+        """
+        n = self.n_states
+        out, ptr = _double_array(2 * n)
+        check(lib.rover_learner_q(self._handle(), ptr, 2 * n))
+        return out.reshape(n, 2)
+
+    @q.setter
+    def q(self, values: Any) -> None:
+        self.set_q(values)
+
+    def set_q(self, values: Any) -> None:
+        """Replace Q (n_states x 2 values, all finite)."""
+        keep, ptr, n = _doubles_in(values, "q")
+        check(lib.rover_learner_set_q(self._handle(), ptr, n))
+
+    @property
+    def visits(self) -> np.ndarray:
+        """First visits that updated each Q value: (n_states, 2) uint64 array."""
+        n = self.n_states
+        out, ptr = _typed_array(2 * n, np.uint64, _lib.P_U64)
+        check(lib.rover_learner_visits(self._handle(), ptr, 2 * n))
+        return out.reshape(n, 2)
+
+    def policy(self) -> TabularPolicy:
+        """The greedy policy of the current Q (ties go to investigate)."""
+        h = _new_handle()
+        check(lib.rover_learner_policy(self._handle(), byref(h)))
+        policy = Policy._from_handle(h)
+        assert isinstance(policy, TabularPolicy)
+        return policy
+
+    def __repr__(self) -> str:
+        """Shows the size, the episodes and the settings."""
+        if self._h is None:
+            return "<rover_mdp.Learner (closed)>"
+        s = self.settings
+        return f"<rover_mdp.Learner states={self.n_states} episodes={self.episodes} alpha={s['alpha']} epsilon={s['epsilon']}>"
+
+
+def _is_plain_callable(obj: Any) -> bool:
+    return isinstance(obj, (types.FunctionType, types.MethodType, types.BuiltinFunctionType))

@@ -1,0 +1,358 @@
+"""State abstractions and policies of the two-action view (rover_abstraction,
+rover_policy)."""
+
+from __future__ import annotations
+
+import operator
+import warnings
+from ctypes import byref, c_int, c_int32, c_size_t, c_uint32
+from typing import Any, Callable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _lib
+from ._common import _doubles_in, _Handle, _Hold, _new_handle, _typed_array, _u32
+from ._lib import check, fail, lib
+from .errors import ModelMismatchWarning
+from .model import Model, PathLike, _model_or_default
+from .simulator import OBS_NAMES, Choice, Observation, Simulator
+
+__all__ = ["Abstraction", "Policy", "ThresholdPolicy", "TabularPolicy", "CallbackPolicy", "load_policy"]
+
+
+class Abstraction(_Handle):
+    """A state abstraction (rover_abstraction). The paper's is the default:
+    6 time bins x 10 importance values = 60 abstract states. Immutable:
+    share it between threads freely."""
+
+    _destroy = lib.rover_abstraction_destroy
+
+    def __init__(
+        self,
+        model: Optional[Model] = None,
+        time_bins: int = 6,
+        battery_bins: int = 1,
+        storage_bins: int = 1,
+        difficulty_bins: int = 1,
+    ) -> None:
+        m, tmp = _model_or_default(model)
+        try:
+            h = _new_handle()
+            with _Hold(m) as (mh,):
+                check(
+                    lib.rover_abstraction_create(
+                        byref(h),
+                        mh,
+                        _u32(time_bins, "time_bins"),
+                        _u32(battery_bins, "battery_bins"),
+                        _u32(storage_bins, "storage_bins"),
+                        _u32(difficulty_bins, "difficulty_bins"),
+                    )
+                )
+        finally:
+            if tmp is not None:
+                tmp.close()
+        self._h = h
+
+    @classmethod
+    def _adopt(cls, h: Any) -> "Abstraction":
+        self = cls.__new__(cls)
+        self._h = h
+        return self
+
+    @property
+    def n_states(self) -> int:
+        """Number of abstract states."""
+        out = c_size_t()
+        with _Hold(self) as (h,):
+            check(lib.rover_abstraction_state_count(h, byref(out)))
+        return out.value
+
+    def __len__(self) -> int:
+        """Number of abstract states."""
+        return self.n_states
+
+    @property
+    def bins(self) -> Tuple[int, int, int, int]:
+        """(time, battery, storage, difficulty) bin counts."""
+        out = (c_uint32 * 4)()
+        with _Hold(self) as (h,):
+            check(lib.rover_abstraction_bins(h, out))
+        t, b, s, d = out
+        return (t, b, s, d)
+
+    def index(self, obs: Union[Sequence[float], Mapping[str, float], np.ndarray]) -> int:
+        """Abstract state of a full state: 7 values in ROVER_OBS_* order, or a
+        dict as returned by Simulator.observe()."""
+        if isinstance(obs, Mapping):
+            obs = [obs[k] for k in OBS_NAMES]
+        keep, ptr, n = _doubles_in(obs, "obs")
+        out = c_size_t()
+        with _Hold(self) as (h,):
+            check(lib.rover_abstraction_index(h, ptr, n, byref(out)))
+        return out.value
+
+    def index_sim(self, sim: Simulator) -> int:
+        """Abstract state of a simulator's current state."""
+        out = c_size_t()
+        with _Hold(self) as (h,):
+            check(lib.rover_abstraction_index_sim(h, sim._handle(), byref(out)))
+        return out.value
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        """Pickle support: rebuilt from its bins (over the default model, which
+        only sets the time range: pickle the model alongside when it differs)."""
+        raise TypeError(
+            "an Abstraction is not picklable on its own: its bins depend on the model; "
+            "pickle the model and the bins (Abstraction(model, *bins)) instead"
+        )
+
+    def __repr__(self) -> str:
+        """Shows the bins."""
+        if self._h is None:
+            return "<rover_mdp.Abstraction (closed)>"
+        t, b, s, d = self.bins
+        return f"<rover_mdp.Abstraction bins=(time={t}, battery={b}, storage={s}, difficulty={d}) states={self.n_states}>"
+
+
+def _abstraction_or_default(
+    abstraction: Optional[Abstraction], model: Optional[Model] = None
+) -> Tuple[Abstraction, Optional[Abstraction]]:
+    if abstraction is None:
+        a = Abstraction(model)
+        return a, a
+    if not isinstance(abstraction, Abstraction):
+        raise TypeError(f"expected a rover_mdp.Abstraction, got {type(abstraction).__name__}")
+    return abstraction, None
+
+
+_KIND_NAMES = {_lib.POLICY_THRESHOLD: "threshold", _lib.POLICY_TABULAR: "tabular", _lib.POLICY_CALLBACK: "callback"}
+
+
+class Policy(_Handle):
+    """A policy of the two-action view (rover_policy). Use ThresholdPolicy,
+    TabularPolicy, CallbackPolicy, Learner.policy() or load_policy()."""
+
+    _destroy = lib.rover_policy_destroy
+
+    def __init__(self) -> None:  # pragma: no cover - abstract
+        raise TypeError("use ThresholdPolicy, TabularPolicy, CallbackPolicy or load_policy()")
+
+    @staticmethod
+    def _from_handle(h: Any) -> "Policy":
+        kind = c_int()
+        rc = lib.rover_policy_kind_get(h, byref(kind))
+        if rc:
+            lib.rover_policy_destroy(h)
+            fail(rc)
+        cls = {_lib.POLICY_THRESHOLD: ThresholdPolicy, _lib.POLICY_TABULAR: TabularPolicy}.get(kind.value, Policy)
+        self = cls.__new__(cls)
+        self._h = h
+        return self
+
+    @property
+    def kind(self) -> str:
+        """"threshold", "tabular" or "callback"."""
+        out = c_int()
+        with _Hold(self) as (h,):
+            check(lib.rover_policy_kind_get(h, byref(out)))
+        return _KIND_NAMES.get(out.value, str(out.value))
+
+    @property
+    def n_states(self) -> int:
+        """Number of abstract states (0 for a threshold policy)."""
+        out = c_size_t()
+        with _Hold(self) as (h,):
+            check(lib.rover_policy_state_count(h, byref(out)))
+        return out.value
+
+    def choose(self, sim: Simulator) -> Choice:
+        """The choice this policy makes in the simulator's current state."""
+        out = c_int()
+        with _Hold(self) as (h,):
+            rc = lib.rover_policy_choose(h, sim._handle(), byref(out))
+        self._raise_pending()
+        check(rc)
+        return Choice(out.value)
+
+    def thresholds(self) -> List[int]:
+        """Lowest importance investigated in each time bin (10: none)."""
+        n = max(self.n_states // _lib.IMPORTANCE_LEVELS, 1)
+        buf = (c_int32 * n)()
+        written = c_size_t()
+        with _Hold(self) as (h,):
+            check(lib.rover_policy_thresholds(h, buf, n, byref(written)))
+        return list(buf[: written.value])
+
+    @property
+    def abstraction(self) -> Abstraction:
+        """A copy of the policy's abstraction (InvalidArgument for a threshold policy)."""
+        out = _new_handle()
+        with _Hold(self) as (h,):
+            check(lib.rover_policy_abstraction(h, byref(out)))
+        return Abstraction._adopt(out)
+
+    def save(self, path: PathLike, model: Model) -> None:
+        """Save a threshold or tabular policy as versioned JSON, for ``model``."""
+        if not isinstance(model, Model):
+            raise TypeError("save(path, model): model must be a rover_mdp.Model")
+        with _Hold(self, model) as (h, mh):
+            check(lib.rover_policy_save(h, mh, _lib.fspath(path)))
+
+    @staticmethod
+    def load(path: PathLike, model: Model, allow_model_mismatch: bool = False) -> "Policy":
+        """Load a policy (or the greedy policy of a saved learner); see load_policy()."""
+        return load_policy(path, model, allow_model_mismatch)
+
+    def _raise_pending(self) -> None:
+        pass
+
+    def __repr__(self) -> str:
+        """Shows the kind."""
+        if self._h is None:
+            return f"<rover_mdp.{type(self).__name__} (closed)>"
+        return f"<rover_mdp.{type(self).__name__} kind={self.kind}>"
+
+
+def load_policy(path: PathLike, model: Model, allow_model_mismatch: bool = False) -> Policy:
+    """Load a policy saved by Policy.save() or a learner file (its greedy policy).
+
+    A file made for a model with another fingerprint raises MismatchError,
+    unless ``allow_model_mismatch`` is true: then it is loaded and the
+    library's warning is issued with warnings.warn (ModelMismatchWarning).
+    """
+    if not isinstance(model, Model):
+        raise TypeError("load_policy(path, model): model must be a rover_mdp.Model")
+    flags = _lib.LOAD_ALLOW_MODEL_MISMATCH if allow_model_mismatch else 0
+    h = _new_handle()
+    with _Hold(model) as (mh,):
+        check(lib.rover_policy_load(byref(h), mh, _lib.fspath(path), flags))
+        warning = _lib.last_error()
+    policy = Policy._from_handle(h)
+    if warning:
+        warnings.warn(warning, ModelMismatchWarning, stacklevel=2)
+    return policy
+
+
+class ThresholdPolicy(Policy):
+    """Investigate iff importance >= threshold (0..10; 10 never investigates)."""
+
+    def __init__(self, threshold: int) -> None:
+        h = _new_handle()
+        t = operator.index(threshold)
+        if not -(1 << 31) <= t < (1 << 31):
+            raise ValueError(f"threshold = {t} is outside [0, 10]")
+        check(lib.rover_policy_create_threshold(byref(h), t))
+        self._h = h
+
+    @property
+    def threshold(self) -> int:
+        """The lowest importance investigated (10: never investigates)."""
+        return self.thresholds()[0]
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        """Pickle support: rebuilt from the threshold."""
+        return (ThresholdPolicy, (self.threshold,))
+
+    def __repr__(self) -> str:
+        """Shows the threshold."""
+        if self._h is None:
+            return "<rover_mdp.ThresholdPolicy (closed)>"
+        return f"<rover_mdp.ThresholdPolicy threshold={self.threshold}>"
+
+
+class TabularPolicy(Policy):
+    """One choice (0 leave, 1 investigate) per abstract state of ``abstraction``."""
+
+    def __init__(self, abstraction: Abstraction, choices: Union[Sequence[int], np.ndarray]) -> None:
+        if not isinstance(abstraction, Abstraction):
+            raise TypeError("TabularPolicy(abstraction, choices): abstraction must be a rover_mdp.Abstraction")
+        arr = np.asarray(choices)
+        if arr.dtype.kind not in "iub":
+            raise TypeError(f"choices must be integers (0 leave, 1 investigate), got dtype {arr.dtype}")
+        buf = np.ascontiguousarray(arr.reshape(-1), dtype=np.int32)
+        if not np.array_equal(buf, arr.reshape(-1)):
+            raise ValueError("choices do not fit in int32")
+        h = _new_handle()
+        with _Hold(abstraction) as (ah,):
+            check(lib.rover_policy_create_tabular(byref(h), ah, buf.ctypes.data_as(_lib.P_I32), buf.size))
+        self._h = h
+
+    @property
+    def table(self) -> np.ndarray:
+        """The choices per abstract state (int32 NumPy array)."""
+        n = self.n_states
+        out, ptr = _typed_array(n, np.int32, _lib.P_I32)
+        with _Hold(self) as (h,):
+            check(lib.rover_policy_table(h, ptr, n))
+        return out
+
+    def __repr__(self) -> str:
+        """Shows the size and the thresholds."""
+        if self._h is None:
+            return "<rover_mdp.TabularPolicy (closed)>"
+        return f"<rover_mdp.TabularPolicy states={self.n_states} thresholds={self.thresholds()}>"
+
+
+class _CallbackState:
+    __slots__ = ("fn", "error")
+
+    def __init__(self, fn: Callable[[Observation, int], Any]) -> None:
+        self.fn = fn
+        self.error: Optional[BaseException] = None
+
+
+def _make_trampoline(state: _CallbackState) -> Callable[..., int]:
+    make_obs = Observation._make
+
+    def trampoline(obs: Any, obs_len: int, abstract_state: int, _user_data: Any) -> int:
+        if state.error is not None:
+            return -1
+        try:
+            r = operator.index(state.fn(make_obs(obs[:obs_len]), abstract_state))
+        except BaseException as exc:  # noqa: B902 - re-raised after the C call returns
+            state.error = exc
+            return -1
+        if -(1 << 31) <= r < (1 << 31):
+            return r
+        return -1
+
+    return trampoline
+
+
+class CallbackPolicy(Policy):
+    """A policy that calls ``fn(obs, abstract_state)`` for every decision.
+
+    ``obs`` is an :class:`Observation` (a named tuple of the 7 state values)
+    and ``abstract_state`` the index under ``abstraction``; ``fn`` returns a
+    Choice (0 leave, 1 investigate, or a bool). Any other value makes the
+    library stop with CallbackError. An exception raised by ``fn`` stops the
+    evaluation and is re-raised, unchanged, by the call that ran it
+    (evaluate, compare, choose). Callback policies are always evaluated with
+    one thread.
+    """
+
+    def __init__(self, abstraction: Abstraction, fn: Callable[[Observation, int], Any]) -> None:
+        if not callable(fn):
+            raise TypeError("CallbackPolicy(abstraction, fn): fn must be callable")
+        if not isinstance(abstraction, Abstraction):
+            raise TypeError("CallbackPolicy(abstraction, fn): abstraction must be a rover_mdp.Abstraction")
+        self._state = _CallbackState(fn)
+        self._cfunc = _lib.POLICY_FN(_make_trampoline(self._state))  # kept alive with the policy
+        h = _new_handle()
+        with _Hold(abstraction) as (ah,):
+            check(lib.rover_policy_create_callback(byref(h), ah, self._cfunc, None))
+        self._h = h
+
+    @property
+    def fn(self) -> Callable[[Observation, int], Any]:
+        """The decision function."""
+        return self._state.fn
+
+    def _raise_pending(self) -> None:
+        exc = self._state.error
+        if exc is not None:
+            self._state.error = None
+            if hasattr(exc, "add_note"):
+                exc.add_note("(raised inside a rover_mdp.CallbackPolicy function)")
+            raise exc
