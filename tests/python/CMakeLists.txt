@@ -57,6 +57,28 @@ if(NOT _expect_gym)
     LABELS "python")
 endif()
 
+# The real Gymnasium (1.4.0, pure Python, in ../shared/third_party/gymnasium
+# next to the source tree; see its README): its check_env, make_vec and vector
+# wrappers run against the binding, with the environment tests, in CI too.
+set(ROVER_GYMNASIUM_PATH "${PROJECT_SOURCE_DIR}/../shared/third_party/gymnasium"
+  CACHE PATH "A Gymnasium source tree (its gymnasium/ package and stubs/) for the python-gymnasium test")
+if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
+  add_test(NAME python-gymnasium
+    COMMAND ${_pytest}
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_gymnasium_real.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_env.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_vector_env.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_copy.py"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(python-gymnasium PROPERTIES
+    ENVIRONMENT "ROVER_MDP_LIBRARY=$<TARGET_FILE:rover-mdp>;PYTHONPATH=${ROVER_GYMNASIUM_PATH}:${ROVER_GYMNASIUM_PATH}/stubs:${_py_src};PYTHONDONTWRITEBYTECODE=1;ROVER_EXPECT_GYMNASIUM=1"
+    FAIL_REGULAR_EXPRESSION "no tests ran;collected 0 items;SKIPPED"
+    TIMEOUT 600
+    LABELS "python")
+else()
+  message(STATUS "rover-mdp: no Gymnasium source at ${ROVER_GYMNASIUM_PATH}; python-gymnasium test disabled")
+endif()
+
 # Examples.
 set(_examples "${PROJECT_SOURCE_DIR}/examples/python")
 add_test(NAME python-example-quickstart

@@ -32,7 +32,10 @@ def test_spaces_and_metadata(model):
 def test_reset_gives_sub_env_i_seed_s_plus_i(model):
     v = rm.RoverVectorEnv(4, model)
     obs, info = v.reset(seed=100)
-    assert obs.shape == (4, 7) and info["seed"] == 100
+    assert obs.shape == (4, 7) and v.base_seed == 100
+    # Gymnasium's vector info convention: one value per sub-environment and a "_key" mask.
+    assert info["seed"].tolist() == [100, 101, 102, 103] and info["_seed"].all()
+    assert info["episode"].tolist() == [0, 0, 0, 0] and info["_episode"].all()
     sim = rm.Simulator(model)
     for i in range(4):
         sim.reset(100 + i, 0)
@@ -111,14 +114,14 @@ def test_reproducible_and_unseeded_resets(model):
     assert not np.array_equal(run(a, 9), run(a, 10))
     a.reset(seed=9)
     _, info = a.reset()
-    assert info["seed"] == 9 + 3
+    assert a.base_seed == 9 + 3 and info["seed"][0] == 9 + 3
     _, info = a.reset()
-    assert info["seed"] == 9 + 6
+    assert a.base_seed == 9 + 6 and info["seed"][0] == 9 + 6
     c = rm.RoverVectorEnv(3, model)
     _, i1 = c.reset()
     d = rm.RoverVectorEnv(3, model)
     _, i2 = d.reset()
-    assert i1["seed"] != i2["seed"]
+    assert c.base_seed != d.base_seed and (i1["seed"] != i2["seed"]).all()
 
 
 def test_abstract_observations(model):

@@ -25,15 +25,16 @@ from __future__ import annotations
 import operator
 import os
 from ctypes import byref, c_double, c_int, c_size_t, c_void_p, pointer
+from typing import Any, Dict, List, Optional, Tuple
 
-from . import _lib
 import numpy as np
 
+from . import _lib
 from ._common import _u64
+from .errors import ClosedError, InvalidArgument, StateError
 from .model import Model
 from .policies import Abstraction
-from .simulator import Difficulty, Simulator
-from .errors import ClosedError, InvalidArgument, StateError
+from .simulator import Difficulty, Simulator, SimulatorState
 from .spaces import HAVE_GYMNASIUM, _gym, batch_space, make_box, make_discrete, make_multi_discrete
 
 __all__ = ["RoverEnv", "RoverVectorEnv", "AUTORESET_NEXT_STEP", "HAVE_GYMNASIUM"]
@@ -131,8 +132,27 @@ def _bins_of(abstraction, time_bins):
     return abstraction.bins
 
 
-def _random_seed():
+def _random_seed() -> int:
     return int.from_bytes(os.urandom(8), "little")
+
+
+def _action_index(action: Any, n: int) -> int:
+    """An action as a Python int in [0, n), or the binding's own error: a
+    Python or NumPy integer, a bool, or a 0-d integer array is accepted;
+    anything else (a float, a string, a 1-element list) is refused."""
+    if type(action) is not int:
+        if isinstance(action, np.ndarray) and action.shape == () and action.dtype.kind in "iub":
+            action = int(action)
+        else:
+            try:
+                action = operator.index(action)
+            except TypeError:
+                raise InvalidArgument(
+                    None, f"action = {action!r} ({type(action).__name__}) is not an integer of Discrete({n})"
+                ) from None
+    if not 0 <= action < n:
+        raise InvalidArgument(None, f"action = {action!r} is outside the action space Discrete({n})")
+    return action
 
 
 class RoverEnv(_EnvBase):
@@ -184,6 +204,7 @@ class RoverEnv(_EnvBase):
             if max_episode_steps < 1:
                 raise ValueError("max_episode_steps must be at least 1")
         self._closed = True
+        self._bins = None if observation != "abstract" else _bins_of(abstraction, time_bins)
         self.render_mode = render_mode
         self.actions = actions
         self.observation = observation
@@ -195,7 +216,7 @@ class RoverEnv(_EnvBase):
         self.abstraction = None
         if self._abstract:
             # The env owns its abstraction: the same bins as the one given, over its own model.
-            self.abstraction = Abstraction(self.model, *_bins_of(abstraction, time_bins))
+            self.abstraction = Abstraction(self.model, *self._bins)
             self.observation_space = make_discrete(self.abstraction.n_states)
         else:
             low, high = _obs_bounds(self.model)
@@ -234,14 +255,19 @@ class RoverEnv(_EnvBase):
         self._c_index = _lib.hot.rover_abstraction_index_sim
 
     # -- the Gymnasium contract ----------------------------------------------
-    def reset(self, *, seed=None, options=None):
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None) -> Tuple[Any, Dict[str, Any]]:
         """Start an episode; returns (observation, info).
 
         info holds "seed" and "episode": the simulator episode (seed, episode)
-        that this episode is, so it can be replayed.
+        that this episode is, so it can be replayed. ``seed`` may be any
+        integer type (Python or NumPy), as for RoverVectorEnv.
         """
         if self._closed:
             raise ClosedError(None, "this RoverEnv is closed")
+        if seed is not None:
+            if isinstance(seed, (bool, float)) or not isinstance(seed, (int, np.integer)):
+                raise TypeError(f"reset(seed=...) takes an integer, got {type(seed).__name__}")
+            seed = _u64(seed)  # a NumPy integer becomes a Python int, as gymnasium's seeding wants
         super().reset(seed=seed)
         episode = None
         if options:
@@ -267,12 +293,14 @@ class RoverEnv(_EnvBase):
         return self._observe(), {"seed": self._seed, "episode": self._episode}
 
 
-    def step(self, action):
-        """Apply an action; returns (obs, reward, terminated, truncated, info)."""
-        if not 0 <= action < self._n_actions:
-            raise InvalidArgument(
-                None, f"action = {action!r} is outside the action space Discrete({self._n_actions})"
-            )
+    def step(self, action: Any) -> Tuple[Any, float, bool, bool, Dict[str, Any]]:
+        """Apply an action; returns (obs, reward, terminated, truncated, info).
+
+        When the episode ends (terminated or truncated) info holds
+        "episode_return" and "episode_length", as RoverVectorEnv reports them.
+        """
+        if type(action) is not int or not 0 <= action < self._n_actions:
+            action = _action_index(action, self._n_actions)
         h = self._sim_h
         if self._fused:
             rc = self._c_step_observe(h, action, self._reward_p, self._done_p, self._obs_p, 7)
@@ -291,13 +319,12 @@ class RoverEnv(_EnvBase):
                 obs = self._obs_copy()
         self._elapsed += 1
         max_steps = self.max_episode_steps
-        return (
-            obs,
-            self._reward.value,
-            self._done.value == 1,
-            max_steps is not None and self._elapsed >= max_steps,
-            {},
-        )
+        terminated = self._done.value == 1
+        truncated = max_steps is not None and self._elapsed >= max_steps
+        info: Dict[str, Any] = {}
+        if terminated or truncated:
+            info = {"episode_return": self._sim.total_reward, "episode_length": self._elapsed}
+        return obs, self._reward.value, terminated, truncated, info
 
     def _step_failed(self, rc):
         if self._closed:
@@ -357,8 +384,69 @@ class RoverEnv(_EnvBase):
         """Return of the current episode so far."""
         return self._sim.total_reward
 
-    def __repr__(self):
+    # -- copies -----------------------------------------------------------------
+    def __reduce__(self) -> Tuple[Any, ...]:
+        """copy.deepcopy and pickle: the settings, the model's parameters, the
+        simulator's saved state (rover_sim_save_state) and the episode
+        bookkeeping, so the copy continues exactly as this env would."""
+        if self._closed:
+            raise ClosedError(None, "this RoverEnv is closed")
+        settings = dict(
+            model=self.model.to_json(),
+            actions=self.actions,
+            observation=self.observation,
+            bins=self._bins,
+            max_episode_steps=self.max_episode_steps,
+            render_mode=self.render_mode,
+        )
+        state = dict(
+            sim=self._sim.save_state(),
+            started=self._sim_h is not None,
+            seed=self._seed,
+            episode=self._episode,
+            elapsed=self._elapsed,
+            np_random=getattr(self, "_np_random", None),
+            np_random_seed=getattr(self, "_np_random_seed", None),
+            spec=getattr(self, "spec", None),
+        )
+        return (_rebuild_env, (settings, state))
+
+    def __copy__(self) -> "RoverEnv":
+        """Same as copy.deepcopy: an env shares nothing it modifies."""
+        fn, args = self.__reduce__()
+        return fn(*args)
+
+    def __repr__(self) -> str:
+        """Shows the action and observation modes."""
         return f"<RoverEnv actions={self.actions!r} observation={self.observation!r}>"
+
+
+def _rebuild_env(settings: Dict[str, Any], state: Dict[str, Any]) -> RoverEnv:
+    with Model.from_json(settings["model"]) as model:
+        env = RoverEnv(
+            model,
+            actions=settings["actions"],
+            observation=settings["observation"],
+            abstraction=None,
+            time_bins=settings["bins"][0] if settings["bins"] else 6,
+            max_episode_steps=settings["max_episode_steps"],
+            render_mode=settings["render_mode"],
+        )
+    if settings["bins"] and tuple(settings["bins"]) != env._bins:
+        env.abstraction.close()
+        env._bins = tuple(settings["bins"])
+        env.abstraction = Abstraction(env.model, *env._bins)
+        env._abs_h = env.abstraction._h
+    env._sim.restore_state(state["sim"])
+    if state["started"]:
+        env._sim_h = env._sim._h
+    env._seed, env._episode, env._elapsed = state["seed"], state["episode"], state["elapsed"]
+    if state["np_random"] is not None:
+        env._np_random = state["np_random"]
+        env._np_random_seed = state["np_random_seed"]
+    if state["spec"] is not None:
+        env.spec = state["spec"]
+    return env
 
 
 lib_step = _lib.hot.rover_sim_step
@@ -395,10 +483,9 @@ class RoverVectorEnv(_VectorBase):
         time_bins=6,
         abstraction=None,
         copy=True,
+        max_episode_steps=None,
         render_mode=None,
     ):
-        if np is None:
-            raise RuntimeError("RoverVectorEnv needs NumPy")
         if render_mode is not None:
             raise ValueError("RoverVectorEnv does not render (render_mode must be None)")
         _check_choice("actions", actions, _ACTIONS)
@@ -406,6 +493,11 @@ class RoverVectorEnv(_VectorBase):
         n = operator.index(num_envs)
         if not 1 <= n <= _lib.MAX_BATCH:
             raise ValueError(f"num_envs = {n} is outside [1, {_lib.MAX_BATCH}]")
+        if max_episode_steps is not None:
+            max_episode_steps = operator.index(max_episode_steps)
+            if max_episode_steps < 1:
+                raise ValueError("max_episode_steps must be at least 1")
+        self.max_episode_steps = max_episode_steps
         self._h = None
         self.closed = True
         self.num_envs = n
@@ -428,15 +520,28 @@ class RoverVectorEnv(_VectorBase):
         self.observation_space = batch_space(self.single_observation_space, n)
         self.action_space = make_multi_discrete([self._n_actions] * n)
 
-        mode = _lib.BATCH_CHOICE if actions == "macro" else _lib.BATCH_PRIMITIVE
-        h = c_void_p()
-        _lib.check(
-            _lib.lib.rover_batch_create(
-                byref(h), self.model._handle(), self.abstraction._handle() if self._abstract else None, n, mode
+        self._sims: Optional[List[Simulator]] = None
+        if max_episode_steps is None:
+            mode = _lib.BATCH_CHOICE if actions == "macro" else _lib.BATCH_PRIMITIVE
+            h = c_void_p()
+            _lib.check(
+                _lib.lib.rover_batch_create(
+                    byref(h), self.model._handle(), self.abstraction._handle() if self._abstract else None, n, mode
+                )
             )
-        )
-        self._h = h
+            self._h = h
+        else:
+            # The batch resets a sub-environment only when its day ends; a
+            # time limit needs one reset per sub-environment, which the C batch
+            # API does not have, so the limited vector env steps one simulator
+            # per sub-environment (same episodes, slower per step).
+            self._sims = [Simulator(self.model, 0) for _ in range(n)]
+            self._h = self._sims[0]._h
         self.closed = False
+        self._len = np.zeros(n, dtype=np.int64)  # steps of each sub-environment's current episode
+        self._pending = np.zeros(n, dtype=np.bool_)  # reset at the next step (next-step autoreset)
+        self._pending_any = False
+        self._episodes = np.zeros(n, dtype=np.uint64)
 
         self._obs = np.zeros((n, _lib.OBS_SIZE), dtype=np.float64)
         self._abs = np.zeros(n, dtype=np.int64)
@@ -482,14 +587,61 @@ class RoverVectorEnv(_VectorBase):
             self._unseeded_resets += 1
             base = (self._seed + self._unseeded_resets * self.num_envs) % (1 << 64)
         n = self.num_envs
-        _lib.check(
-            _lib.lib.rover_batch_reset(
-                self._h, base, self._obs_p, n * _lib.OBS_SIZE if self._obs_p else 0, self._abs_p, n if self._abs_p else 0
+        if self._sims is None:
+            _lib.check(
+                _lib.lib.rover_batch_reset(
+                    self._h, base, self._obs_p, n * _lib.OBS_SIZE if self._obs_p else 0, self._abs_p, n if self._abs_p else 0
+                )
             )
-        )
+        else:
+            for i, sim in enumerate(self._sims):
+                sim.reset((base + i) % (1 << 64), 0)
+                self._observe_sim(i)
         self._base_seed = base
+        self._len[:] = 0
+        self._pending[:] = False
+        self._pending_any = False
+        self._episodes[:] = 0
         out = self._out.copy() if self.copy else self._out
-        return out, {"seed": base}
+        seeds = (np.arange(n, dtype=np.uint64) + np.uint64(base)) if base < (1 << 64) - n else np.array(
+            [(base + i) % (1 << 64) for i in range(n)], dtype=np.uint64
+        )
+        every = np.ones(n, dtype=np.bool_)
+        return out, {"seed": seeds, "_seed": every, "episode": self._episodes.copy(), "_episode": every.copy()}
+
+    @property
+    def base_seed(self) -> Optional[int]:
+        """Base seed of the last reset (sub-environment i started at episode
+        (base_seed + i, 0)); None before the first reset."""
+        return getattr(self, "_base_seed", None)
+
+    def _observe_sim(self, i: int) -> None:
+        sim = self._sims[i]  # type: ignore[index]
+        if self._abstract:
+            self._abs[i] = self.abstraction.index_sim(sim)  # type: ignore[union-attr]
+        else:
+            sim.observe_array(self._obs[i])
+
+    def _step_sims(self) -> None:
+        """The time-limited step: one simulator per sub-environment."""
+        macro = self.actions == "macro"
+        limit = self.max_episode_steps
+        for i, sim in enumerate(self._sims):  # type: ignore[arg-type]
+            if self._pending[i]:
+                sim.reset_next()
+                self._episodes[i] += 1
+                self._rew[i] = 0.0
+                self._term[i] = 0
+                self._trunc[i] = False
+            else:
+                a = int(self._act[i])
+                r, d = sim.decide(a) if macro else sim.step(a)
+                self._rew[i] = r
+                self._term[i] = 1 if d else 0
+                self._trunc[i] = self._len[i] + 1 >= limit  # type: ignore[operator]
+                if d or self._trunc[i]:
+                    self._ret[i] = sim.total_reward
+            self._observe_sim(i)
 
     def step(self, actions):
         """Step every sub-environment; returns (obs, rewards, terminated, truncated, info)."""
@@ -505,22 +657,46 @@ class RoverVectorEnv(_VectorBase):
                 if actions.dtype.itemsize >= 4 and (actions.min() < 0 or actions.max() >= self._n_actions):
                     raise InvalidArgument(None, f"actions must lie in [0, {self._n_actions - 1}]")
             np.copyto(act, actions, casting="unsafe")
-        rc = self._c_step(
-            self._h, self._act_p, self.num_envs, self._obs_p, self._abs_p, self._rew_p, self._term_p, self._ret_p
-        )
-        if rc:
-            if self.closed:
-                raise ClosedError(None, "this RoverVectorEnv is closed")
-            _lib.fail(rc)
-        term = self._term_bool
-        if self.copy:
-            obs, rew, term_out, trunc = self._out.copy(), self._rew.copy(), term.copy(), self._trunc.copy()
+        if self.closed:
+            raise ClosedError(None, "this RoverVectorEnv is closed")
+        if self._sims is None:
+            rc = self._c_step(
+                self._h, self._act_p, self.num_envs, self._obs_p, self._abs_p, self._rew_p, self._term_p, self._ret_p
+            )
+            if rc:
+                if self.closed:
+                    raise ClosedError(None, "this RoverVectorEnv is closed")
+                _lib.fail(rc)
         else:
-            obs, rew, term_out, trunc = self._out, self._rew, term, self._trunc
-        info = {}
-        if term.any():
-            info = {"episode_return": self._ret.copy(), "_episode_return": term.copy()}
-        return obs, rew, term_out, trunc, info
+            self._step_sims()
+        # Episode lengths: a sub-environment reset by this step (next-step
+        # autoreset) starts a new episode of length 0; every other one moved.
+        pending = self._pending
+        if self._pending_any:
+            self._len[~pending] += 1
+            self._len[pending] = 0
+        else:
+            self._len += 1
+        term = self._term_bool
+        trunc = self._trunc
+        ended = term | trunc if self._sims is not None else term
+        info: Dict[str, Any] = {}
+        if ended.any():
+            mask = ended.copy()
+            info = {
+                "episode_return": np.where(mask, self._ret, 0.0),
+                "_episode_return": mask,
+                "episode_length": np.where(mask, self._len, 0),
+                "_episode_length": mask.copy(),
+            }
+            np.copyto(pending, ended)
+            self._pending_any = True
+        elif self._pending_any:
+            pending[:] = False
+            self._pending_any = False
+        if self.copy:
+            return self._out.copy(), self._rew.copy(), term.copy(), trunc.copy(), info
+        return self._out, self._rew, term, trunc, info
 
     @property
     def actions_buffer(self):
@@ -536,7 +712,11 @@ class RoverVectorEnv(_VectorBase):
             return
         self._h = None
         self.closed = True
-        _lib.lib.rover_batch_destroy(h)
+        if self._sims is None:
+            _lib.lib.rover_batch_destroy(h)
+        else:
+            for sim in self._sims:
+                sim.close()
         if self.abstraction is not None:
             self.abstraction.close()
         self.model.close()
@@ -557,6 +737,11 @@ class RoverVectorEnv(_VectorBase):
     @property
     def unwrapped(self):
         return self
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        """Refused: the batch keeps its simulators inside the library, with no
+        way to save them; copy the single environments (RoverEnv) instead."""
+        raise TypeError("a RoverVectorEnv cannot be copied or pickled; RoverEnv can")
 
     def __repr__(self):
         return f"<RoverVectorEnv num_envs={self.num_envs} actions={self.actions!r} observation={self.observation!r}>"
