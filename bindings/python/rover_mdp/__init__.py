@@ -114,7 +114,7 @@ def abi_version() -> int:
 def _register_gymnasium_envs():
     """Register RoverMDP-v0 (primitive actions) and RoverMDPMacro-v0 (the
     two-action view) with gymnasium, once."""
-    import gymnasium
+    import gymnasium  # type: ignore[import]
 
     registry = getattr(gymnasium, "registry", None)
     envs = [

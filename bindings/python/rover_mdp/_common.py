@@ -148,7 +148,7 @@ class _Hold:
 
     def __enter__(self) -> Tuple[Any, ...]:
         with _LOCK:
-            handles = []
+            handles: List[Any] = []
             for o in self.objs:
                 if o is None:
                     handles.append(None)

@@ -4,10 +4,12 @@ Lookup order of the shared library (the first that loads and has ABI 1 wins):
 
 1. the path in the environment variable ``ROVER_MDP_LIBRARY`` (if it is set,
    nothing else is tried: a wrong path is an error, not a silent fallback);
-2. the installed system library: ``librover-mdp.so.1`` through the dynamic
+2. a copy bundled into the package at install time (``_libs/`` next to this
+   file; see the ROVER_MDP_BUNDLE_LIBRARY option in docs/python.md);
+3. the installed system library: ``librover-mdp.so.1`` through the dynamic
    loader's search path, then whatever ``ctypes.util.find_library("rover-mdp")``
    finds;
-3. a build tree: walking up from this package's directory, the first
+4. a build tree: walking up from this package's directory, the first
    directory holding ``build*/src/librover-mdp.so.1`` (the most recently built
    one when there are several).
 
@@ -39,6 +41,7 @@ from ctypes import (
     c_void_p,
 )
 from pathlib import Path
+from typing import Any, NoReturn, Optional, Tuple
 
 from . import errors
 
@@ -247,7 +250,11 @@ def _candidates() -> list[tuple[str, str]]:
     env = os.environ.get("ROVER_MDP_LIBRARY")
     if env:
         return [("ROVER_MDP_LIBRARY", env)]
-    out = [("system", "librover-mdp.so.1")]
+    out = []
+    bundled = Path(__file__).resolve().parent / "_libs" / "librover-mdp.so.1"
+    if bundled.exists():
+        out.append(("bundled", str(bundled)))
+    out.append(("system", "librover-mdp.so.1"))
     found = ctypes.util.find_library("rover-mdp")
     if found and found != "librover-mdp.so.1":
         out.append(("find_library", found))
@@ -255,7 +262,7 @@ def _candidates() -> list[tuple[str, str]]:
     return out
 
 
-def _declare(lib, names=None) -> None:
+def _declare(lib: Any, names: Optional[Tuple[str, ...]] = None) -> None:
     for name in names or _PROTOTYPES:
         restype, argtypes = _PROTOTYPES[name]
         fn = getattr(lib, name)
@@ -263,7 +270,7 @@ def _declare(lib, names=None) -> None:
         fn.argtypes = argtypes
 
 
-def _load():
+def _load() -> Tuple[Any, str]:
     tried = []
     for origin, path in _candidates():
         try:
@@ -310,7 +317,7 @@ def last_error() -> str:
     return _last_error().decode("utf-8", "replace")
 
 
-def fail(status: int):
+def fail(status: int) -> NoReturn:
     """Raise the exception of a failed call (status < 0), with the library's message."""
     raise errors.error_class(status)(status, last_error())
 
@@ -321,6 +328,6 @@ def check(status: int) -> None:
         fail(status)
 
 
-def fspath(path) -> bytes:
+def fspath(path: Any) -> bytes:
     """A path argument as bytes for a const char * parameter."""
     return os.fsencode(os.fspath(path))

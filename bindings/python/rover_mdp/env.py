@@ -25,7 +25,7 @@ from __future__ import annotations
 import operator
 import os
 from ctypes import byref, c_double, c_int, c_size_t, c_void_p, pointer
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -39,64 +39,71 @@ from .spaces import HAVE_GYMNASIUM, _gym, batch_space, make_box, make_discrete, 
 
 __all__ = ["RoverEnv", "RoverVectorEnv", "AUTORESET_NEXT_STEP", "HAVE_GYMNASIUM"]
 
+class _StandinEnv:
+    """Minimal stand-in for gymnasium.Env, the base of RoverEnv when gymnasium
+    is not installed (Debian has no gymnasium package)."""
+
+    metadata: Dict[str, Any] = {"render_modes": []}
+    render_mode: Optional[str] = None
+    spec: Any = None
+    _np_random: Optional[np.random.Generator] = None
+    _np_random_seed: Optional[int] = None
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None) -> Any:
+        """Seeds np_random when a seed is given (as gymnasium.Env.reset)."""
+        if seed is not None:
+            self._np_random = np.random.default_rng(seed)
+            self._np_random_seed = seed
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """A NumPy generator (seeded by reset(seed=...), else from entropy)."""
+        if self._np_random is None:
+            self._np_random = np.random.default_rng()
+        return self._np_random
+
+    @property
+    def unwrapped(self) -> Any:
+        """The environment itself (there are no wrappers without gymnasium)."""
+        return self
+
+    def close(self) -> None:
+        """Nothing to release here."""
+
+    def __enter__(self) -> Any:
+        """Use as a context manager: closes on exit."""
+        return self
+
+    def __exit__(self, *args: Any) -> None:
+        """Close."""
+        self.close()
+
+
+_EnvBase: Any = _StandinEnv
+_VectorBase: Any = object
+AUTORESET_NEXT_STEP: Any = "next_step"
 if HAVE_GYMNASIUM:
     _EnvBase = _gym.Env
     try:
-        from gymnasium.vector import VectorEnv as _VectorBase
+        from gymnasium.vector import VectorEnv as _VectorBase  # type: ignore[import,no-redef]
     except ImportError:  # pragma: no cover
-        _VectorBase = object
+        pass
     try:
-        from gymnasium.vector import AutoresetMode as _AutoresetMode
+        from gymnasium.vector import AutoresetMode as _AutoresetMode  # type: ignore[import]
 
         AUTORESET_NEXT_STEP = _AutoresetMode.NEXT_STEP
     except ImportError:  # pragma: no cover - gymnasium < 1.1
-        AUTORESET_NEXT_STEP = "next_step"
-else:
-
-    class _EnvBase:
-        """Minimal stand-in for gymnasium.Env (used when gymnasium is not installed)."""
-
-        metadata = {"render_modes": []}
-        render_mode = None
-        spec = None
-        _np_random = None
-        _np_random_seed = None
-
-        def reset(self, *, seed=None, options=None):
-            if seed is not None and np is not None:
-                self._np_random = np.random.default_rng(seed)
-                self._np_random_seed = seed
-
-        @property
-        def np_random(self):
-            """A NumPy generator (seeded by reset(seed=...), else from entropy)."""
-            if self._np_random is None and np is not None:
-                self._np_random = np.random.default_rng()
-            return self._np_random
-
-        @property
-        def unwrapped(self):
-            return self
-
-        def close(self):
-            pass
-
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *args):
-            self.close()
-            return False
-
-    _VectorBase = object
-    AUTORESET_NEXT_STEP = "next_step"
+        pass
 
 _ACTIONS = ("primitive", "macro")
 _OBSERVATIONS = ("full", "abstract")
 _DIFFICULTY_NAMES = {int(d): d.name.lower() for d in Difficulty}
 
 
-def _make_model(model, params):
+ModelLike = Union[Model, Mapping[str, float], None]
+
+
+def _make_model(model: ModelLike, params: Optional[Mapping[str, float]]) -> Model:
     """A private copy of the model, with params applied."""
     if model is None:
         m = Model(params or None)
@@ -113,18 +120,18 @@ def _make_model(model, params):
     return m
 
 
-def _obs_bounds(model):
+def _obs_bounds(model: Model) -> Tuple[List[float], List[float]]:
     low = [0.0] * _lib.OBS_SIZE
     high = [model.day_length, model.battery_capacity, model.storage_capacity, 2.0, 9.0, 2.0, 1.0]
     return low, high
 
 
-def _check_choice(name, value, allowed):
+def _check_choice(name: str, value: Any, allowed: Tuple[str, ...]) -> None:
     if value not in allowed:
         raise ValueError(f"{name}={value!r}: expected one of {', '.join(map(repr, allowed))}")
 
 
-def _bins_of(abstraction, time_bins):
+def _bins_of(abstraction: Optional[Abstraction], time_bins: int) -> Tuple[int, int, int, int]:
     if abstraction is None:
         return (time_bins, 1, 1, 1)
     if not isinstance(abstraction, Abstraction):
@@ -181,20 +188,21 @@ class RoverEnv(_EnvBase):
     StateError; call reset().
     """
 
-    metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    metadata: Dict[str, Any] = {"render_modes": ["ansi"], "render_fps": 4}
+
 
     def __init__(
         self,
-        model=None,
+        model: ModelLike = None,
         *,
-        params=None,
-        actions="primitive",
-        observation="full",
-        time_bins=6,
-        abstraction=None,
-        max_episode_steps=None,
-        render_mode=None,
-    ):
+        params: Optional[Mapping[str, float]] = None,
+        actions: str = "primitive",
+        observation: str = "full",
+        time_bins: int = 6,
+        abstraction: Optional[Abstraction] = None,
+        max_episode_steps: Optional[int] = None,
+        render_mode: Optional[str] = None,
+    ) -> None:
         _check_choice("actions", actions, _ACTIONS)
         _check_choice("observation", observation, _OBSERVATIONS)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -213,9 +221,10 @@ class RoverEnv(_EnvBase):
         self._macro = actions == "macro"
         self._n_actions = _lib.CHOICE_COUNT if self._macro else _lib.ACTION_COUNT
         self._abstract = observation == "abstract"
-        self.abstraction = None
+        self.abstraction: Optional[Abstraction] = None
         if self._abstract:
             # The env owns its abstraction: the same bins as the one given, over its own model.
+            assert self._bins is not None
             self.abstraction = Abstraction(self.model, *self._bins)
             self.observation_space = make_discrete(self.abstraction.n_states)
         else:
@@ -224,10 +233,10 @@ class RoverEnv(_EnvBase):
         self.action_space = make_discrete(self._n_actions)
 
         self._sim = Simulator(self.model, 0)
-        self._sim_h = None  # set by the first reset()
+        self._sim_h: Any = None  # set by the first reset()
         self._abs_h = self.abstraction._h if self.abstraction is not None else None
         self._closed = False
-        self._seed = None
+        self._seed: Optional[int] = None
         self._episode = 0
         self._elapsed = 0
         # Preallocated outputs of the step path.
@@ -313,7 +322,7 @@ class RoverEnv(_EnvBase):
                 self._step_failed(rc)
             if self._abstract:
                 self._c_index(self._abs_h, h, self._index_p)
-                obs = self._index.value
+                obs = self._index.value  # type: ignore[assignment]
             else:
                 self._c_observe(h, self._obs_p, 7)
                 obs = self._obs_copy()
@@ -326,21 +335,21 @@ class RoverEnv(_EnvBase):
             info = {"episode_return": self._sim.total_reward, "episode_length": self._elapsed}
         return obs, self._reward.value, terminated, truncated, info
 
-    def _step_failed(self, rc):
+    def _step_failed(self, rc: int) -> None:
         if self._closed:
             raise ClosedError(None, "this RoverEnv is closed")
         if self._sim_h is None:
             raise StateError(None, "call reset() before step()")
         _lib.fail(rc)
 
-    def _observe(self):
+    def _observe(self) -> Any:
         if self._abstract:
             _lib.check(self._c_index(self._abs_h, self._sim_h, self._index_p))
             return self._index.value
         _lib.check(self._c_observe(self._sim_h, self._obs_p, 7))
         return self._obs_copy()
 
-    def render(self):
+    def render(self) -> Optional[str]:  # type: ignore[override]
         """With render_mode="ansi", one line of text describing the state."""
         if self.render_mode != "ansi":
             return None
@@ -350,13 +359,13 @@ class RoverEnv(_EnvBase):
         done = self._sim.done
         text = (
             f"time left {o['time']:6.3f} h | battery {o['battery']:6.3f} Ah | storage {o['storage']} | "
-            f"site: {_DIFFICULTY_NAMES.get(o['difficulty'], o['difficulty'])}, importance {o['importance']}, "
+            f"site: {_DIFFICULTY_NAMES.get(int(o['difficulty']), o['difficulty'])}, importance {o['importance']}, "
             f"pictures {o['pictures']}, spectrometer {'yes' if o['spectrometer'] else 'no'} | "
             f"return {self._sim.total_reward:.3f}"
         )
         return text + (" | day over" if done else "")
 
-    def close(self):
+    def close(self) -> None:
         """Release the simulator. Safe to call more than once."""
         if getattr(self, "_closed", True):
             return
@@ -370,7 +379,7 @@ class RoverEnv(_EnvBase):
 
     # -- extras ---------------------------------------------------------------
     @property
-    def seed_value(self):
+    def seed_value(self) -> Optional[int]:
         """Seed of the current episode (None before the first reset)."""
         return self._seed
 
@@ -433,9 +442,9 @@ def _rebuild_env(settings: Dict[str, Any], state: Dict[str, Any]) -> RoverEnv:
             render_mode=settings["render_mode"],
         )
     if settings["bins"] and tuple(settings["bins"]) != env._bins:
-        env.abstraction.close()
-        env._bins = tuple(settings["bins"])
-        env.abstraction = Abstraction(env.model, *env._bins)
+        env.abstraction.close()  # type: ignore[union-attr]
+        env._bins = tuple(settings["bins"])  # type: ignore[assignment]
+        env.abstraction = Abstraction(env.model, *settings["bins"])
         env._abs_h = env.abstraction._h
     env._sim.restore_state(state["sim"])
     if state["started"]:
@@ -474,18 +483,18 @@ class RoverVectorEnv(_VectorBase):
 
     def __init__(
         self,
-        num_envs,
-        model=None,
+        num_envs: int,
+        model: ModelLike = None,
         *,
-        params=None,
-        actions="primitive",
-        observation="full",
-        time_bins=6,
-        abstraction=None,
-        copy=True,
-        max_episode_steps=None,
-        render_mode=None,
-    ):
+        params: Optional[Mapping[str, float]] = None,
+        actions: str = "primitive",
+        observation: str = "full",
+        time_bins: int = 6,
+        abstraction: Optional[Abstraction] = None,
+        copy: bool = True,
+        max_episode_steps: Optional[int] = None,
+        render_mode: Optional[str] = None,
+    ) -> None:
         if render_mode is not None:
             raise ValueError("RoverVectorEnv does not render (render_mode must be None)")
         _check_choice("actions", actions, _ACTIONS)
@@ -526,7 +535,7 @@ class RoverVectorEnv(_VectorBase):
             h = c_void_p()
             _lib.check(
                 _lib.lib.rover_batch_create(
-                    byref(h), self.model._handle(), self.abstraction._handle() if self._abstract else None, n, mode
+                    byref(h), self.model._handle(), self.abstraction._handle() if self.abstraction is not None else None, n, mode
                 )
             )
             self._h = h
@@ -551,23 +560,25 @@ class RoverVectorEnv(_VectorBase):
         self._trunc = np.zeros(n, dtype=np.bool_)
         self._act = np.zeros(n, dtype=np.int32)
         self._term_bool = self._term.view(np.bool_)
+        self._obs_p: Any = None
+        self._abs_p: Any = None
+        self._out: np.ndarray = self._obs
         if self._abstract:
-            self._obs_p = None
             self._abs_p = self._abs.ctypes.data_as(_lib.P_I64)
             self._out = self._abs
         else:
             self._obs_p = self._obs.ctypes.data_as(_lib.P_D)
-            self._abs_p = None
-            self._out = self._obs
         self._rew_p = self._rew.ctypes.data_as(_lib.P_D)
         self._term_p = self._term.ctypes.data_as(_lib.P_U8)
         self._ret_p = self._ret.ctypes.data_as(_lib.P_D)
         self._act_p = self._act.ctypes.data_as(_lib.P_I32)
         self._c_step = _lib.lib.rover_batch_step
-        self._seed = None
+        self._seed: Optional[int] = None
         self._unseeded_resets = 0
 
-    def reset(self, *, seed=None, options=None):
+    def reset(  # type: ignore[override]
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
         """Reset every sub-environment; returns (observations, info)."""
         if self.closed:
             raise ClosedError(None, "this RoverVectorEnv is closed")
@@ -643,7 +654,7 @@ class RoverVectorEnv(_VectorBase):
                     self._ret[i] = sim.total_reward
             self._observe_sim(i)
 
-    def step(self, actions):
+    def step(self, actions: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
         """Step every sub-environment; returns (obs, rewards, terminated, truncated, info)."""
         act = self._act
         if actions is not act:
@@ -699,12 +710,12 @@ class RoverVectorEnv(_VectorBase):
         return self._out, self._rew, term, trunc, info
 
     @property
-    def actions_buffer(self):
+    def actions_buffer(self) -> np.ndarray:
         """The preallocated int32 action array: fill it in place and pass it
         to step() to skip the conversion."""
         return self._act
 
-    def close(self, **kwargs):
+    def close(self, **kwargs: Any) -> None:
         """Release the batch. Safe to call more than once."""
         h = getattr(self, "_h", None)
         if h is None:
@@ -721,21 +732,24 @@ class RoverVectorEnv(_VectorBase):
             self.abstraction.close()
         self.model.close()
 
-    def __del__(self):
+    def __del__(self) -> None:
+        """Close (the fallback when close() was not called)."""
         try:
             self.close()
         except Exception:  # pragma: no cover
             pass
 
-    def __enter__(self):
+    def __enter__(self) -> "RoverVectorEnv":
+        """Use as a context manager: closes on exit."""
         return self
 
-    def __exit__(self, *args):
+    def __exit__(self, *args: Any) -> None:
+        """Close."""
         self.close()
-        return False
 
     @property
-    def unwrapped(self):
+    def unwrapped(self) -> "RoverVectorEnv":
+        """The environment itself."""
         return self
 
     def __reduce__(self) -> Tuple[Any, ...]:
@@ -743,5 +757,6 @@ class RoverVectorEnv(_VectorBase):
         way to save them; copy the single environments (RoverEnv) instead."""
         raise TypeError("a RoverVectorEnv cannot be copied or pickled; RoverEnv can")
 
-    def __repr__(self):
+    def __repr__(self) -> str:
+        """Shows the size and modes."""
         return f"<RoverVectorEnv num_envs={self.num_envs} actions={self.actions!r} observation={self.observation!r}>"

@@ -222,7 +222,7 @@ class Learner(_Handle):
         try:
             rc = lib.rover_learner_run(h, episodes)
         finally:
-            lib.rover_learner_set_progress(h, _lib.PROGRESS_FN(), 0, 0, None)
+            lib.rover_learner_set_progress(h, _lib.PROGRESS_FN(0), 0, 0, None)
         exc = state["error"]
         if exc is not None:
             if hasattr(exc, "add_note"):

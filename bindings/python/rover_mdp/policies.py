@@ -6,7 +6,7 @@ from __future__ import annotations
 import operator
 import warnings
 from ctypes import byref, c_int, c_int32, c_size_t, c_uint32
-from typing import Any, Callable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Type, Union
 
 import numpy as np
 
@@ -145,8 +145,9 @@ class Policy(_Handle):
         if rc:
             lib.rover_policy_destroy(h)
             fail(rc)
-        cls = {_lib.POLICY_THRESHOLD: ThresholdPolicy, _lib.POLICY_TABULAR: TabularPolicy}.get(kind.value, Policy)
-        self = cls.__new__(cls)
+        classes: Dict[int, Type[Policy]] = {_lib.POLICY_THRESHOLD: ThresholdPolicy, _lib.POLICY_TABULAR: TabularPolicy}
+        cls = classes.get(kind.value, Policy)
+        self: Policy = cls.__new__(cls)
         self._h = h
         return self
 
