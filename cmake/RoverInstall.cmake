@@ -95,6 +95,17 @@ if(EXISTS ${ROVER_PYTHON_PACKAGE_DIR}/__init__.py)
     COMPONENT python
     FILES_MATCHING PATTERN "*.py" PATTERN "py.typed"
     PATTERN "__pycache__" EXCLUDE)
+  # The distribution's metadata, as pip writes it, so that
+  # importlib.metadata.version("rover-mdp") works for the installed package
+  # too. No RECORD file: pip then refuses to uninstall what dpkg installed.
+  set(_rover_distinfo "rover_mdp-${PROJECT_VERSION}.dist-info")
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/python/METADATA.in
+    ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}/METADATA @ONLY)
+  file(WRITE ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}/top_level.txt "rover_mdp\n")
+  file(WRITE ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}/INSTALLER "dpkg\n")
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}
+    DESTINATION ${ROVER_INSTALL_PYTHONDIR}
+    COMPONENT python)
   set(ROVER_HAVE_PYTHON ON)
 else()
   set(ROVER_HAVE_PYTHON OFF)

@@ -135,9 +135,8 @@ set(CPACK_COMPONENT_CLI_DESCRIPTION
 set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME ${ROVER_DEB_python})
 set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE all)
-set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3, ${_rover_exact}")
-# NumPy is optional: with it, arrays come back as ndarrays.
-set(CPACK_DEBIAN_PYTHON_PACKAGE_RECOMMENDS python3-numpy)
+# NumPy is required since 1.2 (docs/python.md says why); gymnasium is not in Debian.
+set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3, python3-numpy, ${_rover_exact}")
 set(CPACK_COMPONENT_PYTHON_DESCRIPTION
   "rover MDP simulator and learner - Python 3 binding\n${_rover_long_intro}\n\nThis package contains the rover_mdp module for Python 3.")
 

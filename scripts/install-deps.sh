@@ -25,6 +25,11 @@ packages=(
     python3-numpy
     python3-pytest
     python3-matplotlib
+    python3-setuptools
+    python3-wheel
+    python3-venv
+    python3-pip
+    mypy
     luajit
     # Memory checks
     valgrind

@@ -276,6 +276,22 @@ ROVER_API int rover_sim_save_state(const rover_sim *sim, rover_sim_state *out);
  */
 ROVER_API int rover_sim_restore_state(rover_sim *sim, const rover_sim_state *state);
 
+/**
+ * @brief Give a simulator a fresh random stream without changing its state.
+ * The state, step count and total reward stay; the random stream moves to
+ * the start of episode @p episode of @p seed, which then count as the
+ * current seed and episode (rover_sim_reset_next() continues from them).
+ * A restored state replays the future it was saved with, random draws
+ * included; a planner that wants to sample other futures from the same state
+ * (Monte Carlo rollouts, tree search) restores it and then reseeds, with a
+ * different (seed, episode) per rollout.
+ * @param sim The simulator.
+ * @param seed Seed of the new random stream.
+ * @param episode Episode index of the new random stream within @p seed.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_sim_reseed(rover_sim *sim, uint64_t seed, uint64_t episode);
+
 /** @} */
 
 #ifdef __cplusplus

@@ -276,6 +276,10 @@ int rover_sim_save_state(const rover_sim *sim, rover_sim_state *out) {
     });
 }
 
+int rover_sim_reseed(rover_sim *sim, uint64_t seed, uint64_t episode) {
+    return guard(__func__, [&] { require(sim, "sim").sim.reseed(seed, episode); });
+}
+
 int rover_sim_restore_state(rover_sim *sim, const rover_sim_state *state) {
     return guard(__func__, [&] {
         Simulator &s = require(sim, "sim").sim;

@@ -183,6 +183,14 @@ public:
         return r;
     }
 
+    // Moves the random stream to the start of (seed, episode) and nothing
+    // else: a planner branching from a restored state samples a fresh future.
+    void reseed(std::uint64_t seed, std::uint64_t episode) {
+        seed_ = seed;
+        episode_ = episode;
+        rng_.seed(seed, episode, Stream::environment);
+    }
+
     Snapshot snapshot() const { return {s_, rng_.raw(), total_, steps_, seed_, episode_, done_}; }
 
     // The caller validates the snapshot against this model first.

@@ -261,6 +261,59 @@ static void save_does_not_move_the_simulator(void **state) {
     rover_model_destroy(m);
 }
 
+static void reseed_keeps_the_state_and_changes_the_future(void **state) {
+    (void)state;
+    rover_model *m = NULL;
+    CHECK_OK(rover_model_create(&m));
+    rover_sim *a = NULL, *b = NULL, *fresh = NULL;
+    CHECK_OK(rover_sim_create(&a, m, 1));
+    CHECK_OK(rover_sim_create(&b, m, 2));
+    CHECK_OK(rover_sim_create(&fresh, m, 0));
+    /* At the start state, reseeding to (s, e) is exactly rover_sim_reset(s, e). */
+    CHECK_OK(rover_sim_reseed(a, 77, 5));
+    CHECK_OK(rover_sim_reset(fresh, 77, 5));
+    size_t na = run(a, 4, traj_a, MAX_TRAJ);
+    size_t nb = run(fresh, 4, traj_b, MAX_TRAJ);
+    same_trajectory(traj_a, na, traj_b, nb);
+    CHECK_OK(rover_sim_reset_next(a));
+    CHECK_OK(rover_sim_reset_next(fresh));
+    na = run(a, 5, traj_a, MAX_TRAJ);
+    nb = run(fresh, 5, traj_b, MAX_TRAJ);
+    same_trajectory(traj_a, na, traj_b, nb);
+
+    /* Mid-episode: the state stays, and equal reseeds give equal futures. */
+    CHECK_OK(rover_sim_reset(a, 3, 0));
+    advance(a, 8, 6);
+    rover_sim_state saved;
+    CHECK_OK(rover_sim_save_state(a, &saved));
+    sim_view before = view(a);
+    CHECK_OK(rover_sim_restore_state(b, &saved));
+    CHECK_OK(rover_sim_reseed(a, 1000, 0));
+    CHECK_OK(rover_sim_reseed(b, 1000, 0));
+    sim_view after = view(a);
+    assert_memory_equal(&before, &after, sizeof before);
+    na = run(a, 9, traj_a, MAX_TRAJ);
+    nb = run(b, 9, traj_b, MAX_TRAJ);
+    same_trajectory(traj_a, na, traj_b, nb);
+    /* Different streams give different futures: over 20 streams, the leave
+       draws (importance, difficulty, duration) cannot all agree. */
+    int differ = 0;
+    for (uint64_t k = 0; k < 20; ++k) {
+        CHECK_OK(rover_sim_restore_state(a, &saved));
+        CHECK_OK(rover_sim_restore_state(b, &saved));
+        CHECK_OK(rover_sim_reseed(b, 2000 + k, 0));
+        double ra = test_step(a, ROVER_ACTION_LEAVE, -1), rb = test_step(b, ROVER_ACTION_LEAVE, -1);
+        test_obs oa = test_observe(a), ob = test_observe(b);
+        if (memcmp(&oa, &ob, sizeof oa) != 0 || ra != rb) ++differ;
+    }
+    assert_true(differ >= 15);
+    EXPECT_ERROR(rover_sim_reseed(NULL, 1, 1), ROVER_E_INVALID_ARGUMENT, "sim");
+    rover_sim_destroy(a);
+    rover_sim_destroy(b);
+    rover_sim_destroy(fresh);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(clone_continues_as_the_original),
@@ -270,6 +323,7 @@ int main(void) {
         cmocka_unit_test(finished_episode_round_trips),
         cmocka_unit_test(refused_states_change_nothing),
         cmocka_unit_test(save_does_not_move_the_simulator),
+        cmocka_unit_test(reseed_keeps_the_state_and_changes_the_future),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

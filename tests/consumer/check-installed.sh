@@ -180,6 +180,11 @@ if [ -e "$pydir/rover_mdp/__init__.py" ]; then
     [ "${py[1]}" = "$(realpath "$libpath/librover-mdp.so.$abi")" ] || fail "rover_mdp loaded ${py[1]}"
     [ "${py[2]}" = "$version" ] || fail "rover_mdp.version() is ${py[2]}"
     ok "import rover_mdp (library $version from $libpath)"
+    dist=$(cd "$work" && PYTHONPATH="$pydir" /usr/bin/python3 -c \
+        'import importlib.metadata as m; print(m.version("rover-mdp"))') \
+        || fail "importlib.metadata.version('rover-mdp') failed for the installed package"
+    [ "$dist" = "$version" ] || fail "importlib.metadata.version('rover-mdp') is $dist, not $version"
+    ok "importlib.metadata.version('rover-mdp'): $dist"
 else
     echo "skip - no Python package in $pydir"
 fi

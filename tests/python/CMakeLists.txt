@@ -79,6 +79,48 @@ else()
   message(STATUS "rover-mdp: no Gymnasium source at ${ROVER_GYMNASIUM_PATH}; python-gymnasium test disabled")
 endif()
 
+# Type annotations: Debian's mypy over the package (its settings are in
+# bindings/python/pyproject.toml) and over the examples, as a user's code
+# that imports the typed package (py.typed).
+execute_process(COMMAND "${ROVER_PYTHON}" -c "import mypy"
+  RESULT_VARIABLE _mypy_import_rc OUTPUT_QUIET ERROR_QUIET)
+if(_mypy_import_rc EQUAL 0)
+  add_test(NAME python-mypy
+    COMMAND "${ROVER_PYTHON}" -m mypy --config-file "${_py_src}/pyproject.toml"
+      --cache-dir "${CMAKE_CURRENT_BINARY_DIR}/mypy-cache"
+      -p rover_mdp
+      "${PROJECT_SOURCE_DIR}/examples/python/q_learning.py"
+      "${PROJECT_SOURCE_DIR}/examples/python/vector_training.py"
+      "${PROJECT_SOURCE_DIR}/examples/python/planner.py"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(python-mypy PROPERTIES
+    ENVIRONMENT "MYPYPATH=${_py_src}"
+    TIMEOUT 300
+    LABELS "lint")
+else()
+  message(STATUS "rover-mdp: mypy not importable by ${ROVER_PYTHON} (Debian package mypy); python-mypy test disabled")
+endif()
+
+# `pip install ./bindings/python` offline in a fresh venv, as docs/python.md says.
+execute_process(COMMAND "${ROVER_PYTHON}" -c "import venv, ensurepip, setuptools, wheel"
+  RESULT_VARIABLE _venv_import_rc OUTPUT_QUIET ERROR_QUIET)
+if(_venv_import_rc EQUAL 0)
+  set(_pip_gym "")
+  if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
+    set(_pip_gym "${ROVER_GYMNASIUM_PATH}")
+  endif()
+  add_test(NAME python-pip-install
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/pip_install_check.sh" "${PROJECT_SOURCE_DIR}"
+      "$<TARGET_FILE:rover-mdp>" "${CMAKE_CURRENT_BINARY_DIR}/pip-install" "${PROJECT_VERSION}" ${_pip_gym})
+  # Labelled "install", not "python": it tests a build product (the sanitizer
+  # runs of the bindings leave it out, as they do the other install tests).
+  set_tests_properties(python-pip-install PROPERTIES
+    TIMEOUT 300
+    LABELS "install")
+else()
+  message(STATUS "rover-mdp: python3-venv, python3-pip, python3-setuptools or python3-wheel missing; python-pip-install test disabled")
+endif()
+
 # Examples.
 set(_examples "${PROJECT_SOURCE_DIR}/examples/python")
 add_test(NAME python-example-quickstart

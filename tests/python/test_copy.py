@@ -64,6 +64,22 @@ def test_save_and_restore_state(model):
     assert state == copy.deepcopy(state) and len(state.to_bytes()) == 128
 
 
+def test_reseed_changes_the_future_not_the_state(model):
+    sim = rm.Simulator(model, 1)
+    sim_traj(sim, ACTIONS[:9])
+    state = sim.save_state()
+    obs = sim.observe_array().copy()
+    sim.reseed(50, 2)
+    assert np.array_equal(sim.observe_array(), obs) and (sim.seed, sim.episode) == (50, 2)
+    a = sim_traj(sim, [0] * 40)
+    sim.restore_state(state)
+    sim.reseed(50, 2)
+    assert sim_traj(sim, [0] * 40) == a
+    sim.restore_state(state)
+    sim.reseed(51, 2)
+    assert sim_traj(sim, [0] * 40) != a
+
+
 def test_restore_refuses_other_models_and_altered_states(model):
     sim = rm.Simulator(model, 1)
     state = sim.save_state()

@@ -48,7 +48,8 @@ from . import errors
 #: ABI major and release of the headers this binding was written against.
 ABI_VERSION = 1
 # 1.1.0: uses functions of ROVER_MDP_1.1. It also binds the 1.2 functions
-# (rover_sim_clone, rover_sim_save_state, rover_sim_restore_state): a library
+# (rover_sim_clone, rover_sim_save_state, rover_sim_restore_state,
+# rover_sim_reseed): a library
 # without them is refused by _declare with the name of the missing function.
 HEADER_VERSION_NUMBER = 10100
 
@@ -164,6 +165,7 @@ _PROTOTYPES = {
     "rover_sim_clone": (c_int, [P_H, H]),
     "rover_sim_save_state": (c_int, [H, P_SS]),
     "rover_sim_restore_state": (c_int, [H, P_SS]),
+    "rover_sim_reseed": (c_int, [H, c_uint64, c_uint64]),
     # policy.h
     "rover_abstraction_create": (c_int, [P_H, H, c_uint32, c_uint32, c_uint32, c_uint32]),
     "rover_abstraction_destroy": (None, [H]),

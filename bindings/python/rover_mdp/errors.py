@@ -9,6 +9,8 @@ from status code to class is the single table ``_BY_STATUS`` below, used by
 
 from __future__ import annotations
 
+from typing import Any, Optional, Tuple
+
 __all__ = [
     "RoverError",
     "InvalidArgument",
@@ -67,7 +69,7 @@ class RoverError(Exception):
 
     default_status: int | None = None
 
-    def __init__(self, status=None, message=""):
+    def __init__(self, status: Optional[int] = None, message: str = "") -> None:
         if status is None:
             status = self.default_status
         super().__init__(message)
@@ -75,13 +77,13 @@ class RoverError(Exception):
         self.message = message
         self.status_name = _NAMES.get(status, "ROVER_E_UNKNOWN") if status is not None else None
 
-    def __str__(self):
+    def __str__(self) -> str:
         return self.message
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"{type(self).__name__}({self.status_name or self.status}, {self.message!r})"
 
-    def __reduce__(self):
+    def __reduce__(self) -> Tuple[Any, ...]:
         return (type(self), (self.status, self.message))
 
 

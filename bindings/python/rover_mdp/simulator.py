@@ -68,16 +68,24 @@ class SimulatorState:
     (:meth:`Simulator.restore_state`; another model raises MismatchError).
     """
 
-    __slots__ = ("_c", "seed", "episode")
+    __slots__ = ("_c", "_seed", "_episode")
 
     def __init__(self, data: bytes, seed: int, episode: int) -> None:
         if len(data) != _lib.SIM_STATE_WORDS * 8:
             raise ValueError(f"a SimulatorState is {_lib.SIM_STATE_WORDS * 8} bytes, got {len(data)}")
         self._c = _lib.SimState_c.from_buffer_copy(data)
-        #: Seed of the saved episode.
-        self.seed = seed
-        #: Index of the saved episode within its seed.
-        self.episode = episode
+        self._seed = _u64(seed)
+        self._episode = _u64(episode, "episode")
+
+    @property
+    def seed(self) -> int:
+        """Seed of the saved episode."""
+        return self._seed
+
+    @property
+    def episode(self) -> int:
+        """Index of the saved episode within its seed."""
+        return self._episode
 
     def to_bytes(self) -> bytes:
         """The library's opaque value (ROVER_SIM_STATE_WORDS 64-bit words)."""
@@ -290,6 +298,15 @@ class Simulator(_Handle):
             raise TypeError("restore_state(state): state must be a rover_mdp.SimulatorState from save_state()")
         check(lib.rover_sim_restore_state(self._handle(), byref(state._c)))
         self._seed, self._episode = state.seed, state.episode
+
+    def reseed(self, seed: int, episode: int = 0) -> None:
+        """Give the simulator a fresh random stream, the start of episode
+        ``episode`` of ``seed``, without changing its state (rover_sim_reseed).
+        A restored state replays the future it was saved with; a planner that
+        samples futures restores and then reseeds once per rollout."""
+        seed, episode = _u64(seed), _u64(episode, "episode")
+        check(lib.rover_sim_reseed(self._handle(), seed, episode))
+        self._seed, self._episode = seed, episode
 
     def __reduce__(self) -> Tuple[Any, ...]:
         """Pickle support: the model's parameters and the saved state."""
