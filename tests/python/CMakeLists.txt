@@ -88,7 +88,7 @@ if(_mypy_import_rc EQUAL 0)
   add_test(NAME python-mypy
     COMMAND "${ROVER_PYTHON}" -m mypy --config-file "${_py_src}/pyproject.toml"
       --cache-dir "${CMAKE_CURRENT_BINARY_DIR}/mypy-cache"
-      -p rover_mdp
+      "${_py_src}/rover_mdp"
       "${PROJECT_SOURCE_DIR}/examples/python/q_learning.py"
       "${PROJECT_SOURCE_DIR}/examples/python/vector_training.py"
       "${PROJECT_SOURCE_DIR}/examples/python/planner.py"
@@ -136,6 +136,27 @@ set_tests_properties(python-example-quickstart python-example-gym-loop python-ex
   ENVIRONMENT "${_py_env}"
   TIMEOUT 600
   LABELS "python;example")
+# The examples a user starts from (issue 19): tabular Q-learning on RoverEnv,
+# a vector-env training loop, a planner on the copyable simulator state.
+add_test(NAME python-example-q-learning
+  COMMAND "${ROVER_PYTHON}" "${_examples}/q_learning.py" --quick)
+add_test(NAME python-example-vector-training
+  COMMAND "${ROVER_PYTHON}" "${_examples}/vector_training.py" --quick)
+add_test(NAME python-example-planner
+  COMMAND "${ROVER_PYTHON}" "${_examples}/planner.py" --quick)
+set_tests_properties(python-example-q-learning python-example-vector-training python-example-planner PROPERTIES
+  ENVIRONMENT "${_py_env}"
+  TIMEOUT 300
+  LABELS "python;example")
+if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
+  # The same loop through gymnasium.make_vec.
+  add_test(NAME python-example-vector-training-gymnasium
+    COMMAND "${ROVER_PYTHON}" "${_examples}/vector_training.py" --quick)
+  set_tests_properties(python-example-vector-training-gymnasium PROPERTIES
+    ENVIRONMENT "ROVER_MDP_LIBRARY=$<TARGET_FILE:rover-mdp>;PYTHONPATH=${ROVER_GYMNASIUM_PATH}:${ROVER_GYMNASIUM_PATH}/stubs:${_py_src};PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300
+    LABELS "python;example")
+endif()
 
 # The C side of the evaluation benchmark, and a smoke run of the benchmark
 # script (tiny sizes: it checks that the script works, it measures nothing).
