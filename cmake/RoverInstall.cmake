@@ -47,6 +47,21 @@ install(EXPORT rover-mdp-targets
   DESTINATION ${ROVER_INSTALL_CMAKEDIR}
   COMPONENT development)
 
+# The C++ runtime the static library needs, for consumers that link it from
+# a C-only project (rover-mdp-config.cmake adds it there; with CXX enabled
+# CMake's C++ linker brings it in). GCC's libstdc++ (and libm, which it
+# needs), or libc++ when the library was built with clang -stdlib=libc++.
+set(ROVER_CXX_RUNTIME "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(ROVER_CXX_RUNTIME "stdc++;m")
+elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  if(CMAKE_CXX_FLAGS MATCHES "-stdlib=libc\\+\\+")
+    set(ROVER_CXX_RUNTIME "c++")
+  else()
+    set(ROVER_CXX_RUNTIME "stdc++;m")
+  endif()
+endif()
+
 configure_package_config_file(
   ${PROJECT_SOURCE_DIR}/cmake/rover-mdp-config.cmake.in
   ${PROJECT_BINARY_DIR}/cmake/rover-mdp-config.cmake

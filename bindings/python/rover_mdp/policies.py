@@ -100,8 +100,9 @@ class Abstraction(_Handle):
         return out.value
 
     def __reduce__(self) -> Tuple[Any, ...]:
-        """Pickle support: rebuilt from its bins (over the default model, which
-        only sets the time range: pickle the model alongside when it differs)."""
+        """Refused with a clear message: the bins' edges come from the model,
+        which the library keeps private; pickle the model and the bins and
+        rebuild with Abstraction(model, *bins)."""
         raise TypeError(
             "an Abstraction is not picklable on its own: its bins depend on the model; "
             "pickle the model and the bins (Abstraction(model, *bins)) instead"

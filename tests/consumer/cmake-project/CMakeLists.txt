@@ -34,9 +34,13 @@ target_link_libraries(quickstart PRIVATE rover-mdp::rover-mdp)
 target_compile_options(quickstart PRIVATE -Wall -Wextra -pedantic -Werror)
 set_target_properties(quickstart PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 
-# The static library needs the C++ runtime at link time, hence CXX.
+# The static library from this C-only project: the exported target brings in
+# the C++ runtime (rover-mdp-config.cmake), no enable_language(CXX) here.
 if(rover-mdp_static_FOUND)
-  enable_language(CXX)
+  get_property(_languages GLOBAL PROPERTY ENABLED_LANGUAGES)
+  if("CXX" IN_LIST _languages)
+    message(FATAL_ERROR "this consumer must stay C-only (enabled: ${_languages})")
+  endif()
   add_executable(quickstart_static ${ROVER_EXAMPLE})
   target_link_libraries(quickstart_static PRIVATE rover-mdp::rover-mdp-static)
   target_compile_options(quickstart_static PRIVATE -Wall -Wextra -pedantic -Werror)
