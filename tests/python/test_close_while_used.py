@@ -109,3 +109,26 @@ def test_update_while_another_thread_reads():
         th.join()
     assert not errors
     assert model._users == 0 and not model._retired
+
+
+def test_callback_policy_closing_itself_during_evaluate():
+    """The same thread: the callback closes the policy that is calling it."""
+    abstraction = rm.Abstraction()
+    ref = rm.evaluate(None, rm.CallbackPolicy(abstraction, lambda obs, s: obs.importance >= 3), 300, seed=2)
+    holder = {}
+
+    def fn(obs, s):
+        holder["policy"].close()
+        return obs.importance >= 3
+
+    holder["policy"] = policy = rm.CallbackPolicy(abstraction, fn)
+    res = rm.evaluate(None, policy, 300, seed=2)
+    assert policy.closed and policy._retired is None
+    assert list(res.returns) == list(ref.returns)
+
+
+def test_learner_closed_by_its_progress_callback():
+    learner = rm.Learner(seed=3)
+    reports = learner.run(2000, progress=lambda p: learner.close(), every=500)
+    assert learner.closed and learner._retired is None
+    assert len(reports) == 4
