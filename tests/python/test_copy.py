@@ -200,7 +200,11 @@ def test_time_limited_vector_env_matches_the_batch(actions):
             assert np.array_equal(x, y)
         assert ra[4].keys() == rb[4].keys()
         for k in ra[4]:
-            assert np.array_equal(ra[4][k], rb[4][k])
+            if k.startswith("_"):
+                assert np.array_equal(ra[4][k], rb[4][k])
+            else:  # only the entries under the mask are defined
+                m = ra[4]["_" + k]
+                assert np.array_equal(ra[4][k][m], rb[4][k][m])
 
 
 def test_time_limited_vector_env_truncates_and_autoresets():

@@ -548,7 +548,7 @@ class RoverVectorEnv(_VectorBase):
             self._h = self._sims[0]._h
         self.closed = False
         self._len = np.zeros(n, dtype=np.int64)  # steps of each sub-environment's current episode
-        self._pending = np.zeros(n, dtype=np.bool_)  # reset at the next step (next-step autoreset)
+        self._keep = np.ones(n, dtype=np.bool_)  # False: reset at the next step (next-step autoreset)
         self._pending_any = False
         self._episodes = np.zeros(n, dtype=np.uint64)
 
@@ -610,7 +610,7 @@ class RoverVectorEnv(_VectorBase):
                 self._observe_sim(i)
         self._base_seed = base
         self._len[:] = 0
-        self._pending[:] = False
+        self._keep.fill(True)
         self._pending_any = False
         self._episodes[:] = 0
         out = self._out.copy() if self.copy else self._out
@@ -638,7 +638,7 @@ class RoverVectorEnv(_VectorBase):
         macro = self.actions == "macro"
         limit = self.max_episode_steps
         for i, sim in enumerate(self._sims):  # type: ignore[arg-type]
-            if self._pending[i]:
+            if not self._keep[i]:
                 sim.reset_next()
                 self._episodes[i] += 1
                 self._rew[i] = 0.0
@@ -682,12 +682,11 @@ class RoverVectorEnv(_VectorBase):
             self._step_sims()
         # Episode lengths: a sub-environment reset by this step (next-step
         # autoreset) starts a new episode of length 0; every other one moved.
-        pending = self._pending
+        # Whole-array ufuncs: boolean indexing costs several times more.
+        length = self._len
+        np.add(length, 1, out=length)
         if self._pending_any:
-            self._len[~pending] += 1
-            self._len[pending] = 0
-        else:
-            self._len += 1
+            np.multiply(length, self._keep, out=length)
         term = self._term_bool
         trunc = self._trunc
         ended = term | trunc if self._sims is not None else term
@@ -695,15 +694,15 @@ class RoverVectorEnv(_VectorBase):
         if ended.any():
             mask = ended.copy()
             info = {
-                "episode_return": np.where(mask, self._ret, 0.0),
+                "episode_return": self._ret.copy(),
                 "_episode_return": mask,
-                "episode_length": np.where(mask, self._len, 0),
+                "episode_length": length.copy(),
                 "_episode_length": mask.copy(),
             }
-            np.copyto(pending, ended)
+            np.logical_not(ended, out=self._keep)
             self._pending_any = True
         elif self._pending_any:
-            pending[:] = False
+            self._keep.fill(True)
             self._pending_any = False
         if self.copy:
             return self._out.copy(), self._rew.copy(), term.copy(), trunc.copy(), info
