@@ -68,13 +68,21 @@ install(EXPORT rover-mdp-targets
   DESTINATION ${ROVER_INSTALL_CMAKEDIR}
   COMPONENT development)
 
-# The C++ runtime a C-only consumer of the static library links by name
-# (rover-mdp-config.cmake); empty for a compiler whose runtime is not known.
+# The C++ runtime the static library needs, for consumers that link it from
+# a C-only project (rover-mdp-config.cmake adds it there; with CXX enabled
+# CMake's C++ linker brings it in). GCC's libstdc++ (and libm, which it
+# needs), or libc++ when the library was built with clang -stdlib=libc++.
+set(ROVER_CXX_RUNTIME "")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(ROVER_CXX_RUNTIME_LIBS "stdc++;m")
-else()
-  set(ROVER_CXX_RUNTIME_LIBS "")
+  set(ROVER_CXX_RUNTIME "stdc++;m")
+elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  if(CMAKE_CXX_FLAGS MATCHES "-stdlib=libc\\+\\+")
+    set(ROVER_CXX_RUNTIME "c++")
+  else()
+    set(ROVER_CXX_RUNTIME "stdc++;m")
+  endif()
 endif()
+
 configure_package_config_file(
   ${PROJECT_SOURCE_DIR}/cmake/rover-mdp-config.cmake.in
   ${PROJECT_BINARY_DIR}/cmake/rover-mdp-config.cmake
@@ -139,6 +147,17 @@ if(EXISTS ${ROVER_PYTHON_PACKAGE_DIR}/__init__.py)
     COMPONENT python
     FILES_MATCHING PATTERN "*.py" PATTERN "py.typed"
     PATTERN "__pycache__" EXCLUDE)
+  # The distribution's metadata, as pip writes it, so that
+  # importlib.metadata.version("rover-mdp") works for the installed package
+  # too. No RECORD file: pip then refuses to uninstall what dpkg installed.
+  set(_rover_distinfo "rover_mdp-${PROJECT_VERSION}.dist-info")
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/python/METADATA.in
+    ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}/METADATA @ONLY)
+  file(WRITE ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}/top_level.txt "rover_mdp\n")
+  file(WRITE ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}/INSTALLER "dpkg\n")
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/python/${_rover_distinfo}
+    DESTINATION ${ROVER_INSTALL_PYTHONDIR}
+    COMPONENT python)
   set(ROVER_HAVE_PYTHON ON)
 else()
   set(ROVER_HAVE_PYTHON OFF)

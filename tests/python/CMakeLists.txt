@@ -57,6 +57,70 @@ if(NOT _expect_gym)
     LABELS "python")
 endif()
 
+# The real Gymnasium (1.4.0, pure Python, in ../shared/third_party/gymnasium
+# next to the source tree; see its README): its check_env, make_vec and vector
+# wrappers run against the binding, with the environment tests, in CI too.
+set(ROVER_GYMNASIUM_PATH "${PROJECT_SOURCE_DIR}/../shared/third_party/gymnasium"
+  CACHE PATH "A Gymnasium source tree (its gymnasium/ package and stubs/) for the python-gymnasium test")
+if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
+  add_test(NAME python-gymnasium
+    COMMAND ${_pytest}
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_gymnasium_real.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_env.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_vector_env.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_copy.py"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(python-gymnasium PROPERTIES
+    ENVIRONMENT "ROVER_MDP_LIBRARY=$<TARGET_FILE:rover-mdp>;PYTHONPATH=${ROVER_GYMNASIUM_PATH}:${ROVER_GYMNASIUM_PATH}/stubs:${_py_src};PYTHONDONTWRITEBYTECODE=1;ROVER_EXPECT_GYMNASIUM=1"
+    FAIL_REGULAR_EXPRESSION "no tests ran;collected 0 items;SKIPPED"
+    TIMEOUT 600
+    LABELS "python")
+else()
+  message(STATUS "rover-mdp: no Gymnasium source at ${ROVER_GYMNASIUM_PATH}; python-gymnasium test disabled")
+endif()
+
+# Type annotations: Debian's mypy over the package (its settings are in
+# bindings/python/pyproject.toml) and over the examples, as a user's code
+# that imports the typed package (py.typed).
+execute_process(COMMAND "${ROVER_PYTHON}" -c "import mypy"
+  RESULT_VARIABLE _mypy_import_rc OUTPUT_QUIET ERROR_QUIET)
+if(_mypy_import_rc EQUAL 0)
+  add_test(NAME python-mypy
+    COMMAND "${ROVER_PYTHON}" -m mypy --config-file "${_py_src}/pyproject.toml"
+      --cache-dir "${CMAKE_CURRENT_BINARY_DIR}/mypy-cache"
+      "${_py_src}/rover_mdp"
+      "${PROJECT_SOURCE_DIR}/examples/python/q_learning.py"
+      "${PROJECT_SOURCE_DIR}/examples/python/vector_training.py"
+      "${PROJECT_SOURCE_DIR}/examples/python/planner.py"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(python-mypy PROPERTIES
+    ENVIRONMENT "MYPYPATH=${_py_src}"
+    TIMEOUT 300
+    LABELS "lint")
+else()
+  message(STATUS "rover-mdp: mypy not importable by ${ROVER_PYTHON} (Debian package mypy); python-mypy test disabled")
+endif()
+
+# `pip install ./bindings/python` offline in a fresh venv, as docs/python.md says.
+execute_process(COMMAND "${ROVER_PYTHON}" -c "import venv, ensurepip, setuptools, wheel"
+  RESULT_VARIABLE _venv_import_rc OUTPUT_QUIET ERROR_QUIET)
+if(_venv_import_rc EQUAL 0)
+  set(_pip_gym "")
+  if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
+    set(_pip_gym "${ROVER_GYMNASIUM_PATH}")
+  endif()
+  add_test(NAME python-pip-install
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/pip_install_check.sh" "${PROJECT_SOURCE_DIR}"
+      "$<TARGET_FILE:rover-mdp>" "${CMAKE_CURRENT_BINARY_DIR}/pip-install" "${PROJECT_VERSION}" ${_pip_gym})
+  # Labelled "install", not "python": it tests a build product (the sanitizer
+  # runs of the bindings leave it out, as they do the other install tests).
+  set_tests_properties(python-pip-install PROPERTIES
+    TIMEOUT 300
+    LABELS "install")
+else()
+  message(STATUS "rover-mdp: python3-venv, python3-pip, python3-setuptools or python3-wheel missing; python-pip-install test disabled")
+endif()
+
 # Examples.
 set(_examples "${PROJECT_SOURCE_DIR}/examples/python")
 add_test(NAME python-example-quickstart
@@ -72,6 +136,27 @@ set_tests_properties(python-example-quickstart python-example-gym-loop python-ex
   ENVIRONMENT "${_py_env}"
   TIMEOUT 600
   LABELS "python;example")
+# The examples a user starts from (issue 19): tabular Q-learning on RoverEnv,
+# a vector-env training loop, a planner on the copyable simulator state.
+add_test(NAME python-example-q-learning
+  COMMAND "${ROVER_PYTHON}" "${_examples}/q_learning.py" --quick)
+add_test(NAME python-example-vector-training
+  COMMAND "${ROVER_PYTHON}" "${_examples}/vector_training.py" --quick)
+add_test(NAME python-example-planner
+  COMMAND "${ROVER_PYTHON}" "${_examples}/planner.py" --quick)
+set_tests_properties(python-example-q-learning python-example-vector-training python-example-planner PROPERTIES
+  ENVIRONMENT "${_py_env}"
+  TIMEOUT 300
+  LABELS "python;example")
+if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
+  # The same loop through gymnasium.make_vec.
+  add_test(NAME python-example-vector-training-gymnasium
+    COMMAND "${ROVER_PYTHON}" "${_examples}/vector_training.py" --quick)
+  set_tests_properties(python-example-vector-training-gymnasium PROPERTIES
+    ENVIRONMENT "ROVER_MDP_LIBRARY=$<TARGET_FILE:rover-mdp>;PYTHONPATH=${ROVER_GYMNASIUM_PATH}:${ROVER_GYMNASIUM_PATH}/stubs:${_py_src};PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 300
+    LABELS "python;example")
+endif()
 
 # The C side of the evaluation benchmark, and a smoke run of the benchmark
 # script (tiny sizes: it checks that the script works, it measures nothing).

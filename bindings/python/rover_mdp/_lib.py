@@ -4,10 +4,12 @@ Lookup order of the shared library (the first that loads and has ABI 1 wins):
 
 1. the path in the environment variable ``ROVER_MDP_LIBRARY`` (if it is set,
    nothing else is tried: a wrong path is an error, not a silent fallback);
-2. the installed system library: ``librover-mdp.so.1`` through the dynamic
+2. a copy bundled into the package at install time (``_libs/`` next to this
+   file; see the ROVER_MDP_BUNDLE_LIBRARY option in docs/python.md);
+3. the installed system library: ``librover-mdp.so.1`` through the dynamic
    loader's search path, then whatever ``ctypes.util.find_library("rover-mdp")``
    finds;
-3. a build tree: walking up from this package's directory, the first
+4. a build tree: walking up from this package's directory, the first
    directory holding ``build*/src/librover-mdp.so.1`` (the most recently built
    one when there are several).
 
@@ -39,12 +41,16 @@ from ctypes import (
     c_void_p,
 )
 from pathlib import Path
+from typing import Any, NoReturn, Optional, Tuple
 
 from . import errors
 
 #: ABI major and release of the headers this binding was written against.
 ABI_VERSION = 1
-HEADER_VERSION_NUMBER = 10100  # 1.1.0: uses functions of ROVER_MDP_1.1
+# 1.2.0: uses functions of ROVER_MDP_1.2 (the options calls, rover_sim_clone,
+# rover_sim_save_state, rover_sim_restore_state, rover_sim_reseed); a library
+# without them is refused by _declare with the name of the missing function.
+HEADER_VERSION_NUMBER = 10200
 
 OBS_SIZE = 7
 ACTION_COUNT = 4
@@ -175,6 +181,13 @@ TTEST_PAIRED = 2
 LEARNER_MC = 0
 ACTIONS_MACRO, ACTIONS_PRIMITIVE = 0, 1
 AUTORESET_NEXT_STEP, AUTORESET_SAME_STEP = 0, 1
+SIM_STATE_WORDS = 16
+
+
+class SimState_c(Structure):
+    """struct rover_sim_state (sim.h, since 1.2): opaque words."""
+
+    _fields_ = [("words", c_uint64 * SIM_STATE_WORDS)]
 
 
 # typedef int (*rover_policy_fn)(const double *obs, size_t obs_len, size_t abstract_state, void *user_data);
@@ -196,6 +209,7 @@ P_U8 = POINTER(c_uint8)
 P_STR = POINTER(c_char_p)
 P_SUM = POINTER(Summary_c)
 P_TT = POINTER(TTestResult_c)
+P_SS = POINTER(SimState_c)
 
 _PROTOTYPES = {
     # common.h
@@ -232,6 +246,10 @@ _PROTOTYPES = {
     "rover_sim_is_done": (c_int, [H, P_I]),
     "rover_sim_total_reward": (c_int, [H, P_D]),
     "rover_sim_step_count": (c_int, [H, P_U64]),
+    "rover_sim_clone": (c_int, [P_H, H]),
+    "rover_sim_save_state": (c_int, [H, P_SS]),
+    "rover_sim_restore_state": (c_int, [H, P_SS]),
+    "rover_sim_reseed": (c_int, [H, c_uint64, c_uint64]),
     # policy.h
     "rover_abstraction_create": (c_int, [P_H, H, c_uint32, c_uint32, c_uint32, c_uint32]),
     "rover_abstraction_destroy": (None, [H]),
@@ -331,7 +349,11 @@ def _candidates() -> list[tuple[str, str]]:
     env = os.environ.get("ROVER_MDP_LIBRARY")
     if env:
         return [("ROVER_MDP_LIBRARY", env)]
-    out = [("system", "librover-mdp.so.1")]
+    out = []
+    bundled = Path(__file__).resolve().parent / "_libs" / "librover-mdp.so.1"
+    if bundled.exists():
+        out.append(("bundled", str(bundled)))
+    out.append(("system", "librover-mdp.so.1"))
     found = ctypes.util.find_library("rover-mdp")
     if found and found != "librover-mdp.so.1":
         out.append(("find_library", found))
@@ -339,7 +361,7 @@ def _candidates() -> list[tuple[str, str]]:
     return out
 
 
-def _declare(lib, names=None) -> None:
+def _declare(lib: Any, names: Optional[Tuple[str, ...]] = None) -> None:
     for name in names or _PROTOTYPES:
         restype, argtypes = _PROTOTYPES[name]
         fn = getattr(lib, name)
@@ -347,7 +369,7 @@ def _declare(lib, names=None) -> None:
         fn.argtypes = argtypes
 
 
-def _load():
+def _load() -> Tuple[Any, str]:
     tried = []
     for origin, path in _candidates():
         try:
@@ -394,7 +416,7 @@ def last_error() -> str:
     return _last_error().decode("utf-8", "replace")
 
 
-def fail(status: int):
+def fail(status: int) -> NoReturn:
     """Raise the exception of a failed call (status < 0), with the library's message."""
     raise errors.error_class(status)(status, last_error())
 
@@ -405,6 +427,6 @@ def check(status: int) -> None:
         fail(status)
 
 
-def fspath(path) -> bytes:
+def fspath(path: Any) -> bytes:
     """A path argument as bytes for a const char * parameter."""
     return os.fsencode(os.fspath(path))

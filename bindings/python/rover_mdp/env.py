@@ -25,79 +25,85 @@ from __future__ import annotations
 import operator
 import os
 from ctypes import byref, c_double, c_int, c_size_t, c_void_p, pointer
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+
+import numpy as np
 
 from . import _lib
-from .core import (
-    Abstraction,
-    Difficulty,
-    Model,
-    Simulator,
-    _u64,
-    np,
-)
+from ._common import _u64
 from .errors import ClosedError, InvalidArgument, StateError
+from .model import Model
+from .policies import Abstraction
+from .simulator import Difficulty, Simulator, SimulatorState
 from .spaces import HAVE_GYMNASIUM, _gym, batch_space, make_box, make_discrete, make_multi_discrete
 
 __all__ = ["RoverEnv", "RoverVectorEnv", "AUTORESET_NEXT_STEP", "HAVE_GYMNASIUM"]
 
+class _StandinEnv:
+    """Minimal stand-in for gymnasium.Env, the base of RoverEnv when gymnasium
+    is not installed (Debian has no gymnasium package)."""
+
+    metadata: Dict[str, Any] = {"render_modes": []}
+    render_mode: Optional[str] = None
+    spec: Any = None
+    _np_random: Optional[np.random.Generator] = None
+    _np_random_seed: Optional[int] = None
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None) -> Any:
+        """Seeds np_random when a seed is given (as gymnasium.Env.reset)."""
+        if seed is not None:
+            self._np_random = np.random.default_rng(seed)
+            self._np_random_seed = seed
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """A NumPy generator (seeded by reset(seed=...), else from entropy)."""
+        if self._np_random is None:
+            self._np_random = np.random.default_rng()
+        return self._np_random
+
+    @property
+    def unwrapped(self) -> Any:
+        """The environment itself (there are no wrappers without gymnasium)."""
+        return self
+
+    def close(self) -> None:
+        """Nothing to release here."""
+
+    def __enter__(self) -> Any:
+        """Use as a context manager: closes on exit."""
+        return self
+
+    def __exit__(self, *args: Any) -> None:
+        """Close."""
+        self.close()
+
+
+_EnvBase: Any = _StandinEnv
+_VectorBase: Any = object
+AUTORESET_NEXT_STEP: Any = "next_step"
 if HAVE_GYMNASIUM:
     _EnvBase = _gym.Env
     try:
-        from gymnasium.vector import VectorEnv as _VectorBase
+        from gymnasium.vector import VectorEnv as _VectorBase  # type: ignore[import,no-redef]
     except ImportError:  # pragma: no cover
-        _VectorBase = object
+        pass
     try:
-        from gymnasium.vector import AutoresetMode as _AutoresetMode
+        from gymnasium.vector import AutoresetMode as _AutoresetMode  # type: ignore[import]
 
         AUTORESET_NEXT_STEP = _AutoresetMode.NEXT_STEP
     except ImportError:  # pragma: no cover - gymnasium < 1.1
-        AUTORESET_NEXT_STEP = "next_step"
-else:
-
-    class _EnvBase:
-        """Minimal stand-in for gymnasium.Env (used when gymnasium is not installed)."""
-
-        metadata = {"render_modes": []}
-        render_mode = None
-        spec = None
-        _np_random = None
-        _np_random_seed = None
-
-        def reset(self, *, seed=None, options=None):
-            if seed is not None and np is not None:
-                self._np_random = np.random.default_rng(seed)
-                self._np_random_seed = seed
-
-        @property
-        def np_random(self):
-            """A NumPy generator (seeded by reset(seed=...), else from entropy)."""
-            if self._np_random is None and np is not None:
-                self._np_random = np.random.default_rng()
-            return self._np_random
-
-        @property
-        def unwrapped(self):
-            return self
-
-        def close(self):
-            pass
-
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *args):
-            self.close()
-            return False
-
-    _VectorBase = object
-    AUTORESET_NEXT_STEP = "next_step"
+        pass
 
 _ACTIONS = ("primitive", "macro")
 _OBSERVATIONS = ("full", "abstract")
 _DIFFICULTY_NAMES = {int(d): d.name.lower() for d in Difficulty}
 
 
-def _make_model(model, params):
+ModelLike = Union[Model, Mapping[str, float], None]
+
+
+def _make_model(model: ModelLike, params: Optional[Mapping[str, float]]) -> Model:
     """A private copy of the model, with params applied."""
     if model is None:
         m = Model(params or None)
@@ -114,18 +120,18 @@ def _make_model(model, params):
     return m
 
 
-def _obs_bounds(model):
+def _obs_bounds(model: Model) -> Tuple[List[float], List[float]]:
     low = [0.0] * _lib.OBS_SIZE
     high = [model.day_length, model.battery_capacity, model.storage_capacity, 2.0, 9.0, 2.0, 1.0]
     return low, high
 
 
-def _check_choice(name, value, allowed):
+def _check_choice(name: str, value: Any, allowed: Tuple[str, ...]) -> None:
     if value not in allowed:
         raise ValueError(f"{name}={value!r}: expected one of {', '.join(map(repr, allowed))}")
 
 
-def _bins_of(abstraction, time_bins):
+def _bins_of(abstraction: Optional[Abstraction], time_bins: int) -> Tuple[int, int, int, int]:
     if abstraction is None:
         return (time_bins, 1, 1, 1)
     if not isinstance(abstraction, Abstraction):
@@ -133,8 +139,27 @@ def _bins_of(abstraction, time_bins):
     return abstraction.bins
 
 
-def _random_seed():
+def _random_seed() -> int:
     return int.from_bytes(os.urandom(8), "little")
+
+
+def _action_index(action: Any, n: int) -> int:
+    """An action as a Python int in [0, n), or the binding's own error: a
+    Python or NumPy integer, a bool, or a 0-d integer array is accepted;
+    anything else (a float, a string, a 1-element list) is refused."""
+    if type(action) is not int:
+        if isinstance(action, np.ndarray) and action.shape == () and action.dtype.kind in "iub":
+            action = int(action)
+        else:
+            try:
+                action = operator.index(action)
+            except TypeError:
+                raise InvalidArgument(
+                    None, f"action = {action!r} ({type(action).__name__}) is not an integer of Discrete({n})"
+                ) from None
+    if not 0 <= action < n:
+        raise InvalidArgument(None, f"action = {action!r} is outside the action space Discrete({n})")
+    return action
 
 
 class RoverEnv(_EnvBase):
@@ -163,20 +188,21 @@ class RoverEnv(_EnvBase):
     StateError; call reset().
     """
 
-    metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    metadata: Dict[str, Any] = {"render_modes": ["ansi"], "render_fps": 4}
+
 
     def __init__(
         self,
-        model=None,
+        model: ModelLike = None,
         *,
-        params=None,
-        actions="primitive",
-        observation="full",
-        time_bins=6,
-        abstraction=None,
-        max_episode_steps=None,
-        render_mode=None,
-    ):
+        params: Optional[Mapping[str, float]] = None,
+        actions: str = "primitive",
+        observation: str = "full",
+        time_bins: int = 6,
+        abstraction: Optional[Abstraction] = None,
+        max_episode_steps: Optional[int] = None,
+        render_mode: Optional[str] = None,
+    ) -> None:
         _check_choice("actions", actions, _ACTIONS)
         _check_choice("observation", observation, _OBSERVATIONS)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -186,6 +212,7 @@ class RoverEnv(_EnvBase):
             if max_episode_steps < 1:
                 raise ValueError("max_episode_steps must be at least 1")
         self._closed = True
+        self._bins = None if observation != "abstract" else _bins_of(abstraction, time_bins)
         self.render_mode = render_mode
         self.actions = actions
         self.observation = observation
@@ -194,10 +221,11 @@ class RoverEnv(_EnvBase):
         self._macro = actions == "macro"
         self._n_actions = _lib.CHOICE_COUNT if self._macro else _lib.ACTION_COUNT
         self._abstract = observation == "abstract"
-        self.abstraction = None
+        self.abstraction: Optional[Abstraction] = None
         if self._abstract:
             # The env owns its abstraction: the same bins as the one given, over its own model.
-            self.abstraction = Abstraction(self.model, *_bins_of(abstraction, time_bins))
+            assert self._bins is not None
+            self.abstraction = Abstraction(self.model, *self._bins)
             self.observation_space = make_discrete(self.abstraction.n_states)
         else:
             low, high = _obs_bounds(self.model)
@@ -205,10 +233,10 @@ class RoverEnv(_EnvBase):
         self.action_space = make_discrete(self._n_actions)
 
         self._sim = Simulator(self.model, 0)
-        self._sim_h = None  # set by the first reset()
+        self._sim_h: Any = None  # set by the first reset()
         self._abs_h = self.abstraction._h if self.abstraction is not None else None
         self._closed = False
-        self._seed = None
+        self._seed: Optional[int] = None
         self._episode = 0
         self._elapsed = 0
         # Preallocated outputs of the step path.
@@ -236,14 +264,19 @@ class RoverEnv(_EnvBase):
         self._c_index = _lib.hot.rover_abstraction_index_sim
 
     # -- the Gymnasium contract ----------------------------------------------
-    def reset(self, *, seed=None, options=None):
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None) -> Tuple[Any, Dict[str, Any]]:
         """Start an episode; returns (observation, info).
 
         info holds "seed" and "episode": the simulator episode (seed, episode)
-        that this episode is, so it can be replayed.
+        that this episode is, so it can be replayed. ``seed`` may be any
+        integer type (Python or NumPy), as for RoverVectorEnv.
         """
         if self._closed:
             raise ClosedError(None, "this RoverEnv is closed")
+        if seed is not None:
+            if isinstance(seed, (bool, float)) or not isinstance(seed, (int, np.integer)):
+                raise TypeError(f"reset(seed=...) takes an integer, got {type(seed).__name__}")
+            seed = _u64(seed)  # a NumPy integer becomes a Python int, as gymnasium's seeding wants
         super().reset(seed=seed)
         episode = None
         if options:
@@ -269,12 +302,14 @@ class RoverEnv(_EnvBase):
         return self._observe(), {"seed": self._seed, "episode": self._episode}
 
 
-    def step(self, action):
-        """Apply an action; returns (obs, reward, terminated, truncated, info)."""
-        if not 0 <= action < self._n_actions:
-            raise InvalidArgument(
-                None, f"action = {action!r} is outside the action space Discrete({self._n_actions})"
-            )
+    def step(self, action: Any) -> Tuple[Any, float, bool, bool, Dict[str, Any]]:
+        """Apply an action; returns (obs, reward, terminated, truncated, info).
+
+        When the episode ends (terminated or truncated) info holds
+        "episode_return" and "episode_length", as RoverVectorEnv reports them.
+        """
+        if type(action) is not int or not 0 <= action < self._n_actions:
+            action = _action_index(action, self._n_actions)
         h = self._sim_h
         if self._fused:
             rc = self._c_step_observe(h, action, self._reward_p, self._done_p, self._obs_p, 7)
@@ -287,35 +322,34 @@ class RoverEnv(_EnvBase):
                 self._step_failed(rc)
             if self._abstract:
                 self._c_index(self._abs_h, h, self._index_p)
-                obs = self._index.value
+                obs = self._index.value  # type: ignore[assignment]
             else:
                 self._c_observe(h, self._obs_p, 7)
                 obs = self._obs_copy()
         self._elapsed += 1
         max_steps = self.max_episode_steps
-        return (
-            obs,
-            self._reward.value,
-            self._done.value == 1,
-            max_steps is not None and self._elapsed >= max_steps,
-            {},
-        )
+        terminated = self._done.value == 1
+        truncated = max_steps is not None and self._elapsed >= max_steps
+        info: Dict[str, Any] = {}
+        if terminated or truncated:
+            info = {"episode_return": self._sim.total_reward, "episode_length": self._elapsed}
+        return obs, self._reward.value, terminated, truncated, info
 
-    def _step_failed(self, rc):
+    def _step_failed(self, rc: int) -> None:
         if self._closed:
             raise ClosedError(None, "this RoverEnv is closed")
         if self._sim_h is None:
             raise StateError(None, "call reset() before step()")
         _lib.fail(rc)
 
-    def _observe(self):
+    def _observe(self) -> Any:
         if self._abstract:
             _lib.check(self._c_index(self._abs_h, self._sim_h, self._index_p))
             return self._index.value
         _lib.check(self._c_observe(self._sim_h, self._obs_p, 7))
         return self._obs_copy()
 
-    def render(self):
+    def render(self) -> Optional[str]:  # type: ignore[override]
         """With render_mode="ansi", one line of text describing the state."""
         if self.render_mode != "ansi":
             return None
@@ -325,13 +359,13 @@ class RoverEnv(_EnvBase):
         done = self._sim.done
         text = (
             f"time left {o['time']:6.3f} h | battery {o['battery']:6.3f} Ah | storage {o['storage']} | "
-            f"site: {_DIFFICULTY_NAMES.get(o['difficulty'], o['difficulty'])}, importance {o['importance']}, "
+            f"site: {_DIFFICULTY_NAMES.get(int(o['difficulty']), o['difficulty'])}, importance {o['importance']}, "
             f"pictures {o['pictures']}, spectrometer {'yes' if o['spectrometer'] else 'no'} | "
             f"return {self._sim.total_reward:.3f}"
         )
         return text + (" | day over" if done else "")
 
-    def close(self):
+    def close(self) -> None:
         """Release the simulator. Safe to call more than once."""
         if getattr(self, "_closed", True):
             return
@@ -345,7 +379,7 @@ class RoverEnv(_EnvBase):
 
     # -- extras ---------------------------------------------------------------
     @property
-    def seed_value(self):
+    def seed_value(self) -> Optional[int]:
         """Seed of the current episode (None before the first reset)."""
         return self._seed
 
@@ -359,8 +393,69 @@ class RoverEnv(_EnvBase):
         """Return of the current episode so far."""
         return self._sim.total_reward
 
-    def __repr__(self):
+    # -- copies -----------------------------------------------------------------
+    def __reduce__(self) -> Tuple[Any, ...]:
+        """copy.deepcopy and pickle: the settings, the model's parameters, the
+        simulator's saved state (rover_sim_save_state) and the episode
+        bookkeeping, so the copy continues exactly as this env would."""
+        if self._closed:
+            raise ClosedError(None, "this RoverEnv is closed")
+        settings = dict(
+            model=self.model.to_json(),
+            actions=self.actions,
+            observation=self.observation,
+            bins=self._bins,
+            max_episode_steps=self.max_episode_steps,
+            render_mode=self.render_mode,
+        )
+        state = dict(
+            sim=self._sim.save_state(),
+            started=self._sim_h is not None,
+            seed=self._seed,
+            episode=self._episode,
+            elapsed=self._elapsed,
+            np_random=getattr(self, "_np_random", None),
+            np_random_seed=getattr(self, "_np_random_seed", None),
+            spec=getattr(self, "spec", None),
+        )
+        return (_rebuild_env, (settings, state))
+
+    def __copy__(self) -> "RoverEnv":
+        """Same as copy.deepcopy: an env shares nothing it modifies."""
+        fn, args = self.__reduce__()
+        return fn(*args)
+
+    def __repr__(self) -> str:
+        """Shows the action and observation modes."""
         return f"<RoverEnv actions={self.actions!r} observation={self.observation!r}>"
+
+
+def _rebuild_env(settings: Dict[str, Any], state: Dict[str, Any]) -> RoverEnv:
+    with Model.from_json(settings["model"]) as model:
+        env = RoverEnv(
+            model,
+            actions=settings["actions"],
+            observation=settings["observation"],
+            abstraction=None,
+            time_bins=settings["bins"][0] if settings["bins"] else 6,
+            max_episode_steps=settings["max_episode_steps"],
+            render_mode=settings["render_mode"],
+        )
+    if settings["bins"] and tuple(settings["bins"]) != env._bins:
+        env.abstraction.close()  # type: ignore[union-attr]
+        env._bins = tuple(settings["bins"])  # type: ignore[assignment]
+        env.abstraction = Abstraction(env.model, *settings["bins"])
+        env._abs_h = env.abstraction._h
+    env._sim.restore_state(state["sim"])
+    if state["started"]:
+        env._sim_h = env._sim._h
+    env._seed, env._episode, env._elapsed = state["seed"], state["episode"], state["elapsed"]
+    if state["np_random"] is not None:
+        env._np_random = state["np_random"]
+        env._np_random_seed = state["np_random_seed"]
+    if state["spec"] is not None:
+        env.spec = state["spec"]
+    return env
 
 
 lib_step = _lib.hot.rover_sim_step
@@ -388,19 +483,18 @@ class RoverVectorEnv(_VectorBase):
 
     def __init__(
         self,
-        num_envs,
-        model=None,
+        num_envs: int,
+        model: ModelLike = None,
         *,
-        params=None,
-        actions="primitive",
-        observation="full",
-        time_bins=6,
-        abstraction=None,
-        copy=True,
-        render_mode=None,
-    ):
-        if np is None:
-            raise RuntimeError("RoverVectorEnv needs NumPy")
+        params: Optional[Mapping[str, float]] = None,
+        actions: str = "primitive",
+        observation: str = "full",
+        time_bins: int = 6,
+        abstraction: Optional[Abstraction] = None,
+        copy: bool = True,
+        max_episode_steps: Optional[int] = None,
+        render_mode: Optional[str] = None,
+    ) -> None:
         if render_mode is not None:
             raise ValueError("RoverVectorEnv does not render (render_mode must be None)")
         _check_choice("actions", actions, _ACTIONS)
@@ -408,6 +502,11 @@ class RoverVectorEnv(_VectorBase):
         n = operator.index(num_envs)
         if not 1 <= n <= _lib.MAX_BATCH:
             raise ValueError(f"num_envs = {n} is outside [1, {_lib.MAX_BATCH}]")
+        if max_episode_steps is not None:
+            max_episode_steps = operator.index(max_episode_steps)
+            if max_episode_steps < 1:
+                raise ValueError("max_episode_steps must be at least 1")
+        self.max_episode_steps = max_episode_steps
         self._h = None
         self.closed = True
         self.num_envs = n
@@ -430,15 +529,28 @@ class RoverVectorEnv(_VectorBase):
         self.observation_space = batch_space(self.single_observation_space, n)
         self.action_space = make_multi_discrete([self._n_actions] * n)
 
-        mode = _lib.BATCH_CHOICE if actions == "macro" else _lib.BATCH_PRIMITIVE
-        h = c_void_p()
-        _lib.check(
-            _lib.lib.rover_batch_create(
-                byref(h), self.model._handle(), self.abstraction._handle() if self._abstract else None, n, mode
+        self._sims: Optional[List[Simulator]] = None
+        if max_episode_steps is None:
+            mode = _lib.BATCH_CHOICE if actions == "macro" else _lib.BATCH_PRIMITIVE
+            h = c_void_p()
+            _lib.check(
+                _lib.lib.rover_batch_create(
+                    byref(h), self.model._handle(), self.abstraction._handle() if self.abstraction is not None else None, n, mode
+                )
             )
-        )
-        self._h = h
+            self._h = h
+        else:
+            # The batch resets a sub-environment only when its day ends; a
+            # time limit needs one reset per sub-environment, which the C batch
+            # API does not have, so the limited vector env steps one simulator
+            # per sub-environment (same episodes, slower per step).
+            self._sims = [Simulator(self.model, 0) for _ in range(n)]
+            self._h = self._sims[0]._h
         self.closed = False
+        self._len = np.zeros(n, dtype=np.int64)  # steps of each sub-environment's current episode
+        self._keep = np.ones(n, dtype=np.bool_)  # False: reset at the next step (next-step autoreset)
+        self._pending_any = False
+        self._episodes = np.zeros(n, dtype=np.uint64)
 
         self._obs = np.zeros((n, _lib.OBS_SIZE), dtype=np.float64)
         self._abs = np.zeros(n, dtype=np.int64)
@@ -448,23 +560,25 @@ class RoverVectorEnv(_VectorBase):
         self._trunc = np.zeros(n, dtype=np.bool_)
         self._act = np.zeros(n, dtype=np.int32)
         self._term_bool = self._term.view(np.bool_)
+        self._obs_p: Any = None
+        self._abs_p: Any = None
+        self._out: np.ndarray = self._obs
         if self._abstract:
-            self._obs_p = None
             self._abs_p = self._abs.ctypes.data_as(_lib.P_I64)
             self._out = self._abs
         else:
             self._obs_p = self._obs.ctypes.data_as(_lib.P_D)
-            self._abs_p = None
-            self._out = self._obs
         self._rew_p = self._rew.ctypes.data_as(_lib.P_D)
         self._term_p = self._term.ctypes.data_as(_lib.P_U8)
         self._ret_p = self._ret.ctypes.data_as(_lib.P_D)
         self._act_p = self._act.ctypes.data_as(_lib.P_I32)
         self._c_step = _lib.lib.rover_batch_step
-        self._seed = None
+        self._seed: Optional[int] = None
         self._unseeded_resets = 0
 
-    def reset(self, *, seed=None, options=None):
+    def reset(  # type: ignore[override]
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
         """Reset every sub-environment; returns (observations, info)."""
         if self.closed:
             raise ClosedError(None, "this RoverVectorEnv is closed")
@@ -484,16 +598,63 @@ class RoverVectorEnv(_VectorBase):
             self._unseeded_resets += 1
             base = (self._seed + self._unseeded_resets * self.num_envs) % (1 << 64)
         n = self.num_envs
-        _lib.check(
-            _lib.lib.rover_batch_reset(
-                self._h, base, self._obs_p, n * _lib.OBS_SIZE if self._obs_p else 0, self._abs_p, n if self._abs_p else 0
+        if self._sims is None:
+            _lib.check(
+                _lib.lib.rover_batch_reset(
+                    self._h, base, self._obs_p, n * _lib.OBS_SIZE if self._obs_p else 0, self._abs_p, n if self._abs_p else 0
+                )
             )
-        )
+        else:
+            for i, sim in enumerate(self._sims):
+                sim.reset((base + i) % (1 << 64), 0)
+                self._observe_sim(i)
         self._base_seed = base
+        self._len[:] = 0
+        self._keep.fill(True)
+        self._pending_any = False
+        self._episodes[:] = 0
         out = self._out.copy() if self.copy else self._out
-        return out, {"seed": base}
+        seeds = (np.arange(n, dtype=np.uint64) + np.uint64(base)) if base < (1 << 64) - n else np.array(
+            [(base + i) % (1 << 64) for i in range(n)], dtype=np.uint64
+        )
+        every = np.ones(n, dtype=np.bool_)
+        return out, {"seed": seeds, "_seed": every, "episode": self._episodes.copy(), "_episode": every.copy()}
 
-    def step(self, actions):
+    @property
+    def base_seed(self) -> Optional[int]:
+        """Base seed of the last reset (sub-environment i started at episode
+        (base_seed + i, 0)); None before the first reset."""
+        return getattr(self, "_base_seed", None)
+
+    def _observe_sim(self, i: int) -> None:
+        sim = self._sims[i]  # type: ignore[index]
+        if self._abstract:
+            self._abs[i] = self.abstraction.index_sim(sim)  # type: ignore[union-attr]
+        else:
+            sim.observe_array(self._obs[i])
+
+    def _step_sims(self) -> None:
+        """The time-limited step: one simulator per sub-environment."""
+        macro = self.actions == "macro"
+        limit = self.max_episode_steps
+        for i, sim in enumerate(self._sims):  # type: ignore[arg-type]
+            if not self._keep[i]:
+                sim.reset_next()
+                self._episodes[i] += 1
+                self._rew[i] = 0.0
+                self._term[i] = 0
+                self._trunc[i] = False
+            else:
+                a = int(self._act[i])
+                r, d = sim.decide(a) if macro else sim.step(a)
+                self._rew[i] = r
+                self._term[i] = 1 if d else 0
+                self._trunc[i] = self._len[i] + 1 >= limit  # type: ignore[operator]
+                if d or self._trunc[i]:
+                    self._ret[i] = sim.total_reward
+            self._observe_sim(i)
+
+    def step(self, actions: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
         """Step every sub-environment; returns (obs, rewards, terminated, truncated, info)."""
         act = self._act
         if actions is not act:
@@ -507,30 +668,53 @@ class RoverVectorEnv(_VectorBase):
                 if actions.dtype.itemsize >= 4 and (actions.min() < 0 or actions.max() >= self._n_actions):
                     raise InvalidArgument(None, f"actions must lie in [0, {self._n_actions - 1}]")
             np.copyto(act, actions, casting="unsafe")
-        rc = self._c_step(
-            self._h, self._act_p, self.num_envs, self._obs_p, self._abs_p, self._rew_p, self._term_p, self._ret_p
-        )
-        if rc:
-            if self.closed:
-                raise ClosedError(None, "this RoverVectorEnv is closed")
-            _lib.fail(rc)
-        term = self._term_bool
-        if self.copy:
-            obs, rew, term_out, trunc = self._out.copy(), self._rew.copy(), term.copy(), self._trunc.copy()
+        if self.closed:
+            raise ClosedError(None, "this RoverVectorEnv is closed")
+        if self._sims is None:
+            rc = self._c_step(
+                self._h, self._act_p, self.num_envs, self._obs_p, self._abs_p, self._rew_p, self._term_p, self._ret_p
+            )
+            if rc:
+                if self.closed:
+                    raise ClosedError(None, "this RoverVectorEnv is closed")
+                _lib.fail(rc)
         else:
-            obs, rew, term_out, trunc = self._out, self._rew, term, self._trunc
-        info = {}
-        if term.any():
-            info = {"episode_return": self._ret.copy(), "_episode_return": term.copy()}
-        return obs, rew, term_out, trunc, info
+            self._step_sims()
+        # Episode lengths: a sub-environment reset by this step (next-step
+        # autoreset) starts a new episode of length 0; every other one moved.
+        # Whole-array ufuncs: boolean indexing costs several times more.
+        length = self._len
+        np.add(length, 1, out=length)
+        if self._pending_any:
+            np.multiply(length, self._keep, out=length)
+        term = self._term_bool
+        trunc = self._trunc
+        ended = term | trunc if self._sims is not None else term
+        info: Dict[str, Any] = {}
+        if ended.any():
+            mask = ended.copy()
+            info = {
+                "episode_return": self._ret.copy(),
+                "_episode_return": mask,
+                "episode_length": length.copy(),
+                "_episode_length": mask.copy(),
+            }
+            np.logical_not(ended, out=self._keep)
+            self._pending_any = True
+        elif self._pending_any:
+            self._keep.fill(True)
+            self._pending_any = False
+        if self.copy:
+            return self._out.copy(), self._rew.copy(), term.copy(), trunc.copy(), info
+        return self._out, self._rew, term, trunc, info
 
     @property
-    def actions_buffer(self):
+    def actions_buffer(self) -> np.ndarray:
         """The preallocated int32 action array: fill it in place and pass it
         to step() to skip the conversion."""
         return self._act
 
-    def close(self, **kwargs):
+    def close(self, **kwargs: Any) -> None:
         """Release the batch. Safe to call more than once."""
         h = getattr(self, "_h", None)
         if h is None:
@@ -538,27 +722,40 @@ class RoverVectorEnv(_VectorBase):
             return
         self._h = None
         self.closed = True
-        _lib.lib.rover_batch_destroy(h)
+        if self._sims is None:
+            _lib.lib.rover_batch_destroy(h)
+        else:
+            for sim in self._sims:
+                sim.close()
         if self.abstraction is not None:
             self.abstraction.close()
         self.model.close()
 
-    def __del__(self):
+    def __del__(self) -> None:
+        """Close (the fallback when close() was not called)."""
         try:
             self.close()
         except Exception:  # pragma: no cover
             pass
 
-    def __enter__(self):
+    def __enter__(self) -> "RoverVectorEnv":
+        """Use as a context manager: closes on exit."""
         return self
 
-    def __exit__(self, *args):
+    def __exit__(self, *args: Any) -> None:
+        """Close."""
         self.close()
-        return False
 
     @property
-    def unwrapped(self):
+    def unwrapped(self) -> "RoverVectorEnv":
+        """The environment itself."""
         return self
 
-    def __repr__(self):
+    def __reduce__(self) -> Tuple[Any, ...]:
+        """Refused: the batch keeps its simulators inside the library, with no
+        way to save them; copy the single environments (RoverEnv) instead."""
+        raise TypeError("a RoverVectorEnv cannot be copied or pickled; RoverEnv can")
+
+    def __repr__(self) -> str:
+        """Shows the size and modes."""
         return f"<RoverVectorEnv num_envs={self.num_envs} actions={self.actions!r} observation={self.observation!r}>"
