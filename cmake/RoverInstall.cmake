@@ -83,8 +83,27 @@ if(TARGET rover-mdp-cli)
     VERBATIM)
   add_custom_target(rover-mdp-man ALL DEPENDS ${_rover_man})
   install(FILES ${_rover_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT cli)
+  # `rover-mdp sweep --plot` runs it with /usr/bin/python3 (docs/sweep.md).
+  install(FILES ${PROJECT_SOURCE_DIR}/scripts/sweep_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rover-mdp COMPONENT cli)
 else()
   set(ROVER_HAVE_CLI OFF)
+endif()
+
+# The MPI sweep runner (src/sweep-mpi, only when MPI was found): its own
+# component and package, with its manual page.
+if(TARGET rover-mdp-sweep-mpi)
+  set(ROVER_HAVE_SWEEP_MPI ON)
+  set(_rover_mpi_man ${PROJECT_BINARY_DIR}/man/rover-mdp-sweep-mpi.1.gz)
+  add_custom_command(OUTPUT ${_rover_mpi_man}
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rover-mdp-sweep-mpi> -DNAME=rover-mdp-sweep-mpi
+            -DOUT=${_rover_mpi_man} -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake
+    DEPENDS rover-mdp-sweep-mpi ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake
+    COMMENT "Manual page rover-mdp-sweep-mpi.1 from rover-mdp-sweep-mpi --help"
+    VERBATIM)
+  add_custom_target(rover-mdp-sweep-mpi-man ALL DEPENDS ${_rover_mpi_man})
+  install(FILES ${_rover_mpi_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT sweep_mpi)
+else()
+  set(ROVER_HAVE_SWEEP_MPI OFF)
 endif()
 
 # Bindings: plain files, installed only once they exist in the tree.

@@ -20,6 +20,7 @@ set(ROVER_DEB_development librover-mdp-dev)
 set(ROVER_DEB_cli rover-mdp)
 set(ROVER_DEB_python python3-rover-mdp)
 set(ROVER_DEB_lua lua-rover-mdp)
+set(ROVER_DEB_sweep_mpi rover-mdp-sweep-mpi)
 
 set(ROVER_DEB_COMPONENTS runtime development)
 if(ROVER_HAVE_CLI)
@@ -30,6 +31,9 @@ if(ROVER_HAVE_PYTHON)
 endif()
 if(ROVER_HAVE_LUA)
   list(APPEND ROVER_DEB_COMPONENTS lua)
+endif()
+if(ROVER_HAVE_SWEEP_MPI)
+  list(APPEND ROVER_DEB_COMPONENTS sweep_mpi)
 endif()
 
 # /usr/share/doc/<package>/{copyright,changelog.Debian.gz} for each package.
@@ -148,5 +152,16 @@ set(CPACK_DEBIAN_LUA_PACKAGE_ARCHITECTURE all)
 set(CPACK_DEBIAN_LUA_PACKAGE_DEPENDS "luajit, ${_rover_exact}")
 set(CPACK_COMPONENT_LUA_DESCRIPTION
   "rover MDP simulator and learner - LuaJIT binding\n${_rover_long_intro}\n\nThis package contains the rover_mdp module for LuaJIT (FFI).")
+
+# `rover-mdp sweep --plot` (scripts/sweep_plot.py) needs matplotlib.
+set(CPACK_DEBIAN_CLI_PACKAGE_SUGGESTS python3-matplotlib)
+
+# MPI sweep runner (docs/sweep.md). dpkg-shlibdeps adds the Open MPI
+# library; mpirun comes from openmpi-bin.
+set(CPACK_DEBIAN_SWEEP_MPI_PACKAGE_NAME ${ROVER_DEB_sweep_mpi})
+set(CPACK_DEBIAN_SWEEP_MPI_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_SWEEP_MPI_PACKAGE_DEPENDS "openmpi-bin, ${_rover_exact}")
+set(CPACK_COMPONENT_SWEEP_MPI_DESCRIPTION
+  "rover MDP simulator and learner - MPI sweep runner\n${_rover_long_intro}\n\nThis package contains rover-mdp-sweep-mpi, which runs the parameter x policy\nx seed grids of 'rover-mdp sweep' across the ranks of an MPI job\n(mpirun), resumably, with the same results as on one process.")
 
 include(CPack)

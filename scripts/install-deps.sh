@@ -33,6 +33,9 @@ packages=(
     file
     lintian
     abigail-tools
+    # rover-mdp-sweep-mpi (src/sweep-mpi) and its tests
+    openmpi-bin
+    libopenmpi-dev
 )
 # Extra packages for a one-off run: ROVER_EXTRA_PACKAGES="foo bar" bash scripts/install-deps.sh
 if [ -n "${ROVER_EXTRA_PACKAGES:-}" ]; then

@@ -74,5 +74,7 @@ if(ROVER_BUILD_STATIC)
 endif()
 
 if(ROVER_BUILD_CLI)
+  add_subdirectory(sweep)
   add_subdirectory(cli)
+  add_subdirectory(sweep-mpi)
 endif()

@@ -9,7 +9,8 @@ set(ROVER_CLI_SOURCES
   cmd_learn.cpp
   cmd_reproduce.cpp
   cmd_inspect.cpp
-  cmd_simulate.cpp)
+  cmd_simulate.cpp
+  cmd_sweep.cpp)
 
 # `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cpp)
@@ -26,6 +27,12 @@ target_link_libraries(rover-mdp-cli PRIVATE rover-mdp CLI11::CLI11 nlohmann_json
 if(ROVER_CLI_HAVE_CALIBRATE)
   target_compile_definitions(rover-mdp-cli PRIVATE ROVER_CLI_HAVE_CALIBRATE)
 endif()
+# `rover-mdp sweep` (src/sweep) and where `sweep --plot` finds its script.
+target_link_libraries(rover-mdp-cli PRIVATE rover-sweep)
+# (No source-tree path is compiled in, so that builds stay reproducible; a
+# build-tree run sets ROVER_MDP_SWEEP_PLOT.)
+target_compile_definitions(rover-mdp-cli PRIVATE
+  ROVER_CLI_SWEEP_PLOT="${CMAKE_INSTALL_FULL_DATADIR}/rover-mdp/sweep_plot.py")
 target_compile_options(rover-mdp-cli PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(rover-mdp-cli PROPERTIES
   OUTPUT_NAME rover-mdp

@@ -1,0 +1,119 @@
+// sweep: a parameter x policy x seed grid on this machine (docs/sweep.md).
+// The grid, the cells and the result folder are src/sweep's, shared with
+// rover-mdp-sweep-mpi, so both give the same lines.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "commands.hpp"
+#include "sweep.hpp"
+
+namespace rover_cli {
+
+namespace {
+
+struct SweepOptions {
+    std::string spec;
+    std::string out;
+    std::string threads = "0";
+    bool force = false;
+    std::string status;
+    std::string plot;
+};
+
+// The plotting script: $ROVER_MDP_SWEEP_PLOT (scripts/sweep_plot.py of a
+// source tree), else the installed copy.
+std::string plot_script() {
+    if (const char *env = std::getenv("ROVER_MDP_SWEEP_PLOT")) return env;
+    if (std::filesystem::exists(ROVER_CLI_SWEEP_PLOT)) return ROVER_CLI_SWEEP_PLOT;
+    throw RuntimeError(std::string("cannot find ") + ROVER_CLI_SWEEP_PLOT + " (set ROVER_MDP_SWEEP_PLOT to scripts/sweep_plot.py)");
+}
+
+int run_plot(const std::string &dir) {
+    const std::string script = plot_script();
+    pid_t pid = fork();
+    if (pid < 0) throw RuntimeError("cannot start /usr/bin/python3");
+    if (pid == 0) {
+        execl("/usr/bin/python3", "python3", script.c_str(), dir.c_str(), static_cast<char *>(nullptr));
+        _exit(127);
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0) {
+        if (errno != EINTR) throw RuntimeError("cannot wait for the plotting script");
+    }
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        throw RuntimeError("plotting failed (" + script + " " + dir + "; it needs /usr/bin/python3 with matplotlib)");
+    }
+    return kExitOk;
+}
+
+int run_sweep(const SweepOptions &o) {
+    const int modes = !o.status.empty() + !o.plot.empty() + !o.spec.empty();
+    if (modes != 1) throw UsageError("give either SPEC (with --out), --status DIR or --plot DIR");
+    if (!o.status.empty()) {
+        try {
+            rover_sweep::Status st = rover_sweep::ResultDir(o.status).status();
+            outf("%llu/%llu cells done\n", static_cast<unsigned long long>(st.done),
+                 static_cast<unsigned long long>(st.total));
+        } catch (const rover_sweep::SweepError &e) {
+            throw RuntimeError(e.what());
+        }
+        return kExitOk;
+    }
+    if (!o.plot.empty()) return run_plot(o.plot);
+    if (o.out.empty()) throw UsageError("--out DIR is required with SPEC");
+    const std::uint32_t threads = parse_threads(o.threads);
+    try {
+        rover_sweep::Spec spec = rover_sweep::load_spec(o.spec);
+        rover_sweep::ResultDir dir(o.out);
+        std::set<std::uint64_t> done = dir.prepare(spec, o.force);
+        std::vector<std::uint64_t> pending = rover_sweep::pending_cells(spec, done);
+        const std::uint64_t total = spec.cell_count();
+        {
+            rover_sweep::Appender out(dir.results_path());
+            rover_sweep::run_local(spec, pending, worker_count(threads), out, [&](std::uint64_t n) {
+                progress_line(strf("sweep: %llu/%llu cells", static_cast<unsigned long long>(done.size() + n),
+                                   static_cast<unsigned long long>(total)));
+            });
+        }
+        progress_done();
+        dir.write_summary(spec);
+        outf("%llu/%llu cells done (%zu this run): %s, %s/summary.csv\n", static_cast<unsigned long long>(total),
+             static_cast<unsigned long long>(total), pending.size(), dir.results_path().c_str(), o.out.c_str());
+    } catch (const rover_sweep::SpecError &e) {
+        throw RuntimeError(e.what());
+    } catch (const rover_sweep::SweepError &e) {
+        throw RuntimeError(e.what());
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_sweep(CLI::App &app, Action &action) {
+    auto o = std::make_shared<SweepOptions>();
+    CLI::App *sub = app.add_subcommand(
+        "sweep", "Evaluate a parameter x policy x seed grid (sweep file, docs/sweep.md); resumable");
+    sub->add_option("SPEC", o->spec, "Sweep file (JSON, \"format\": \"rover-mdp/sweep\")")->type_name("SPEC");
+    sub->add_option("--out", o->out, "Result folder: results.jsonl, summary.csv; started again, it resumes")
+        ->type_name("DIR")
+        ->check(NonEmptyFile);
+    sub->add_option("--threads", o->threads,
+                    "Cells run at once, 0 to " + std::to_string(ROVER_MAX_THREADS) +
+                        "; 0 = one per core (default: 0). Results do not depend on it")
+        ->type_name("N");
+    sub->add_flag("--force", o->force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
+    sub->add_option("--status", o->status, "Print done/total of a result folder and exit")
+        ->type_name("DIR")
+        ->check(NonEmptyFile);
+    sub->add_option("--plot", o->plot, "Write DIR/plot-<parameter>.png from DIR/summary.csv (python3-matplotlib)")
+        ->type_name("DIR")
+        ->check(NonEmptyFile);
+    sub->callback([o, &action] { action = [o] { return run_sweep(*o); }; });
+}
+
+}  // namespace rover_cli
