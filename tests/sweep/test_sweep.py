@@ -195,7 +195,7 @@ def group_errors():
 
 
 # Slow enough to be killed in the middle: 24 learned cells.
-SLOW = dict(SMALL, policies=[{"learn": {"episodes": 60000}}, "threshold:4"], seeds=[1, 2, 3],
+SLOW = dict(SMALL, policies=[{"learn": {"episodes": 300000}}, "threshold:4"], seeds=[1, 2, 3],
             episodes=2000)
 
 
