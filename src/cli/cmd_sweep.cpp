@@ -70,6 +70,7 @@ int run_sweep(const SweepOptions &o) {
     try {
         rover_sweep::Spec spec = rover_sweep::load_spec(o.spec);
         rover_sweep::ResultDir dir(o.out);
+        rover_sweep::DirLock lock(o.out);
         std::set<std::uint64_t> done = dir.prepare(spec, o.force);
         std::vector<std::uint64_t> pending = rover_sweep::pending_cells(spec, done);
         const std::uint64_t total = spec.cell_count();

@@ -46,14 +46,14 @@ int run(const Options &o, int rank, int size) {
     std::vector<std::uint64_t> pending;
     char hash[17] = {0};
     rover_sweep::ResultDir dir(o.out);
-    std::uint64_t already = 0;
+    std::unique_ptr<rover_sweep::DirLock> lock;  // rank 0's, for the whole run
 
     int code = 0;
     if (rank == 0) {
         try {
             spec = std::make_unique<rover_sweep::Spec>(rover_sweep::load_spec(o.spec));
+            lock = std::make_unique<rover_sweep::DirLock>(o.out);
             std::set<std::uint64_t> done = dir.prepare(*spec, o.force);
-            already = done.size();
             pending = rover_sweep::pending_cells(*spec, done);
             std::snprintf(hash, sizeof hash, "%s", rover_sweep::spec_hash(*spec).c_str());
         } catch (const std::exception &e) {
@@ -134,7 +134,6 @@ int run(const Options &o, int rank, int size) {
             std::printf("%llu/%llu cells done (%llu this run on %d ranks): %s, %s/summary.csv\n",
                         static_cast<unsigned long long>(st.done), static_cast<unsigned long long>(st.total),
                         static_cast<unsigned long long>(total_run), size, dir.results_path().c_str(), o.out.c_str());
-            (void)already;
         } catch (const std::exception &e) {
             error_line(e.what());
             code = 1;

@@ -1,6 +1,7 @@
 // Running cells and keeping the result directory consistent across kills
 // (docs/sweep.md, "Crash safety").
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -175,7 +176,7 @@ Appender::~Appender() {
     if (fd_ >= 0) ::close(fd_);
 }
 
-void Appender::append(const std::string &line) {
+void Appender::append(const std::string &line, bool sync_now) {
     const std::string bytes = line + "\n";
     // One write() per line: with O_APPEND the line lands whole at the end,
     // whichever thread or process wrote before. A short write (disk full)
@@ -185,7 +186,30 @@ void Appender::append(const std::string &line) {
         n = ::write(fd_, bytes.data(), bytes.size());
     } while (n < 0 && errno == EINTR);
     if (n != static_cast<ssize_t>(bytes.size())) throw SweepError(sys_error("cannot append a line to", path_));
+    if (sync_now) sync();
+}
+
+void Appender::sync() {
     if (::fsync(fd_) != 0) throw SweepError(sys_error("cannot sync", path_));
+}
+
+// --- DirLock ----------------------------------------------------------------
+
+DirLock::DirLock(const std::string &dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    const std::string path = (fs::path(dir) / "sweep.lock").string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw SweepError(sys_error("cannot open", path));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd_);
+        fd_ = -1;
+        throw SweepError(dir + " is in use by another sweep (" + path + " is locked)");
+    }
+}
+
+DirLock::~DirLock() {
+    if (fd_ >= 0) ::close(fd_);
 }
 
 // --- reading results --------------------------------------------------------
@@ -329,8 +353,9 @@ std::set<std::uint64_t> ResultDir::prepare(const Spec &spec, bool force) {
                     st.append(line.dump());
                     continue;
                 }
-                if (done.insert(i).second) out.append(line.dump());
+                if (done.insert(i).second) out.append(line.dump(), false);
             }
+            out.sync();
             if (::unlink(part.c_str()) != 0) throw SweepError(sys_error("cannot remove", part));
         }
         fsync_dir(dir_);

@@ -139,11 +139,29 @@ public:
     ~Appender();
     Appender(const Appender &) = delete;
     Appender &operator=(const Appender &) = delete;
-    void append(const std::string &line);  // line without its newline
+    // line without its newline. sync = false leaves the fsync to sync()
+    // (a merge syncs once at its end: a kill before that loses nothing, the
+    // part it copies from is removed only after).
+    void append(const std::string &line, bool sync = true);
+    void sync();
 
 private:
     int fd_ = -1;
     std::string path_;
+};
+
+// An exclusive lock on DIR/sweep.lock (flock), held while a sweep runs in
+// DIR: a second run on the same folder is refused instead of computing the
+// same cells twice. Released when the process ends, killed or not.
+class DirLock {
+public:
+    explicit DirLock(const std::string &dir);
+    ~DirLock();
+    DirLock(const DirLock &) = delete;
+    DirLock &operator=(const DirLock &) = delete;
+
+private:
+    int fd_ = -1;
 };
 
 struct Status {

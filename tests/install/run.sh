@@ -84,6 +84,22 @@ if [ -n "$cli_deb" ]; then
     ok "rover-mdp package: /usr/bin/rover-mdp, depends on $runtime (= $debver)"
 fi
 
+# The MPI sweep runner, in its own package when MPI was found (docs/sweep.md):
+# the rover-mdp package must not need MPI.
+mpi_deb=$(deb_of rover-mdp-sweep-mpi)
+if [ -n "$mpi_deb" ]; then
+    field "$mpi_deb" Depends | tr ',' '\n' | grep -qx " *$runtime (= $debver) *" \
+        || fail "rover-mdp-sweep-mpi Depends '$(field "$mpi_deb" Depends)' lacks '$runtime (= $debver)'"
+    field "$mpi_deb" Depends | grep -q "openmpi-bin" || fail "rover-mdp-sweep-mpi does not depend on openmpi-bin"
+    has "$mpi_deb" /usr/bin/rover-mdp-sweep-mpi
+    has "$mpi_deb" /usr/share/man/man1/rover-mdp-sweep-mpi.1.gz
+    ok "rover-mdp-sweep-mpi package: binary, manual page, depends on $runtime (= $debver) and openmpi-bin"
+fi
+if [ -n "$cli_deb" ]; then
+    if field "$cli_deb" Depends | grep -qi "mpi"; then fail "rover-mdp depends on MPI: $(field "$cli_deb" Depends)"; fi
+    has "$cli_deb" /usr/share/rover-mdp/sweep_plot.py
+fi
+
 root="$work/root"
 rm -rf "$root" && mkdir -p "$root"
 for deb in "$debdir"/*.deb; do

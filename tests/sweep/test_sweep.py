@@ -224,9 +224,12 @@ def group_kill():
                          stderr=subprocess.DEVNULL)
     res = os.path.join(d, "results.jsonl")
     started = wait_lines(res, 3, p)
+    second = run([CLI, "sweep", spec, "--out", d], ok=False)
     p.send_signal(signal.SIGKILL)
     p.wait()
     check(started, "the run was killed after a few cells")
+    check(second.returncode == 1 and "in use by another sweep" in second.stderr,
+          f"a second run on the same folder is refused: {second.stderr!r}")
     part = lines_of(d)
     check(0 < len(part) < len(want), f"killed in the middle: {len(part)} of {len(want)}")
     check(part <= want, "every line written before the kill is a correct line")
