@@ -11,6 +11,7 @@
 // merged when it is started again.
 #include <mpi.h>
 
+#include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -55,6 +56,10 @@ int run(const Options &o, int rank, int size) {
             lock = std::make_unique<rover_sweep::DirLock>(o.out);
             std::set<std::uint64_t> done = dir.prepare(*spec, o.force);
             pending = rover_sweep::pending_cells(*spec, done);
+            // MPI counts are int: the pending list is broadcast in one call.
+            if (pending.size() > static_cast<std::size_t>(INT_MAX)) {
+                throw rover_sweep::SweepError("more than 2^31 - 1 pending cells: split the sweep file");
+            }
             std::snprintf(hash, sizeof hash, "%s", rover_sweep::spec_hash(*spec).c_str());
         } catch (const std::exception &e) {
             error_line(e.what());
