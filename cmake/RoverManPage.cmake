@@ -1,9 +1,11 @@
-# cmake -DCLI=<rover-mdp> -DOUTDIR=<dir> -DVERSION=<v> -DDOCDIR=<dir> -P RoverManPage.cmake
-# Writes the manual pages of the command from its own --help output:
-# rover-mdp.1.gz (the overview and every subcommand's help) and, as git does,
-# rover-mdp-<subcommand>.1.gz for each subcommand (with its own
-# subcommands' help), so the pages cannot drift from the program. Built by the
-# target rover-mdp-man (cmake/RoverInstall.cmake).
+# cmake -DCLI=<program> -DOUTDIR=<dir> -DVERSION=<v> -DDOCDIR=<dir> [-DNAME=<name>] -P RoverManPage.cmake
+# Writes the manual pages of a program from its own --help output:
+# <name>.1.gz (the overview and every subcommand's help) and, as git does,
+# <name>-<subcommand>.1.gz for each subcommand (with its own subcommands'
+# help), so the pages cannot drift from the program. NAME defaults to
+# rover-mdp; rover-mdp-sweep-mpi, which has no subcommands, gets one page.
+# Built by the targets rover-mdp-man and rover-mdp-sweep-mpi-man
+# (cmake/RoverInstall.cmake).
 cmake_minimum_required(VERSION 3.25)
 foreach(var CLI OUTDIR VERSION DOCDIR)
   if(NOT DEFINED ${var})
@@ -11,6 +13,11 @@ foreach(var CLI OUTDIR VERSION DOCDIR)
   endif()
 endforeach()
 include(${CMAKE_CURRENT_LIST_DIR}/RoverCliHelp.cmake)
+if(NOT DEFINED NAME)
+  set(NAME rover-mdp)
+endif()
+string(REPLACE "-" "\\-" roff_name "${NAME}")
+string(TOUPPER "${roff_name}" title_name)
 
 # Text for a no-fill block: roff must not see a backslash, a leading dot or
 # quote as markup; '-' is written \- so options print as ASCII hyphens.
@@ -50,8 +57,8 @@ set(see_docs "The HTML reference and the pages of docs/ are in \\fI${docdir_roff
 
 rover_help(overview)
 first_line(first "${overview}")
-# First line: "rover-mdp <version>: <summary>".
-string(REGEX REPLACE "^rover-mdp [^:]*: *" "" summary "${first}")
+# First line: "<name> <version>: <summary>".
+string(REGEX REPLACE "^${NAME} [^:]*: *" "" summary "${first}")
 if(summary STREQUAL "" OR summary STREQUAL first)
   set(summary "planetary rover MDP simulator, policies and learner")
 endif()
@@ -59,9 +66,13 @@ roff_text(summary "${summary}")
 rover_help_subcommands(subcommands "${overview}")
 
 roff_literal(body "${overview}")
-set(page ".TH ROVER\\-MDP 1 \"${date}\" \"rover\\-mdp ${VERSION}\" \"User Commands\"\n")
-string(APPEND page ".SH NAME\nrover\\-mdp \\- ${summary}\n")
-string(APPEND page ".SH SYNOPSIS\n.B rover\\-mdp\n[\\fIOPTIONS\\fR] \\fISUBCOMMAND\\fR [\\fIARGS\\fR]\n")
+set(page ".TH ${title_name} 1 \"${date}\" \"rover\\-mdp ${VERSION}\" \"User Commands\"\n")
+string(APPEND page ".SH NAME\n${roff_name} \\- ${summary}\n")
+if(subcommands)
+  string(APPEND page ".SH SYNOPSIS\n.B ${roff_name}\n[\\fIOPTIONS\\fR] \\fISUBCOMMAND\\fR [\\fIARGS\\fR]\n")
+else()
+  string(APPEND page ".SH SYNOPSIS\n.B ${roff_name}\n[\\fIOPTIONS\\fR] [\\fIARGS\\fR]\n")
+endif()
 string(APPEND page ".SH DESCRIPTION\n.nf\n${body}\n.fi\n")
 set(see_also "")
 if(subcommands)
@@ -71,15 +82,15 @@ if(subcommands)
     roff_literal(lit "${text}")
     string(REPLACE "-" "\\-" title "${sub}")
     string(APPEND page ".SS ${title}\n.nf\n${lit}\n.fi\n")
-    list(APPEND see_also "\\fBrover\\-mdp\\-${title}\\fR(1)")
+    list(APPEND see_also "\\fB${roff_name}\\-${title}\\fR(1)")
 
     # The subcommand's own page, with its subcommands' help.
     first_line(sub_summary "${text}")
     roff_text(sub_summary "${sub_summary}")
     string(TOUPPER "${title}" upper)
-    set(sp ".TH ROVER\\-MDP\\-${upper} 1 \"${date}\" \"rover\\-mdp ${VERSION}\" \"User Commands\"\n")
-    string(APPEND sp ".SH NAME\nrover\\-mdp\\-${title} \\- ${sub_summary}\n")
-    string(APPEND sp ".SH SYNOPSIS\n.B rover\\-mdp ${title}\n[\\fIOPTIONS\\fR]\n")
+    set(sp ".TH ${title_name}\\-${upper} 1 \"${date}\" \"rover\\-mdp ${VERSION}\" \"User Commands\"\n")
+    string(APPEND sp ".SH NAME\n${roff_name}\\-${title} \\- ${sub_summary}\n")
+    string(APPEND sp ".SH SYNOPSIS\n.B ${roff_name} ${title}\n[\\fIOPTIONS\\fR]\n")
     string(APPEND sp ".SH DESCRIPTION\n.nf\n${lit}\n.fi\n")
     rover_help_subcommands(subsubs "${text}")
     foreach(ss IN LISTS subsubs)
@@ -88,10 +99,13 @@ if(subcommands)
       string(REPLACE "-" "\\-" sstitle "${ss}")
       string(APPEND sp ".SS ${title} ${sstitle}\n.nf\n${sslit}\n.fi\n")
     endforeach()
-    string(APPEND sp ".SH SEE ALSO\n\\fBrover\\-mdp\\fR(1)\n.PP\n${see_docs}")
-    write_page("rover-mdp-${sub}.1" "${sp}")
+    string(APPEND sp ".SH SEE ALSO\n\\fB${roff_name}\\fR(1)\n.PP\n${see_docs}")
+    write_page("${NAME}-${sub}.1" "${sp}")
   endforeach()
+endif()
+if(NOT NAME STREQUAL "rover-mdp")
+  list(PREPEND see_also "\\fBrover\\-mdp\\fR(1)")
 endif()
 list(JOIN see_also ",\n" see_also)
 string(APPEND page ".SH SEE ALSO\n${see_also}\n.PP\n${see_docs}")
-write_page("rover-mdp.1" "${page}")
+write_page("${NAME}.1" "${page}")
