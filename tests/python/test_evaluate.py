@@ -160,3 +160,30 @@ def test_compare_with_a_failing_callback(model, abstraction):
 
     with pytest.raises(ZeroDivisionError):
         rm.compare(model, rm.ThresholdPolicy(3), rm.CallbackPolicy(abstraction, fn), 10, seed=1)
+
+
+def test_first_episode_splits_an_evaluation(model):
+    """Episodes (seed, k..n-1) of a call with first_episode=k are the tail of (seed, 0..n-1)."""
+    p = rm.ThresholdPolicy(4)
+    whole = rm.evaluate(model, p, 1500, seed=8)
+    head = rm.evaluate(model, p, 600, seed=8)
+    tail = rm.evaluate(model, p, 900, seed=8, first_episode=600, threads=2)
+    assert np.array_equal(np.concatenate([head.returns, tail.returns]), whole.returns)
+    with pytest.raises(rm.InvalidArgument, match="first_episode"):
+        rm.evaluate(model, p, 10, first_episode=2**64 - 5)
+
+
+def test_paired_compare_uses_common_random_numbers(model):
+    a, b = rm.ThresholdPolicy(3), rm.ThresholdPolicy(5)
+    r = rm.compare(model, a, b, 2000, seed=40, paired=True, confidence=0.9)
+    ea = rm.evaluate(model, a, 2000, seed=40)
+    eb = rm.evaluate(model, b, 2000, seed=40)
+    assert r.a.mean == ea.mean and r.b.mean == eb.mean and r.df == 1999 and r.confidence == 0.9
+    d = ea.returns - eb.returns
+    assert r.t == pytest.approx(d.mean() / (d.std(ddof=1) / math.sqrt(len(d))), rel=1e-9)
+    independent = rm.compare(model, a, b, 2000, seed=40)
+    assert r.ci_high - r.ci_low < independent.ci_high - independent.ci_low
+    with pytest.raises(rm.InvalidArgument, match="undefined"):
+        rm.compare(model, a, a, 100, paired=True)
+    with pytest.raises(ValueError):
+        rm.compare(model, a, b, 100, welch=True, paired=True)

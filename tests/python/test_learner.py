@@ -221,3 +221,18 @@ def test_learner_close(model):
         lr.run(10)
     with pytest.raises(rm.ClosedError):
         lr.q
+
+
+def test_learner_settings_go_through_the_options_struct(model):
+    """Learner(..., alpha=, epsilon=, initial_q=) creates the learner with
+    rover_learner_create_ext: the same Q as setting them one by one."""
+    a = rm.Learner(model, seed=3, alpha=0.05, epsilon=0.2, initial_q=1.0)
+    b = rm.Learner(model, seed=3)
+    b.set("alpha", 0.05)
+    b.set("epsilon", 0.2)
+    b.set("initial_q", 1.0)
+    a.run(500)
+    b.run(500)
+    assert np.array_equal(a.q, b.q)
+    with pytest.raises(rm.InvalidArgument, match="alpha"):
+        rm.Learner(model, alpha=0.0)

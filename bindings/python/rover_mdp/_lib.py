@@ -175,6 +175,13 @@ class LoadReport_c(Structure):
     ]
 
 
+def new_load_report() -> "LoadReport_c":
+    """A rover_load_report with its version set, for the *_load_ext calls."""
+    r = LoadReport_c()
+    r.version = LOAD_REPORT_VERSION
+    return r
+
+
 EVALUATE_OPTIONS_VERSION = COMPARE_OPTIONS_VERSION = LEARNER_OPTIONS_VERSION = 1
 BATCH_OPTIONS_VERSION = BATCH_STEP_ARGS_VERSION = LOAD_REPORT_VERSION = 1
 TTEST_PAIRED = 2

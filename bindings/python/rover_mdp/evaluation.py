@@ -67,30 +67,42 @@ def _threads_for(threads: int, *policies: Policy) -> int:
 
 
 def evaluate(
-    model: Optional[Model], policy: Policy, episodes: int, seed: int = 0, threads: int = 0, returns: bool = True
+    model: Optional[Model],
+    policy: Policy,
+    episodes: int,
+    seed: int = 0,
+    threads: int = 0,
+    returns: bool = True,
+    *,
+    first_episode: int = 0,
 ) -> EvaluationResult:
-    """Evaluate ``policy`` on ``episodes`` episodes (seed, 0..episodes-1).
+    """Evaluate ``policy`` on ``episodes`` episodes (seed, first_episode + i).
 
     ``threads`` = 0 uses one thread per core; the result does not depend on
     it. Callback policies always run with one thread. With ``returns`` the
-    per-episode returns are in ``result.returns``.
+    per-episode returns are in ``result.returns``. ``first_episode`` moves
+    the range, so a long evaluation can be split over several calls (or
+    processes) and give every episode's return once (rover_evaluate_ext).
     """
     if not isinstance(policy, Policy):
         raise TypeError("evaluate(model, policy, ...): policy must be a rover_mdp.Policy")
     m, tmp = _model_or_default(model)
     try:
         episodes = _u64(episodes, "episodes")
-        seed = _u64(seed)
-        t = _threads_for(threads, policy)
+        opts = _lib.EvaluateOptions_c()
+        check(lib.rover_evaluate_options_init(byref(opts), _lib.EVALUATE_OPTIONS_VERSION))
+        opts.seed = seed = _u64(seed)
+        opts.threads = _threads_for(threads, policy)
+        opts.first_episode = _u64(first_episode, "first_episode")
         out = _lib.Summary_c()
-        buf, ptr, n = None, None, 0
+        buf = None
         if returns:
             if episodes > _lib.MAX_EPISODES:
                 raise ValueError(f"episodes = {episodes} is above ROVER_MAX_EPISODES")
-            buf, ptr = _double_array(episodes)
-            n = episodes
+            buf, opts.returns = _double_array(episodes)
+            opts.returns_len = episodes
         with _Hold(m, policy) as (mh, ph):
-            rc = lib.rover_evaluate(mh, ph, episodes, seed, t, byref(out), ptr, n)
+            rc = lib.rover_evaluate_ext(mh, ph, episodes, byref(opts), byref(out))
         policy._raise_pending()
         check(rc)
     finally:
@@ -174,21 +186,41 @@ def ttest(a: Sample, b: Sample, welch: bool = False, confidence: float = 0.95) -
 
 
 def compare(
-    model: Optional[Model], a: Policy, b: Policy, episodes: int, seed: int = 0, threads: int = 0, welch: bool = False
+    model: Optional[Model],
+    a: Policy,
+    b: Policy,
+    episodes: int,
+    seed: int = 0,
+    threads: int = 0,
+    welch: bool = False,
+    *,
+    paired: bool = False,
+    confidence: float = 0.95,
 ) -> TTestResult:
     """Evaluate A on episodes (seed, i) and B on (seed + 1, i) and t-test the
-    difference (95 % interval)."""
+    difference (Student's, or Welch's with ``welch``).
+
+    With ``paired`` both run on (seed, i), common random numbers, and the
+    test is the paired t-test of the per-episode differences (n - 1 degrees
+    of freedom): the variation the two policies share drops out.
+    ``confidence`` is the level of the interval (rover_compare_ext).
+    """
     for p in (a, b):
         if not isinstance(p, Policy):
             raise TypeError("compare(model, a, b, ...): a and b must be rover_mdp.Policy objects")
+    if welch and paired:
+        raise ValueError("compare(): welch and paired are different tests; give one of them")
     m, tmp = _model_or_default(model)
     try:
         out = _lib.TTestResult_c()
-        kind = _lib.TTEST_WELCH if welch else _lib.TTEST_STUDENT
+        opts = _lib.CompareOptions_c()
+        check(lib.rover_compare_options_init(byref(opts), _lib.COMPARE_OPTIONS_VERSION))
+        opts.kind = _lib.TTEST_PAIRED if paired else _lib.TTEST_WELCH if welch else _lib.TTEST_STUDENT
+        opts.confidence = float(confidence)
+        opts.seed = _u64(seed)
+        opts.threads = _threads_for(threads, a, b)
         with _Hold(m, a, b) as (mh, ah, bh):
-            rc = lib.rover_compare(
-                mh, ah, bh, _u64(episodes, "episodes"), _u64(seed), _threads_for(threads, a, b), kind, byref(out)
-            )
+            rc = lib.rover_compare_ext(mh, ah, bh, _u64(episodes, "episodes"), byref(opts), byref(out))
         a._raise_pending()
         b._raise_pending()
         check(rc)

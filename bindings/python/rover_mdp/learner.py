@@ -64,8 +64,15 @@ class Learner(_Handle):
             a, tmp_a = _abstraction_or_default(abstraction, m)
             try:
                 h = _new_handle()
+                opts = _lib.LearnerOptions_c()
+                check(lib.rover_learner_options_init(byref(opts), _lib.LEARNER_OPTIONS_VERSION))
+                opts.seed = _u64(seed)
+                for name, value in (("alpha", alpha), ("epsilon", epsilon), ("initial_q", initial_q)):
+                    if value is not None:
+                        setattr(opts, name, float(value))
                 with _Hold(m, a) as (mh, ah):
-                    check(lib.rover_learner_create(byref(h), mh, ah, _u64(seed)))
+                    opts.abstraction = ah
+                    check(lib.rover_learner_create_ext(byref(h), mh, byref(opts)))
             finally:
                 if tmp_a is not None:
                     tmp_a.close()
@@ -73,9 +80,6 @@ class Learner(_Handle):
             if tmp_m is not None:
                 tmp_m.close()
         self._h = h
-        for name, value in (("alpha", alpha), ("epsilon", epsilon), ("initial_q", initial_q)):
-            if value is not None:
-                self.set(name, value)
 
     @classmethod
     def load(cls, path: PathLike, model: Model, allow_model_mismatch: bool = False) -> "Learner":
@@ -85,13 +89,13 @@ class Learner(_Handle):
             raise TypeError("Learner.load(path, model): model must be a rover_mdp.Model")
         flags = _lib.LOAD_ALLOW_MODEL_MISMATCH if allow_model_mismatch else 0
         h = _new_handle()
+        report = _lib.new_load_report()
         with _Hold(model) as (mh,):
-            check(lib.rover_learner_load(byref(h), mh, _lib.fspath(path), flags))
-            warning = _lib.last_error()
+            check(lib.rover_learner_load_ext(byref(h), mh, _lib.fspath(path), flags, byref(report)))
         self = cls.__new__(cls)
         self._h = h
-        if warning:
-            warnings.warn(warning, ModelMismatchWarning, stacklevel=2)
+        if report.model_mismatch:
+            warnings.warn(report.message.decode("utf-8", "replace"), ModelMismatchWarning, stacklevel=2)
         return self
 
     def save(self, path: PathLike) -> None:

@@ -220,19 +220,19 @@ def load_policy(path: PathLike, model: Model, allow_model_mismatch: bool = False
     """Load a policy saved by Policy.save() or a learner file (its greedy policy).
 
     A file made for a model with another fingerprint raises MismatchError,
-    unless ``allow_model_mismatch`` is true: then it is loaded and the
-    library's warning is issued with warnings.warn (ModelMismatchWarning).
+    unless ``allow_model_mismatch`` is true: then it is loaded and the load
+    report's message is issued with warnings.warn (ModelMismatchWarning).
     """
     if not isinstance(model, Model):
         raise TypeError("load_policy(path, model): model must be a rover_mdp.Model")
     flags = _lib.LOAD_ALLOW_MODEL_MISMATCH if allow_model_mismatch else 0
     h = _new_handle()
+    report = _lib.new_load_report()
     with _Hold(model) as (mh,):
-        check(lib.rover_policy_load(byref(h), mh, _lib.fspath(path), flags))
-        warning = _lib.last_error()
+        check(lib.rover_policy_load_ext(byref(h), mh, _lib.fspath(path), flags, byref(report)))
     policy = Policy._from_handle(h)
-    if warning:
-        warnings.warn(warning, ModelMismatchWarning, stacklevel=2)
+    if report.model_mismatch:
+        warnings.warn(report.message.decode("utf-8", "replace"), ModelMismatchWarning, stacklevel=2)
     return policy
 
 
