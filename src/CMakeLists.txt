@@ -6,11 +6,13 @@ set(ROVER_CORE_SOURCES
   model/params_json.cpp
   io/json_io.cpp
   io/policy_io.cpp
+  io/solver_io.cpp
   sim/model.cpp
   policy/abstraction.cpp
   policy/policy.cpp
   eval/evaluate.cpp
   learn/mc_learner.cpp
+  solver/solver.cpp
   stats/ttest.cpp
   capi/common.cpp
   capi/model.cpp
@@ -18,7 +20,8 @@ set(ROVER_CORE_SOURCES
   capi/policy.cpp
   capi/evaluate.cpp
   capi/learner.cpp
-  capi/batch.cpp)
+  capi/batch.cpp
+  capi/solver.cpp)
 
 # The core is compiled once into an object library shared by the shared and
 # static libraries (and by the fuzzers and benchmarks, which link it directly).

@@ -9,7 +9,8 @@ set(ROVER_CLI_SOURCES
   cmd_learn.cpp
   cmd_reproduce.cpp
   cmd_inspect.cpp
-  cmd_simulate.cpp)
+  cmd_simulate.cpp
+  cmd_solve.cpp)
 
 # `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cpp)

@@ -24,6 +24,7 @@ void register_reproduce(CLI::App &app, Action &action);
 void register_policy(CLI::App &app, Action &action);
 void register_params(CLI::App &app, Action &action);
 void register_simulate(CLI::App &app, Action &action);
+void register_solve(CLI::App &app, Action &action);
 #ifdef ROVER_CLI_HAVE_CALIBRATE
 void register_calibrate(CLI::App &app, Action &action);
 #endif

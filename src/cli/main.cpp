@@ -148,6 +148,7 @@ int run(int argc, char **argv) {
     register_policy(app, action);
     register_params(app, action);
     register_simulate(app, action);
+    register_solve(app, action);
 #ifdef ROVER_CLI_HAVE_CALIBRATE
     register_calibrate(app, action);
 #endif

@@ -40,6 +40,17 @@ double run_episode(Simulator &sim, const Pol &policy, std::uint64_t seed, std::u
     return sim.total_reward();
 }
 
+// A primitive solver policy steps the four actions; a macro one decides on arrival.
+inline double run_episode(Simulator &sim, const SolverPolicy &policy, std::uint64_t seed, std::uint64_t episode) {
+    sim.reset(seed, episode);
+    if (policy.primitive()) {
+        while (!sim.done()) sim.step(policy.act(sim.state()));
+    } else {
+        while (!sim.done()) sim.decide(policy.choose(sim.state()));
+    }
+    return sim.total_reward();
+}
+
 // Checks that the policy's abstraction fits the model (ROVER_E_MISMATCH).
 void check_fits(const Model &m, const Policy &p);
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "io/json_io.hpp"
+#include "io/solver_io.hpp"
 #include "model/error.hpp"
 
 namespace rover::io {
@@ -139,6 +140,9 @@ void save_policy(const Policy &p, const Model &m, const std::string &path) {
         doc["kind"] = "tabular";
         doc["abstraction"] = abstraction_json(tab->abstraction);
         doc["choices"] = tab->table;
+    } else if (auto *sp = std::get_if<SolverPolicy>(&p)) {
+        save_solution(*sp->solution, m, path);
+        return;
     } else {
         fail(ROVER_E_INVALID_ARGUMENT, "a callback policy cannot be saved: it is code, not data");
     }
@@ -147,6 +151,7 @@ void save_policy(const Policy &p, const Model &m, const std::string &path) {
 
 Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, LoadReport &report) {
     const std::string origin = origin_of(path);
+    if (is_solution_file(path)) return SolverPolicy{load_solution(m, path, opt, report)};
     json doc = parse(read_file(path), origin);
     if (doc.is_object() && doc.contains("format") && doc["format"] == kLearnerFormat) {
         // A learner file serves as its greedy policy.

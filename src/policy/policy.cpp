@@ -1,5 +1,6 @@
 #include "policy/policy.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "model/error.hpp"
@@ -27,6 +28,39 @@ Choice CallbackPolicy::choose(const State &s) const {
     return static_cast<Choice>(c);
 }
 
+namespace {
+
+std::size_t solver_cell(const SolverGrid &g, const State &s) {
+    const int st = std::clamp(s.storage, 0, g.storage_levels - 1);
+    return g.index(g.time_cell(s.time), g.battery_cell(s.battery), st);
+}
+
+}  // namespace
+
+Choice SolverPolicy::choose(const State &s) const {
+    if (primitive()) {
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "a primitive-action solver policy chooses primitive actions, not leave/investigate (use rover_policy_act)");
+    }
+    const SolverGrid &g = solution->grid;
+    return static_cast<Choice>(solution->policy[solver_cell(g, s) * g.locals +
+                                                static_cast<std::size_t>(s.difficulty * 10 + s.importance)]);
+}
+
+Action SolverPolicy::act(const State &s) const {
+    if (!primitive()) {
+        // The macro's choice, turned into the primitive action the simulator's decide() would start with.
+        if (choose(s) == Choice::leave) return Action::leave;
+        if (s.pictures < 2 && s.storage > 0) return Action::picture;
+        return s.spectrometer ? Action::leave : Action::spectrometer;
+    }
+    const SolverGrid &g = solution->grid;
+    return static_cast<Action>(
+        solution->policy[solver_cell(g, s) * g.locals +
+                         static_cast<std::size_t>(primitive_local(s.pictures, s.spectrometer ? 1 : 0, s.difficulty,
+                                                                  s.importance))]);
+}
+
 const Abstraction *policy_abstraction(const Policy &p) {
     if (auto *t = std::get_if<TabularPolicy>(&p)) return &t->abstraction;
     if (auto *c = std::get_if<CallbackPolicy>(&p)) return &c->abstraction;
@@ -36,6 +70,9 @@ const Abstraction *policy_abstraction(const Policy &p) {
 std::vector<int> policy_thresholds(const Policy &p) {
     if (auto *t = std::get_if<ThresholdPolicy>(&p)) return {t->threshold};
     auto *tab = std::get_if<TabularPolicy>(&p);
+    if (std::holds_alternative<SolverPolicy>(p)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "a solver policy decides from the full state: it has no per-time-bin thresholds");
+    }
     if (!tab) fail(ROVER_E_INVALID_ARGUMENT, "a callback policy has no table to read thresholds from");
     const Abstraction &a = tab->abstraction;
     std::vector<int> out(a.time_bins, 10);

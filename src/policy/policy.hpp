@@ -13,6 +13,7 @@
 #include "policy/abstraction.hpp"
 #include "rover-mdp/policy.h"
 #include "sim/simulator.hpp"
+#include "solver/solver.hpp"
 
 namespace rover {
 
@@ -35,7 +36,18 @@ struct CallbackPolicy {
     Choice choose(const State &s) const;
 };
 
-using Policy = std::variant<ThresholdPolicy, TabularPolicy, CallbackPolicy>;
+// The greedy policy of a solve (src/solver): it decides from the full state,
+// by the cell the state lies in. A macro solution chooses on arrival; a
+// primitive one chooses one of the four actions at every step, and has no
+// two-action choice (choose() throws ROVER_E_INVALID_ARGUMENT).
+struct SolverPolicy {
+    SolutionPtr solution;
+    Choice choose(const State &s) const;
+    Action act(const State &s) const;
+    bool primitive() const { return solution->actions == ActionSet::primitive; }
+};
+
+using Policy = std::variant<ThresholdPolicy, TabularPolicy, CallbackPolicy, SolverPolicy>;
 
 // The abstraction a policy depends on, if any.
 const Abstraction *policy_abstraction(const Policy &p);

@@ -1,0 +1,248 @@
+/**
+ * @file solver.h
+ * @brief Experimental: a dynamic-programming solver of the full model with a
+ *        certified bracket on the optimal value (docs/solver.md).
+ *
+ * The solver splits time remaining and battery into cells and computes, per
+ * cell, a value no policy of the continuous model can beat from any state of
+ * the cell: the value at the start state is an upper bound on the optimum.
+ * Its greedy policy, simulated, gives the lower bound. Two action sets: the
+ * two-action view (leave or investigate on arrival) and the four primitive
+ * actions.
+ *
+ * Declared only when ROVER_MDP_EXPERIMENTAL is defined; exported under the
+ * version node ROVER_MDP_EXPERIMENTAL, outside the ABI promise.
+ */
+#ifndef ROVER_MDP_SOLVER_H
+#define ROVER_MDP_SOLVER_H
+
+#include "rover-mdp/common.h"
+#include "rover-mdp/evaluate.h"
+#include "rover-mdp/model.h"
+#include "rover-mdp/policy.h"
+#include "rover-mdp/sim.h"
+
+#if defined(ROVER_MDP_EXPERIMENTAL)
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Kind reported by rover_policy_kind_get() for a solver's greedy policy. */
+#define ROVER_POLICY_SOLVER 3
+
+/** The action sets of the solver. */
+typedef enum rover_solver_actions {
+    ROVER_SOLVER_MACRO = 0,    /**< Leave or investigate on arrival (the paper's two-action view). */
+    ROVER_SOLVER_PRIMITIVE = 1 /**< The four primitive actions at every step. */
+} rover_solver_actions;
+
+/** The version of rover_solver_options this header describes. */
+#define ROVER_SOLVER_OPTIONS_VERSION 1
+
+/**
+ * Options of a solve. Initialise with ROVER_SOLVER_OPTIONS_INIT or
+ * rover_solver_options_init(), then change the fields you need: the
+ * version field lets later releases add fields.
+ */
+typedef struct rover_solver_options {
+    unsigned int version; /**< ROVER_SOLVER_OPTIONS_VERSION. */
+    int actions;          /**< A rover_solver_actions value. */
+    double time_step;     /**< Time cell width in hours, positive and finite. */
+    double battery_step;  /**< Battery cell width in Ah, positive and finite. */
+    uint32_t threads;     /**< Threads, 0 (one per core) to ROVER_MAX_THREADS; results do not depend on it. */
+    uint64_t memory_limit; /**< A grid whose estimate exceeds this many bytes is refused before allocation. */
+} rover_solver_options;
+
+/** Default options: primitive actions, 1/32 h x 0.1 Ah cells, one thread per core, 2 GB. */
+#define ROVER_SOLVER_OPTIONS_INIT {ROVER_SOLVER_OPTIONS_VERSION, ROVER_SOLVER_PRIMITIVE, 0.03125, 0.1, 0u, 2000000000ull}
+
+/**
+ * @brief Fill @p opts with the defaults of ROVER_SOLVER_OPTIONS_INIT.
+ * @param[out] opts The options to initialise.
+ * @param version ROVER_SOLVER_OPTIONS_VERSION.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, unknown version).
+ */
+ROVER_API int rover_solver_options_init(rover_solver_options *opts, unsigned int version);
+
+/** Opaque solver handle. */
+typedef struct rover_solver rover_solver;
+
+/**
+ * @brief Create a solver for a model (nothing is solved yet).
+ * @param[out] out Receives the handle, owned by the caller (release it with
+ *                 rover_solver_destroy()). Untouched on failure.
+ * @param model The model (a snapshot is kept).
+ * @param opts The options (copied).
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, unknown version or
+ *         action set, steps not positive and finite, a model the solver
+ *         does not cover); ROVER_E_LIMIT (the memory estimate exceeds
+ *         opts->memory_limit; the message gives the estimate).
+ */
+ROVER_API int rover_solver_create(rover_solver **out, const rover_model *model, const rover_solver_options *opts);
+
+/**
+ * @brief Release a solver. Policies obtained from it stay valid.
+ * @param solver The handle, or NULL (then nothing happens).
+ */
+ROVER_API void rover_solver_destroy(rover_solver *solver);
+
+/**
+ * @brief Bytes a solve with these options would allocate (nothing is allocated).
+ * @param model The model.
+ * @param opts The options.
+ * @param[out] out Receives the estimate.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_solver_memory_estimate(const rover_model *model, const rover_solver_options *opts,
+                                           uint64_t *out);
+
+/**
+ * @brief Progress of a solve.
+ * @param fraction Fraction of the time slices done, in (0, 1].
+ * @param user_data The pointer given to rover_solver_run().
+ * @return 0 to go on, anything else to cancel.
+ */
+typedef int (*rover_solver_progress_fn)(double fraction, void *user_data);
+
+/**
+ * @brief Solve (again, replacing an earlier solution).
+ * @param solver The solver.
+ * @param progress Called after each time slice, or NULL.
+ * @param user_data Passed to @p progress.
+ * @return ROVER_OK; ROVER_E_CANCELLED (the callback asked to stop; the
+ *         solver keeps its earlier solution, if any); ROVER_E_NO_MEMORY.
+ */
+ROVER_API int rover_solver_run(rover_solver *solver, rover_solver_progress_fn progress, void *user_data);
+
+/**
+ * @brief The certified upper bound on the optimal value of the start state.
+ * @param solver A solver that has run.
+ * @param[out] out Receives the bound.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE (not run yet).
+ */
+ROVER_API int rover_solver_upper(const rover_solver *solver, double *out);
+
+/**
+ * @brief The lower bound: the greedy policy simulated for @p episodes episodes.
+ *
+ * Equivalent to rover_evaluate() of rover_solver_policy(); the result is
+ * also kept for rover_solver_bracket().
+ * @param solver A solver that has run.
+ * @param episodes Number of episodes, 1..ROVER_MAX_EPISODES.
+ * @param seed Seed of the episodes.
+ * @param threads Threads, 0 to ROVER_MAX_THREADS.
+ * @param[out] out Receives the statistics of the returns.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE (not run yet).
+ */
+ROVER_API int rover_solver_lower(rover_solver *solver, uint64_t episodes, uint64_t seed, uint32_t threads,
+                                 rover_summary *out);
+
+/**
+ * @brief The bracket: the upper bound and the last lower bound computed.
+ * @param solver A solver whose rover_solver_lower() has been called.
+ * @param[out] upper Receives the upper bound.
+ * @param[out] lower Receives the lower bound's statistics.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE (no lower bound yet).
+ */
+ROVER_API int rover_solver_bracket(const rover_solver *solver, double *upper, rover_summary *lower);
+
+/**
+ * @brief The greedy policy as an ordinary policy handle (kind ROVER_POLICY_SOLVER).
+ *
+ * It can be evaluated, compared, saved with rover_policy_save() and loaded
+ * with rover_policy_load(). A macro policy also answers rover_policy_choose();
+ * a primitive one answers rover_policy_act() only.
+ * @param solver A solver that has run.
+ * @param[out] out Receives the policy, owned by the caller.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE (not run yet).
+ */
+ROVER_API int rover_solver_policy(const rover_solver *solver, rover_policy **out);
+
+/**
+ * @brief The grid's dimensions.
+ * @param solver A solver that has run.
+ * @param[out] dims Caller-owned array of 4 receiving the time cells, the
+ *                  battery cells, the storage levels and the local states
+ *                  per cell of the policy table (180 primitive, 30 macro).
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE.
+ */
+ROVER_API int rover_solver_grid(const rover_solver *solver, uint32_t dims[4]);
+
+/**
+ * @brief Copy the upper bound on the value at arrival at a site, per cell.
+ *
+ * Entry ((k * battery_cells + j) * storage_levels + s) bounds the value of
+ * arriving at a site (before its type is drawn, averaged over the 30 types)
+ * with time remaining in (k h, (k+1) h], battery in [j a, (j+1) a) and s free
+ * storage units.
+ * @param solver A solver that has run.
+ * @param[out] out Caller-owned array.
+ * @param len Length of @p out, at least the number of cells.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (short buffer); ROVER_E_STATE.
+ */
+ROVER_API int rover_solver_value(const rover_solver *solver, double *out, size_t len);
+
+/**
+ * @brief Copy the greedy policy's table.
+ *
+ * Entry (cell * locals + l): for the primitive set a rover_action, with
+ * l = ((pictures * 2 + spectrometer) * 3 + difficulty) * 10 + importance;
+ * for the macro set a rover_choice, with l = difficulty * 10 + importance.
+ * The cell index is that of rover_solver_value().
+ * @param solver A solver that has run.
+ * @param[out] out Caller-owned array.
+ * @param len Length of @p out, at least cells x locals.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (short buffer); ROVER_E_STATE.
+ */
+ROVER_API int rover_solver_policy_table(const rover_solver *solver, uint8_t *out, size_t len);
+
+/**
+ * @brief Facts of the last run.
+ * @param solver A solver that has run.
+ * @param[out] seconds Receives the wall-clock time of the solve (may be NULL).
+ * @param[out] memory_bytes Receives the bytes it allocated (may be NULL).
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE.
+ */
+ROVER_API int rover_solver_stats(const rover_solver *solver, double *seconds, uint64_t *memory_bytes);
+
+/**
+ * @brief The primitive action a policy takes in a simulator's current state.
+ *
+ * A solver policy answers from the full state; a two-action policy (threshold,
+ * tabular, callback, macro solver) answers with the first primitive action of
+ * its decision: LEAVE for leave, otherwise the investigate macro's next step.
+ * @param policy The policy.
+ * @param sim The simulator.
+ * @param[out] out Receives a rover_action.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_MISMATCH; ROVER_E_CALLBACK.
+ */
+ROVER_API int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out);
+
+/**
+ * @brief The action set a policy decides in.
+ * @param policy The policy.
+ * @param[out] out Receives ROVER_SOLVER_PRIMITIVE for a primitive solver
+ *                 policy, ROVER_SOLVER_MACRO for every other policy (they
+ *                 decide on arrival, between leave and investigate).
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_policy_action_set(const rover_policy *policy, int *out);
+
+/**
+ * @brief The grid of a solver policy (kind ROVER_POLICY_SOLVER).
+ * @param policy A solver policy.
+ * @param[out] steps Caller-owned array of 2 receiving the time step (h) and the battery step (Ah).
+ * @param[out] dims Caller-owned array of 4 receiving the dimensions, as rover_solver_grid().
+ * @param[out] upper Receives the upper bound the solve certified (may be NULL).
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, not a solver policy).
+ */
+ROVER_API int rover_policy_solver_grid(const rover_policy *policy, double steps[2], uint32_t dims[4], double *upper);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ROVER_MDP_EXPERIMENTAL */
+
+#endif /* ROVER_MDP_SOLVER_H */

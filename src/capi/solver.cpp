@@ -1,0 +1,236 @@
+// C API: rover_solver_* and rover_policy_act (experimental tier).
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/solver.h"
+
+#include <chrono>
+#include <optional>
+
+#include "capi/capi.hpp"
+#include "solver/solver.hpp"
+
+using namespace rover;
+using namespace rover::capi;
+
+struct rover_solver {
+    ModelPtr model;
+    SolverOptions options;
+    SolutionPtr solution;
+    double seconds = 0.0;
+    std::optional<Summary> lower;
+};
+
+namespace {
+
+SolverOptions from_c(const rover_solver_options &o) {
+    if (o.version != ROVER_SOLVER_OPTIONS_VERSION) {
+        fail(ROVER_E_INVALID_ARGUMENT, "opts->version = " + std::to_string(o.version) +
+                                           " is not ROVER_SOLVER_OPTIONS_VERSION (" +
+                                           std::to_string(ROVER_SOLVER_OPTIONS_VERSION) + ")");
+    }
+    if (o.actions != ROVER_SOLVER_MACRO && o.actions != ROVER_SOLVER_PRIMITIVE) {
+        fail(ROVER_E_INVALID_ARGUMENT, "opts->actions = " + std::to_string(o.actions) +
+                                           " is neither ROVER_SOLVER_MACRO (0) nor ROVER_SOLVER_PRIMITIVE (1)");
+    }
+    check_threads(o.threads);
+    SolverOptions s;
+    s.actions = o.actions == ROVER_SOLVER_MACRO ? ActionSet::macro : ActionSet::primitive;
+    s.time_step = o.time_step;
+    s.battery_step = o.battery_step;
+    s.threads = o.threads;
+    s.memory_limit = o.memory_limit;
+    return s;
+}
+
+const Solution &solved(const rover_solver *s) {
+    const rover_solver &sv = require(s, "solver");
+    if (!sv.solution) fail(ROVER_E_STATE, "the solver has not run yet (call rover_solver_run)");
+    return *sv.solution;
+}
+
+std::size_t cells(const Solution &s) {
+    return static_cast<std::size_t>(s.grid.time_cells) * s.grid.battery_cells * s.grid.storage_levels;
+}
+
+}  // namespace
+
+extern "C" {
+
+int rover_solver_options_init(rover_solver_options *opts, unsigned int version) {
+    return guard(__func__, [&] {
+        require(opts, "opts");
+        if (version != ROVER_SOLVER_OPTIONS_VERSION) {
+            fail(ROVER_E_INVALID_ARGUMENT, "version = " + std::to_string(version) + " is not ROVER_SOLVER_OPTIONS_VERSION (" +
+                                               std::to_string(ROVER_SOLVER_OPTIONS_VERSION) + ")");
+        }
+        *opts = rover_solver_options ROVER_SOLVER_OPTIONS_INIT;
+    });
+}
+
+int rover_solver_create(rover_solver **out, const rover_model *model, const rover_solver_options *opts) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        const ModelPtr &m = require(model, "model").model;
+        SolverOptions o = from_c(require(opts, "opts"));
+        const std::uint64_t bytes = solver_memory_estimate(*m, o);
+        if (bytes > o.memory_limit) {
+            fail(ROVER_E_LIMIT, "the grid needs about " + std::to_string(bytes / 1000000) + " MB (" + std::to_string(bytes) +
+                                    " bytes), more than the limit of " + std::to_string(o.memory_limit / 1000000) +
+                                    " MB: take coarser steps");
+        }
+        *out = new rover_solver{m, o, nullptr, 0.0, std::nullopt};
+    });
+}
+
+void rover_solver_destroy(rover_solver *solver) { delete solver; }
+
+int rover_solver_memory_estimate(const rover_model *model, const rover_solver_options *opts, uint64_t *out) {
+    return guard(__func__, [&] {
+        const ModelPtr &m = require(model, "model").model;
+        SolverOptions o = from_c(require(opts, "opts"));
+        require(out, "out") = solver_memory_estimate(*m, o);
+    });
+}
+
+int rover_solver_run(rover_solver *solver, rover_solver_progress_fn progress, void *user_data) {
+    return guard(__func__, [&] {
+        rover_solver &s = require(solver, "solver");
+        SolverOptions o = s.options;
+        if (progress) o.progress = [&](double f) { return progress(f, user_data) == 0; };
+        const auto t0 = std::chrono::steady_clock::now();
+        auto sol = std::make_shared<const Solution>(solve(*s.model, o));
+        s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        s.solution = std::move(sol);
+        s.lower.reset();
+    });
+}
+
+int rover_solver_upper(const rover_solver *solver, double *out) {
+    return guard(__func__, [&] {
+        const Solution &s = solved(solver);
+        require(out, "out") = s.upper;
+    });
+}
+
+int rover_solver_lower(rover_solver *solver, uint64_t episodes, uint64_t seed, uint32_t threads, rover_summary *out) {
+    return guard(__func__, [&] {
+        solved(solver);
+        require(out, "out");
+        check_episodes(episodes);
+        check_threads(threads);
+        Summary sum = evaluate(solver->model, Policy{SolverPolicy{solver->solution}}, episodes, seed, threads, nullptr);
+        solver->lower = sum;
+        to_c(sum, *out);
+    });
+}
+
+int rover_solver_bracket(const rover_solver *solver, double *upper, rover_summary *lower) {
+    return guard(__func__, [&] {
+        const Solution &s = solved(solver);
+        require(upper, "upper");
+        require(lower, "lower");
+        if (!solver->lower) fail(ROVER_E_STATE, "no lower bound yet (call rover_solver_lower)");
+        *upper = s.upper;
+        to_c(*solver->lower, *lower);
+    });
+}
+
+int rover_solver_policy(const rover_solver *solver, rover_policy **out) {
+    return guard(__func__, [&] {
+        solved(solver);
+        require(out, "out");
+        *out = new rover_policy{SolverPolicy{solver->solution}};
+    });
+}
+
+int rover_solver_grid(const rover_solver *solver, uint32_t dims[4]) {
+    return guard(__func__, [&] {
+        const Solution &s = solved(solver);
+        require(dims, "dims");
+        dims[0] = static_cast<uint32_t>(s.grid.time_cells);
+        dims[1] = static_cast<uint32_t>(s.grid.battery_cells);
+        dims[2] = static_cast<uint32_t>(s.grid.storage_levels);
+        dims[3] = static_cast<uint32_t>(s.grid.locals);
+    });
+}
+
+int rover_solver_value(const rover_solver *solver, double *out, size_t len) {
+    return guard(__func__, [&] {
+        const Solution &s = solved(solver);
+        require(out, "out");
+        if (len < cells(s)) {
+            fail(ROVER_E_INVALID_ARGUMENT, "len = " + std::to_string(len) + " is smaller than the " +
+                                               std::to_string(cells(s)) + " cells of the grid");
+        }
+        std::copy(s.arrival_value.begin(), s.arrival_value.end(), out);
+    });
+}
+
+int rover_solver_policy_table(const rover_solver *solver, uint8_t *out, size_t len) {
+    return guard(__func__, [&] {
+        const Solution &s = solved(solver);
+        require(out, "out");
+        if (len < s.policy.size()) {
+            fail(ROVER_E_INVALID_ARGUMENT, "len = " + std::to_string(len) + " is smaller than the " +
+                                               std::to_string(s.policy.size()) + " entries of the policy table");
+        }
+        std::copy(s.policy.begin(), s.policy.end(), out);
+    });
+}
+
+int rover_solver_stats(const rover_solver *solver, double *seconds, uint64_t *memory_bytes) {
+    return guard(__func__, [&] {
+        const Solution &s = solved(solver);
+        if (seconds) *seconds = solver->seconds;
+        if (memory_bytes) *memory_bytes = s.memory_bytes;
+    });
+}
+
+int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out) {
+    return guard(__func__, [&] {
+        const Policy &p = require(policy, "policy").policy;
+        const Simulator &s = require(sim, "sim").sim;
+        require(out, "out");
+        if (const Abstraction *a = policy_abstraction(p); a && !a->fits(s.model())) {
+            fail(ROVER_E_MISMATCH, "the policy's abstraction was made for a model with other ranges");
+        }
+        const State &st = s.state();
+        if (const auto *sp = std::get_if<SolverPolicy>(&p)) {
+            *out = static_cast<int>(sp->act(st));
+            return;
+        }
+        Choice c = std::visit([&](const auto &pol) { return pol.choose(st); }, p);
+        Action a = Action::leave;
+        if (c == Choice::investigate) {
+            if (st.pictures < 2 && st.storage > 0) a = Action::picture;
+            else if (!st.spectrometer) a = Action::spectrometer;
+        }
+        *out = static_cast<int>(a);
+    });
+}
+
+int rover_policy_action_set(const rover_policy *policy, int *out) {
+    return guard(__func__, [&] {
+        const Policy &p = require(policy, "policy").policy;
+        const auto *sp = std::get_if<SolverPolicy>(&p);
+        require(out, "out") = sp && sp->primitive() ? ROVER_SOLVER_PRIMITIVE : ROVER_SOLVER_MACRO;
+    });
+}
+
+int rover_policy_solver_grid(const rover_policy *policy, double steps[2], uint32_t dims[4], double *upper) {
+    return guard(__func__, [&] {
+        const auto *sp = std::get_if<SolverPolicy>(&require(policy, "policy").policy);
+        if (!sp) fail(ROVER_E_INVALID_ARGUMENT, "the policy is not a solver policy");
+        require(steps, "steps");
+        require(dims, "dims");
+        const SolverGrid &g = sp->solution->grid;
+        steps[0] = g.time_step;
+        steps[1] = g.battery_step;
+        dims[0] = static_cast<uint32_t>(g.time_cells);
+        dims[1] = static_cast<uint32_t>(g.battery_cells);
+        dims[2] = static_cast<uint32_t>(g.storage_levels);
+        dims[3] = static_cast<uint32_t>(g.locals);
+        if (upper) *upper = sp->solution->upper;
+    });
+}
+
+}  // extern "C"

@@ -1,0 +1,129 @@
+// solve: the dynamic-programming solver's certified bracket on the optimal
+// value (docs/solver.md): the upper bound of the grid, and the lower bound
+// of its greedy policy simulated in the real simulator.
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
+
+#include <cmath>
+#include <memory>
+
+#include "commands.hpp"
+
+namespace rover_cli {
+
+namespace {
+
+struct SolveOptions {
+    std::string params;
+    std::string actions = "primitive";
+    std::string time_step = "0.03125";
+    std::string battery_step = "0.1";
+    std::string threads = "0";
+    std::string episodes = "100000";
+    std::string seed = "1";
+    std::string memory = "2000";
+    std::string out;
+    std::string format = "table";
+};
+
+struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
+
+int progress_cb(double fraction, void *) {
+    progress_line(strf("solving: %.0f%% of the time slices", 100.0 * fraction));
+    return 0;
+}
+
+int run_solve(const SolveOptions &o) {
+    const std::string actions = parse_format(o.actions, {"macro", "primitive"});
+    const double inf = HUGE_VAL;
+    rover_solver_options opts = ROVER_SOLVER_OPTIONS_INIT;
+    opts.actions = actions == "macro" ? ROVER_SOLVER_MACRO : ROVER_SOLVER_PRIMITIVE;
+    opts.time_step = parse_real("--time-step", o.time_step, 0.0, inf, true, false);
+    opts.battery_step = parse_real("--battery-step", o.battery_step, 0.0, inf, true, false);
+    opts.threads = parse_threads(o.threads);
+    const std::uint64_t episodes = parse_episodes(o.episodes);
+    const std::uint64_t seed = parse_seed(o.seed);
+    opts.memory_limit = parse_uint("--memory-limit", o.memory, 1, 1000000) * 1000000ull;
+    const std::string format = parse_format(o.format, {"table", "json"});
+    Model model = load_model(o.params);
+
+    rover_solver *raw = nullptr;
+    check(rover_solver_create(&raw, model.get(), &opts), "cannot create the solver");
+    std::unique_ptr<rover_solver, SolverDeleter> solver(raw);
+    check(rover_solver_run(solver.get(), stderr_is_tty() ? progress_cb : nullptr, nullptr), "the solve failed");
+    progress_done();
+    double upper = 0, seconds = 0;
+    uint64_t memory = 0;
+    uint32_t dims[4] = {0, 0, 0, 0};
+    check(rover_solver_upper(solver.get(), &upper), "cannot read the bound");
+    check(rover_solver_stats(solver.get(), &seconds, &memory), "cannot read the solver");
+    check(rover_solver_grid(solver.get(), dims), "cannot read the grid");
+    progress_line(strf("simulating the greedy policy (%llu episodes)", static_cast<unsigned long long>(episodes)));
+    rover_summary lower{};
+    check(rover_solver_lower(solver.get(), episodes, seed, opts.threads, &lower), "cannot simulate the policy");
+    progress_done();
+    if (!o.out.empty()) {
+        rover_policy *praw = nullptr;
+        check(rover_solver_policy(solver.get(), &praw), "cannot get the policy");
+        Policy policy(praw);
+        check(rover_policy_save(policy.get(), model.get(), o.out.c_str()), "cannot save the policy");
+    }
+    const double gap = upper - lower.mean;
+    if (format == "json") {
+        ojson j;
+        j["actions"] = actions;
+        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
+        j["model_fingerprint"] = model_fingerprint_hex(model.get());
+        j["grid"] = {{"time_step", opts.time_step}, {"battery_step", opts.battery_step}, {"time_cells", dims[0]},
+                     {"battery_cells", dims[1]}, {"storage_levels", dims[2]}};
+        j["upper"] = upper;
+        ojson lo = summary_json(lower);
+        lo["episodes"] = lower.episodes;
+        lo["seed"] = seed;
+        j["lower"] = lo;
+        j["gap"] = gap;
+        j["gap_fraction"] = upper > 0 ? gap / upper : 0.0;
+        j["seconds"] = seconds;
+        j["memory_bytes"] = memory;
+        j["threads"] = opts.threads;
+        j["out"] = o.out.empty() ? ojson(nullptr) : ojson(o.out);
+        out_json(j);
+    } else {
+        outf("Solver of the %s action set on the %s (fingerprint %s)\n",
+             actions == "macro" ? "macro (leave/investigate on arrival)" : "primitive (four actions)",
+             o.params.empty() ? "built-in defaults" : ("'" + o.params + "'").c_str(),
+             model_fingerprint_hex(model.get()).c_str());
+        outf("grid: time step %g h x battery step %g Ah: %u x %u cells x %u storage levels\n", opts.time_step,
+             opts.battery_step, dims[0], dims[1], dims[2]);
+        outf("upper bound (certified)     %10.3f\n", upper);
+        outf("lower bound (greedy policy) %10.3f  se %.3f  (%llu episodes, seed %llu)\n", lower.mean, lower.se,
+             static_cast<unsigned long long>(lower.episodes), static_cast<unsigned long long>(seed));
+        outf("gap                         %10.3f  (%.2f%% of the upper bound)\n", gap, upper > 0 ? 100.0 * gap / upper : 0.0);
+        outf("solve time %.2f s, memory %.1f MB\n", seconds, static_cast<double>(memory) / 1e6);
+        if (!o.out.empty()) outf("policy saved to '%s'\n", o.out.c_str());
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_solve(CLI::App &app, Action &action) {
+    auto o = std::make_shared<SolveOptions>();
+    CLI::App *sub = app.add_subcommand("solve", "Solve the full model on a grid: certified upper bound, greedy policy, lower bound");
+    sub->add_option("--actions", o->actions, "Action set: macro|primitive (default: primitive)")->type_name("SET");
+    sub->add_option("--time-step", o->time_step, "Time cell width in hours, positive (default: 0.03125)")->type_name("H");
+    sub->add_option("--battery-step", o->battery_step, "Battery cell width in Ah, positive (default: 0.1)")->type_name("A");
+    add_threads_option(sub, o->threads);
+    add_episodes_option(sub, o->episodes, "Episodes simulated for the lower bound");
+    add_seed_option(sub, o->seed, " of the lower bound's episodes");
+    sub->add_option("--memory-limit", o->memory, "Refuse a grid whose estimate exceeds this many MB (default: 2000)")
+        ->type_name("MB");
+    sub->add_option("--out", o->out, "Save the greedy policy to FILE (a solver-policy file)")
+        ->type_name("FILE")
+        ->check(NonEmptyFile);
+    add_params_option(sub, o->params);
+    add_format_option(sub, o->format, {"table", "json"});
+    sub->callback([o, &action] { action = [o] { return run_solve(*o); }; });
+}
+
+}  // namespace rover_cli

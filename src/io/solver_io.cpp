@@ -1,0 +1,190 @@
+#include "io/solver_io.hpp"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "io/json_io.hpp"
+#include "model/error.hpp"
+#include "model/params.hpp"
+
+namespace rover::io {
+
+namespace {
+
+constexpr std::uint64_t kSolverVersion = 1;
+using json = nlohmann::json;
+using ojson = nlohmann::ordered_json;
+
+std::uint64_t fnv1a(const char *p, std::size_t n) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (std::size_t i = 0; i < n; ++i) {
+        h ^= static_cast<unsigned char>(p[i]);
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+// Runs of equal bytes as (value, LEB128 length): the greedy table is made
+// of large regions of one action, so this keeps files far under the limit.
+std::string rle_encode(const std::vector<std::uint8_t> &v) {
+    std::string out;
+    for (std::size_t i = 0; i < v.size();) {
+        std::size_t j = i;
+        while (j < v.size() && v[j] == v[i]) ++j;
+        out.push_back(static_cast<char>(v[i]));
+        std::uint64_t run = j - i;
+        do {
+            unsigned char b = run & 0x7f;
+            run >>= 7;
+            if (run) b |= 0x80;
+            out.push_back(static_cast<char>(b));
+        } while (run);
+        i = j;
+    }
+    return out;
+}
+
+std::vector<std::uint8_t> rle_decode(const char *p, std::size_t n, std::size_t expect, unsigned max_value,
+                                     const std::string &origin) {
+    std::vector<std::uint8_t> out;
+    out.reserve(expect);
+    std::size_t i = 0;
+    while (i < n) {
+        const unsigned char value = static_cast<unsigned char>(p[i++]);
+        if (value > max_value) fail(ROVER_E_PARSE, origin + ": the policy payload holds the value " + std::to_string(value) + ", above " + std::to_string(max_value));
+        std::uint64_t run = 0;
+        int shift = 0;
+        for (;;) {
+            if (i >= n || shift > 56) fail(ROVER_E_PARSE, origin + ": the policy payload is truncated or malformed");
+            const unsigned char b = static_cast<unsigned char>(p[i++]);
+            run |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+            shift += 7;
+            if (!(b & 0x80)) break;
+        }
+        if (run == 0 || run > expect - out.size()) fail(ROVER_E_PARSE, origin + ": the policy payload has more entries than the grid");
+        out.insert(out.end(), run, value);
+    }
+    if (out.size() != expect) {
+        fail(ROVER_E_PARSE, origin + ": the policy payload has " + std::to_string(out.size()) + " entries; the grid has " + std::to_string(expect));
+    }
+    return out;
+}
+
+std::string origin_of(const std::string &path) { return "'" + path + "'"; }
+
+}  // namespace
+
+void save_solution(const Solution &s, const Model &m, const std::string &path) {
+    static_assert(sizeof(double) == 8, "the payload stores IEEE doubles");
+    const std::string rle = rle_encode(s.policy);
+    std::string values(s.arrival_value.size() * sizeof(double), '\0');
+    // Little-endian on every platform this library is built for (x86-64, aarch64).
+    std::memcpy(values.data(), s.arrival_value.data(), values.size());
+    const std::string payload = rle + values;
+    ojson doc;
+    doc["format"] = kSolverPolicyFormat;
+    doc["version"] = kSolverVersion;
+    doc["model_fingerprint"] = fingerprint_hex(m.params.fingerprint());
+    doc["actions"] = s.actions == ActionSet::primitive ? "primitive" : "macro";
+    doc["grid"] = {{"time_step", s.grid.time_step},         {"battery_step", s.grid.battery_step},
+                   {"time_cells", s.grid.time_cells},       {"battery_cells", s.grid.battery_cells},
+                   {"storage_levels", s.grid.storage_levels}, {"locals", s.grid.locals}};
+    doc["upper"] = s.upper;
+    doc["payload"] = {{"policy_rle_bytes", rle.size()},
+                      {"arrival_values", s.arrival_value.size()},
+                      {"fnv1a64", fingerprint_hex(fnv1a(payload.data(), payload.size()))}};
+    write_atomic(path, doc.dump() + "\n" + payload);
+}
+
+bool is_solution_file(const std::string &path) {
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    char buf[64] = {0};
+    std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+    std::fclose(f);
+    const std::string head(buf, n), want = std::string("{\"format\":\"") + kSolverPolicyFormat + "\"";
+    return head.compare(0, want.size(), want) == 0;
+}
+
+SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions opt, LoadReport &report) {
+    const std::string origin = origin_of(path);
+    const std::string text = read_file(path);
+    const std::size_t nl = text.find('\n');
+    if (nl == std::string::npos) fail(ROVER_E_PARSE, origin + ": no header line");
+    json doc = parse(std::string_view(text).substr(0, nl), origin);
+    if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the header must be a JSON object");
+    if (get_member(doc, "format", json::value_t::string, origin).get<std::string>() != kSolverPolicyFormat) {
+        fail(ROVER_E_PARSE, origin + ": field \"format\" is not \"" + kSolverPolicyFormat + "\"");
+    }
+    const std::uint64_t v = get_uint(doc, "version", origin);
+    if (v != kSolverVersion) {
+        fail(ROVER_E_PARSE, origin + ": format version " + std::to_string(v) + " is not supported (this library reads version " +
+                                std::to_string(kSolverVersion) + ")");
+    }
+    const std::string actions = get_member(doc, "actions", json::value_t::string, origin).get<std::string>();
+    if (actions != "primitive" && actions != "macro") fail(ROVER_E_PARSE, origin + ": \"actions\" must be \"primitive\" or \"macro\"");
+    const bool prim = actions == "primitive";
+    const json &g = get_member(doc, "grid", json::value_t::object, origin);
+    auto solution = std::make_shared<Solution>();
+    Solution &s = *solution;
+    s.actions = prim ? ActionSet::primitive : ActionSet::macro;
+    s.grid.time_step = get_number(g, "time_step", origin);
+    s.grid.battery_step = get_number(g, "battery_step", origin);
+    auto dim = [&](const char *key, std::uint64_t hi) {
+        std::uint64_t x = get_uint(g, key, origin);
+        if (x < 1 || x > hi) fail(ROVER_E_PARSE, origin + ": grid." + key + " = " + std::to_string(x) + " is outside [1, " + std::to_string(hi) + "]");
+        return static_cast<int>(x);
+    };
+    s.grid.time_cells = dim("time_cells", 1u << 30);
+    s.grid.battery_cells = dim("battery_cells", 1u << 30);
+    s.grid.storage_levels = dim("storage_levels", 65);
+    s.grid.locals = dim("locals", 180);
+    if (s.grid.locals != (prim ? 180 : 30)) fail(ROVER_E_PARSE, origin + ": grid.locals does not match the action set");
+    if (!(std::isfinite(s.grid.time_step) && s.grid.time_step > 0 && std::isfinite(s.grid.battery_step) && s.grid.battery_step > 0)) {
+        fail(ROVER_E_PARSE, origin + ": the grid steps must be positive and finite");
+    }
+    // The grid must be the one these steps give for this model.
+    SolverOptions o;
+    o.actions = s.actions;
+    o.time_step = s.grid.time_step;
+    o.battery_step = s.grid.battery_step;
+    const int nT = std::max(1, static_cast<int>(std::ceil(m.day_length / o.time_step)));
+    const int nB = std::max(1, static_cast<int>(std::ceil(m.battery_capacity / o.battery_step)));
+    const int tc = (nT - 1) * o.time_step >= m.day_length ? nT - 1 : nT;
+    const int bc = (nB - 1) * o.battery_step >= m.battery_capacity ? nB - 1 : nB;
+    if (s.grid.time_cells != tc || s.grid.battery_cells != bc || s.grid.storage_levels != m.storage_capacity + 1) {
+        fail(ROVER_E_MISMATCH, origin + ": the file's grid (" + std::to_string(s.grid.time_cells) + " x " +
+                                   std::to_string(s.grid.battery_cells) + " x " + std::to_string(s.grid.storage_levels) +
+                                   " cells) does not fit this model's day length, battery capacity and storage");
+    }
+    s.upper = get_number(doc, "upper", origin);
+    const json &p = get_member(doc, "payload", json::value_t::object, origin);
+    const std::uint64_t rle_bytes = get_uint(p, "policy_rle_bytes", origin);
+    const std::uint64_t nvalues = get_uint(p, "arrival_values", origin);
+    const std::string sum = get_member(p, "fnv1a64", json::value_t::string, origin).get<std::string>();
+    const std::size_t cells = static_cast<std::size_t>(s.grid.time_cells) * s.grid.battery_cells * s.grid.storage_levels;
+    const std::size_t payload = text.size() - nl - 1;
+    if (nvalues != cells || rle_bytes > payload || payload - rle_bytes != nvalues * sizeof(double)) {
+        fail(ROVER_E_PARSE, origin + ": the payload's size does not match its header");
+    }
+    const char *body = text.data() + nl + 1;
+    if (fingerprint_hex(fnv1a(body, payload)) != sum) fail(ROVER_E_PARSE, origin + ": the payload's checksum does not match (the file is damaged)");
+    s.policy = rle_decode(body, rle_bytes, cells * s.grid.locals, prim ? 3u : 1u, origin);
+    s.arrival_value.resize(cells);
+    std::memcpy(s.arrival_value.data(), body + rle_bytes, cells * sizeof(double));
+    const std::string fp = get_member(doc, "model_fingerprint", json::value_t::string, origin).get<std::string>();
+    const std::string mine = fingerprint_hex(m.params.fingerprint());
+    std::uint64_t fpv = 0;
+    std::sscanf(fp.c_str(), "%" SCNx64, &fpv);
+    s.model_fingerprint = fpv;
+    if (fp != mine) {
+        std::string msg = origin + ": made for the model with fingerprint " + fp + ", but this model's is " + mine;
+        if (!opt.allow_model_mismatch) fail(ROVER_E_MISMATCH, msg + " (allow it explicitly to load anyway)");
+        report.warning = "warning: " + msg;
+    }
+    return solution;
+}
+
+}  // namespace rover::io

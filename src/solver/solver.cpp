@@ -1,0 +1,518 @@
+#include "solver/solver.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "eval/parallel.hpp"
+#include "model/error.hpp"
+
+namespace rover {
+
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+// Widening, in cells, of every cell index computed from a non-lattice real
+// number, so that rounding can only add a neighbouring cell, never drop one.
+constexpr double kWiden = 1e-9;
+constexpr int kPrimitiveLocals = 180;  // 3 pictures x 2 spectrometer x 3 difficulty x 10 importance
+constexpr int kMacroLocals = 90;       // investigating: 3 pictures x 3 difficulty x 10 importance (g = no)
+constexpr int kMacroChoices = 30;      // arrival: 3 difficulty x 10 importance
+constexpr int kMaxSliceIterations = 1000;
+
+// One primitive action as the battery and the clock see it.
+struct ActionSpec {
+    double tmin, tmax;   // duration, uniform on [tmin, tmax] (a point when equal)
+    double energy;       // fixed energy of the action (picture, spectrometer)
+    double rate;         // energy per hour of the action (leave)
+    double recharge;     // recharge rate outside the window (wait)
+    double afford;       // the battery it needs outside the window; < 0: always affordable
+};
+
+// A piece of the duration's range, with the block of successor cells that
+// the (time, battery) cell reaches for every duration in the piece.
+struct Entry {
+    double p;            // probability of the piece
+    int m_lo, m_hi;      // successor time cells (m_hi < 0: the day ends for every state)
+    int j_lo, j_hi;      // successor battery cells
+    bool end;            // the day may end (tau >= T) for some state of the cell
+};
+
+struct Kernel {
+    std::vector<Entry> entries;
+    bool affordable = true, unaffordable = false;
+    bool self = false;  // an entry reaches the cell's own time slice
+};
+
+struct Geometry {
+    double h, a, L, cap, wl, wh;
+    int nT, nB;
+    double eps;  // tolerance of the window and threshold tests, in hours or Ah
+
+    double lo(int k) const { return k * h; }
+    double hi(int k) const { return k + 1 == nT ? L : (k + 1) * h; }
+    bool hi_lattice(int k) const { return k + 1 < nT || static_cast<double>(nT) * h == L; }
+    double blo(int j) const { return j * a; }
+    double bhi(int j) const { return j + 1 == nB ? cap : (j + 1) * a; }
+};
+
+// n with n h == t exactly, if there is one.
+bool lattice_index(double t, double h, long &n) {
+    double q = std::floor(t / h + 0.5);
+    n = static_cast<long>(q);
+    return q * h == t;
+}
+
+Kernel build_kernel(const Geometry &g, int k, int j, const ActionSpec &act, int ring_span) {
+    Kernel K;
+    const double lo = g.lo(k), hi = g.hi(k), blo = g.blo(j), bhi = g.bhi(j);
+    if (act.afford >= 0.0) {
+        const bool in_window = hi >= g.wl - g.eps && lo < g.wh + g.eps;
+        const bool out_window = lo < g.wl + g.eps || hi > g.wh - g.eps;
+        K.affordable = in_window || bhi >= act.afford - g.eps;
+        K.unaffordable = out_window && blo < act.afford + g.eps;
+    }
+
+    // Pieces of the duration: split at the time lattice (so that each piece
+    // reaches at most two time cells) and, for the drive, into parts whose
+    // energy spread is at most one battery step.
+    std::vector<double> cuts;
+    cuts.push_back(act.tmin);
+    if (act.tmax > act.tmin) {
+        long n0 = static_cast<long>(std::floor(act.tmin / g.h)) + 1;
+        for (long n = n0; n * g.h < act.tmax; ++n) {
+            if (n * g.h > act.tmin) cuts.push_back(n * g.h);
+        }
+        cuts.push_back(act.tmax);
+        if (act.rate > 0.0) {
+            std::vector<double> fine;
+            const double width = g.a / act.rate;
+            for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+                fine.push_back(cuts[c]);
+                const double len = cuts[c + 1] - cuts[c];
+                const int parts = static_cast<int>(std::ceil(len / width));
+                for (int q = 1; q < parts; ++q) fine.push_back(cuts[c] + len * q / parts);
+            }
+            fine.push_back(cuts.back());
+            cuts.swap(fine);
+        }
+    } else {
+        cuts.push_back(act.tmax);
+    }
+    const double span = act.tmax - act.tmin;
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+        const double t0 = cuts[c], t1 = cuts[c + 1];
+        Entry e{};
+        e.p = span > 0.0 ? (t1 - t0) / span : 1.0;
+        long n;
+        // T' = T - tau lies in (lo - t1, hi - t0].
+        if (lattice_index(t1, g.h, n)) e.m_lo = k - static_cast<int>(n);
+        else e.m_lo = static_cast<int>(std::floor((lo - t1) / g.h - kWiden));
+        if (g.hi_lattice(k) && lattice_index(t0, g.h, n)) e.m_hi = k - static_cast<int>(n);
+        else e.m_hi = static_cast<int>(std::ceil((hi - t0) / g.h + kWiden)) - 1;
+        if (e.m_lo < k - ring_span + 1 && e.m_lo >= 0) fail(ROVER_E_INTERNAL, "a successor lies beyond the kept slices");
+        e.end = e.m_lo < 0;
+        e.m_lo = std::max(e.m_lo, 0);
+        e.m_hi = std::min(e.m_hi, g.nT - 1);
+        if (e.m_hi >= k) K.self = true;
+
+        // The battery change over a whole duration outside the window.
+        double dmin, dmax;
+        if (act.rate > 0.0) {
+            dmin = -act.rate * t1;
+            dmax = -act.rate * t0;
+        } else {
+            dmin = act.recharge * t0 - act.energy;
+            dmax = act.recharge * t1 - act.energy;
+        }
+        double bl = INFINITY, bh = -INFINITY;
+        const bool morning = hi - t0 > g.wh - g.eps;                        // T - tau > 2L/3
+        const bool afternoon = lo < g.wl + g.eps;                           // T < L/3
+        const bool touch = hi >= g.wl - g.eps && lo - t1 <= g.wh + g.eps;  // T >= L/3, T - tau <= 2L/3
+        if (morning || afternoon) {
+            bl = std::min(bl, std::clamp(blo + dmin, 0.0, g.cap));
+            bh = std::max(bh, std::clamp(bhi + dmax, 0.0, g.cap));
+        }
+        if (touch) {
+            // Full at the window, then at most the whole action's use after it.
+            bl = std::min(bl, std::clamp(g.cap + std::min(0.0, dmin), 0.0, g.cap));
+            bh = g.cap;
+        }
+        e.j_lo = std::max(0, static_cast<int>(std::floor(bl / g.a - kWiden)));
+        e.j_hi = std::min(g.nB - 1, static_cast<int>(std::floor(bh / g.a + kWiden)));
+        e.j_lo = std::min(e.j_lo, e.j_hi);
+        K.entries.push_back(e);
+    }
+    return K;
+}
+
+void check_options(const Model &m, const SolverOptions &o) {
+    if (!(std::isfinite(o.time_step) && o.time_step > 0.0)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "time_step = " + format_double(o.time_step) + " must be positive and finite");
+    }
+    if (!(std::isfinite(o.battery_step) && o.battery_step > 0.0)) {
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "battery_step = " + format_double(o.battery_step) + " must be positive and finite");
+    }
+    if (o.actions != ActionSet::macro && o.actions != ActionSet::primitive) {
+        fail(ROVER_E_INVALID_ARGUMENT, "unknown action set");
+    }
+    if (o.actions == ActionSet::macro && m.max_spectrometer_runs != 0) {
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "the macro solver needs investigate_max_spectrometer_runs = 0 (a run limit would add the run count to the "
+             "state)");
+    }
+    const double cells = std::ceil(m.day_length / o.time_step) * std::ceil(m.battery_capacity / o.battery_step);
+    if (!(cells < 4e9)) {
+        fail(ROVER_E_LIMIT, "the grid has " + format_double(cells) + " (time, battery) cells, more than 4e9");
+    }
+}
+
+Geometry geometry(const Model &m, const SolverOptions &o) {
+    Geometry g{};
+    g.h = o.time_step;
+    g.a = o.battery_step;
+    g.L = m.day_length;
+    g.cap = m.battery_capacity;
+    g.wl = m.window_low;
+    g.wh = m.window_high;
+    g.nT = std::max(1, static_cast<int>(std::ceil(g.L / g.h)));
+    if ((g.nT - 1) * g.h >= g.L) --g.nT;
+    g.nB = std::max(1, static_cast<int>(std::ceil(g.cap / g.a)));
+    if ((g.nB - 1) * g.a >= g.cap) --g.nB;
+    g.eps = 1e-9 * std::max(1.0, g.L);
+    return g;
+}
+
+int ring_slots(const Model &m, const Geometry &g) {
+    double longest = std::max({m.wait_time, m.picture_time_min + m.picture_time_span,
+                               m.spectrometer_time_min + m.spectrometer_time_span,
+                               m.traverse_time_min + m.traverse_time_span});
+    return std::min(g.nT, static_cast<int>(std::floor(longest / g.h)) + 2);
+}
+
+}  // namespace
+
+int SolverGrid::time_cell(double t) const {
+    int k = static_cast<int>(std::ceil(t / time_step)) - 1;
+    return std::clamp(k, 0, time_cells - 1);
+}
+
+int SolverGrid::battery_cell(double b) const {
+    int j = static_cast<int>(std::floor(b / battery_step));
+    return std::clamp(j, 0, battery_cells - 1);
+}
+
+std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o) {
+    check_options(m, o);
+    const Geometry g = geometry(m, o);
+    const std::uint64_t NS = static_cast<std::uint64_t>(m.storage_capacity) + 1;
+    const std::uint64_t cells = static_cast<std::uint64_t>(g.nT) * g.nB * NS;
+    const bool prim = o.actions == ActionSet::primitive;
+    const std::uint64_t locals = prim ? kPrimitiveLocals : kMacroLocals;
+    const std::uint64_t choices = prim ? kPrimitiveLocals : kMacroChoices;
+    const std::uint64_t slot = static_cast<std::uint64_t>(g.nB) * NS * locals * sizeof(double);
+    std::uint64_t bytes = (static_cast<std::uint64_t>(ring_slots(m, g)) + 1) * slot;  // ring + scratch
+    bytes += cells * choices;                                                           // the policy
+    bytes += cells * sizeof(double) * (prim ? 1 : 2);                                   // W (and LW)
+    bytes += static_cast<std::uint64_t>(g.nB) * NS * sizeof(double) * (prim ? 2 : 4);   // scratch W, CL (LW)
+    return bytes;
+}
+
+Solution solve(const Model &m, const SolverOptions &o) {
+    const std::uint64_t bytes = solver_memory_estimate(m, o);
+    if (bytes > o.memory_limit) {
+        fail(ROVER_E_LIMIT, "the grid needs about " + std::to_string(bytes / 1000000) + " MB (" +
+                                std::to_string(bytes) + " bytes), more than the limit of " +
+                                std::to_string(o.memory_limit / 1000000) + " MB: take coarser steps");
+    }
+    const Geometry g = geometry(m, o);
+    const bool prim = o.actions == ActionSet::primitive;
+    const int NS = m.storage_capacity + 1;
+    const int NL = prim ? kPrimitiveLocals : kMacroLocals;
+    const int NC = prim ? kPrimitiveLocals : kMacroChoices;
+    const int R = ring_slots(m, g);
+    const std::size_t slot = static_cast<std::size_t>(g.nB) * NS * NL;
+    const std::size_t per_slice = static_cast<std::size_t>(g.nB) * NS;
+
+    Solution sol{};
+    sol.actions = o.actions;
+    sol.grid = SolverGrid{g.h, g.a, g.nT, g.nB, NS, NC};
+    sol.model_fingerprint = m.params.fingerprint();
+    sol.memory_bytes = bytes;
+    sol.policy.assign(static_cast<std::size_t>(g.nT) * per_slice * NC, 0);
+    sol.arrival_value.assign(static_cast<std::size_t>(g.nT) * per_slice, 0.0);
+    std::vector<double> ring(static_cast<std::size_t>(R) * slot, 0.0), scratch(slot, 0.0);
+    std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice, 0.0);
+    std::vector<double> W_new(per_slice), LW_new(prim ? 0 : per_slice), CL(per_slice);
+    auto U = [&](int mcell) { return ring.data() + static_cast<std::size_t>(mcell % R) * slot; };
+    double *const W = sol.arrival_value.data();
+
+    const ActionSpec leave{m.traverse_time_min, m.traverse_time_min + m.traverse_time_span, 0.0,
+                           m.traverse_energy_rate, 0.0, m.traverse_energy_max};
+    const ActionSpec picture{m.picture_time_min, m.picture_time_min + m.picture_time_span, m.picture_energy, 0.0, 0.0,
+                             m.picture_energy};
+    const ActionSpec spectro{m.spectrometer_time_min, m.spectrometer_time_min + m.spectrometer_time_span,
+                             m.spectrometer_energy, 0.0, 0.0, m.spectrometer_energy};
+    const ActionSpec wait{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0};
+    const double q = m.picture_storage_probability;
+    double fmax = 0.0;
+    for (auto &row : m.reward) fmax = std::max({fmax, row[0], row[1]});
+    const double min_leave = std::max(m.traverse_time_min, 1e-12);
+
+    const unsigned threads = resolve_threads(o.threads);
+    std::vector<std::array<Kernel, 4>> kernels(g.nB);
+
+    for (int k = 0; k < g.nT; ++k) {
+        parallel_blocks(static_cast<std::uint64_t>(g.nB), threads, [&](std::uint64_t jb) {
+            const int j = static_cast<int>(jb);
+            kernels[j] = {build_kernel(g, k, j, leave, R), build_kernel(g, k, j, picture, R),
+                          build_kernel(g, k, j, spectro, R), build_kernel(g, k, j, wait, R)};
+        });
+        bool self = false;
+        for (auto &ks : kernels) {
+            for (auto &kn : ks) self = self || kn.self;
+        }
+        double *Uk = U(k);
+        double *Wk = W + static_cast<std::size_t>(k) * per_slice;
+        double *LWk = prim ? nullptr : LW.data() + static_cast<std::size_t>(k) * per_slice;
+        if (self) {
+            // A crude valid bound to start the in-slice iteration from: every
+            // site pays at most 9 fmax, and each further site costs a drive.
+            const double crude = 9.0 * fmax * (2.0 + std::floor(g.hi(k) / min_leave));
+            std::fill(Uk, Uk + slot, crude);
+            std::fill(Wk, Wk + per_slice, crude);
+            if (!prim) std::fill(LWk, LWk + per_slice, crude);
+        }
+        // The block maximum over successor cells, one value per local state.
+        auto block_max = [&](const double *base_of_slice_unused, const Entry &e, int s, double *out) {
+            (void)base_of_slice_unused;
+            std::fill(out, out + NL, kNegInf);
+            for (int mc = e.m_lo; mc <= e.m_hi; ++mc) {
+                const double *um = U(mc);
+                for (int jj = e.j_lo; jj <= e.j_hi; ++jj) {
+                    const double *src = um + (static_cast<std::size_t>(jj) * NS + s) * NL;
+                    for (int l = 0; l < NL; ++l) out[l] = std::max(out[l], src[l]);
+                }
+            }
+        };
+        // The same over a per-cell table (W or LW), for storage s.
+        auto table_max = [&](const double *table, const double *own_old, const Entry &e, int s) {
+            double v = kNegInf;
+            for (int mc = e.m_lo; mc <= e.m_hi; ++mc) {
+                const double *tm = mc == k ? own_old : table + static_cast<std::size_t>(mc) * per_slice;
+                for (int jj = e.j_lo; jj <= e.j_hi; ++jj) v = std::max(v, tm[static_cast<std::size_t>(jj) * NS + s]);
+            }
+            return v;
+        };
+
+        int iter = 0;
+        for (;;) {
+            ++iter;
+            ++sol.slice_iterations;
+            // Jacobi sweep: reads of the own slice see the previous iterate
+            // only, so the result does not depend on the order of the cells.
+            std::vector<double> W_old(Wk, Wk + per_slice);
+            std::vector<double> LW_old(prim ? 0 : per_slice);
+            if (!prim) std::copy(LWk, LWk + per_slice, LW_old.begin());
+            parallel_blocks(static_cast<std::uint64_t>(g.nB), threads, [&](std::uint64_t jb) {
+                const int j = static_cast<int>(jb);
+                const auto &KN = kernels[j];
+                const Kernel &KL = KN[0], &KP = KN[1], &KS = KN[2], &KW = KN[3];
+                std::vector<double> Ms(static_cast<std::size_t>(NS) * NL), Qw(NL), Qp(NL), Qs(NL), tmp(NL);
+                for (int s = 0; s < NS; ++s) {
+                    const std::size_t c = static_cast<std::size_t>(j) * NS + s;
+                    double cl = 0.0;
+                    for (const Entry &e : KL.entries) {
+                        double v = e.m_hi < 0 ? 0.0 : table_max(W, W_old.data(), e, s);
+                        if (e.end) v = std::max(v, 0.0);
+                        cl += e.p * v;
+                    }
+                    CL[c] = cl;
+                    if (!prim) {
+                        double lw = kNegInf;
+                        if (KL.affordable) lw = cl;
+                        if (KL.unaffordable) {
+                            double wv = 0.0;
+                            for (const Entry &e : KW.entries) {
+                                double v = e.m_hi < 0 ? 0.0 : table_max(LW.data(), LW_old.data(), e, s);
+                                if (e.end) v = std::max(v, 0.0);
+                                wv += e.p * v;
+                            }
+                            lw = std::max(lw, wv);
+                        }
+                        LW_new[c] = lw;
+                    }
+                }
+                // Expected successor value of an action: for each entry, the
+                // block maximum of U at the successor's storage and local state.
+                auto accumulate = [&](const Kernel &K, int s, bool less, auto &&combine, std::vector<double> &Q) {
+                    std::fill(Q.begin(), Q.end(), 0.0);
+                    for (const Entry &e : K.entries) {
+                        const bool all_end = e.m_hi < 0;
+                        // Block maxima for storage s and s - 1 (pictures may fill a unit).
+                        for (int ss = less ? std::max(0, s - 1) : s; ss <= s; ++ss) {
+                            if (all_end) std::fill(Ms.begin() + static_cast<std::ptrdiff_t>(ss) * NL,
+                                                   Ms.begin() + static_cast<std::ptrdiff_t>(ss + 1) * NL, kNegInf);
+                            else block_max(nullptr, e, ss, Ms.data() + static_cast<std::size_t>(ss) * NL);
+                        }
+                        combine(e, Ms.data(), Q);
+                    }
+                };
+                double *out = scratch.data() + static_cast<std::size_t>(j) * NS * NL;
+                std::uint8_t *pol = sol.policy.data() + (static_cast<std::size_t>(k) * per_slice +
+                                                         static_cast<std::size_t>(j) * NS) * NC;
+                for (int s = 0; s < NS; ++s) {
+                    const std::size_t c = static_cast<std::size_t>(j) * NS + s;
+                    const double *Mcur = Ms.data() + static_cast<std::size_t>(s) * NL;
+                    const double *Mless = Ms.data() + static_cast<std::size_t>(std::max(0, s - 1)) * NL;
+                    if (prim) {
+                        // de[l]: what the day's end pays at the site (the action has no effect).
+                        auto de = [&](int l) {
+                            const int i = l % 10, pg = l / 30;
+                            return i * m.reward[pg / 2][pg % 2];
+                        };
+                        auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
+                        accumulate(KW, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
+                            for (int l = 0; l < NL; ++l) Q[l] += e.p * X(e, l, Mcur[l]);
+                        }, Qw);
+                        if (s > 0 && KP.affordable) {
+                            accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
+                                for (int l = 0; l < NL; ++l) {
+                                    const int p = l / 60;
+                                    const int lp = l + (p < 2 ? 60 : 0);
+                                    Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[lp]) + q * X(e, l, Mless[lp]));
+                                }
+                            }, Qp);
+                        }
+                        if (KS.affordable) {
+                            accumulate(KS, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
+                                for (int l = 0; l < NL; ++l) {
+                                    const int g1 = (l / 30) % 2, d = (l / 10) % 3;
+                                    const double ps = m.spectrometer_success[d];
+                                    const int ls = g1 ? l : l + 30;
+                                    Q[l] += e.p * (ps * X(e, l, Mcur[ls]) + (1.0 - ps) * X(e, l, Mcur[l]));
+                                }
+                            }, Qs);
+                        }
+                        for (int l = 0; l < NL; ++l) {
+                            double best = kNegInf;
+                            int arg = 0;
+                            auto offer = [&](double v, Action a) {
+                                if (v > best) {
+                                    best = v;
+                                    arg = static_cast<int>(a);
+                                }
+                            };
+                            double vl = kNegInf;
+                            if (KL.affordable) vl = de(l) + CL[c];
+                            if (KL.unaffordable) vl = std::max(vl, Qw[l]);
+                            offer(vl, Action::leave);
+                            double vp = kNegInf;
+                            if (s > 0 && KP.affordable) vp = Qp[l];
+                            if (s == 0 || KP.unaffordable) vp = std::max(vp, Qw[l]);
+                            offer(vp, Action::picture);
+                            double vs = kNegInf;
+                            if (KS.affordable) vs = Qs[l];
+                            if (KS.unaffordable) vs = std::max(vs, Qw[l]);
+                            offer(vs, Action::spectrometer);
+                            offer(Qw[l], Action::wait);
+                            out[static_cast<std::size_t>(s) * NL + l] = best;
+                            pol[static_cast<std::size_t>(s) * NC + l] = static_cast<std::uint8_t>(arg);
+                        }
+                        double w = 0.0;
+                        for (int l = 0; l < 30; ++l) w += out[static_cast<std::size_t>(s) * NL + l];
+                        W_new[c] = w / 30.0;
+                    } else {
+                        // Investigating states (p, d, i) with g = no; l = (p * 3 + d) * 10 + i.
+                        auto de = [&](int l) { return (l % 10) * m.reward[l / 30][0]; };
+                        auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
+                        accumulate(KW, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
+                            for (int l = 0; l < NL; ++l) Q[l] += e.p * X(e, l, Mcur[l]);
+                        }, Qw);
+                        if (s > 0 && KP.affordable) {
+                            accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
+                                for (int l = 0; l < 60; ++l) {  // p < 2
+                                    Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[l + 30]) + q * X(e, l, Mless[l + 30]));
+                                }
+                            }, Qp);
+                        }
+                        if (KS.affordable) {
+                            std::fill(Qs.begin(), Qs.end(), 0.0);
+                            for (const Entry &e : KS.entries) {
+                                const bool all_end = e.m_hi < 0;
+                                if (all_end) std::fill(tmp.begin(), tmp.end(), kNegInf);
+                                else block_max(nullptr, e, s, tmp.data());
+                                const double lw = all_end ? kNegInf : table_max(LW.data(), LW_old.data(), e, s);
+                                for (int l = 0; l < NL; ++l) {
+                                    const int p = l / 30, d = (l / 10) % 3, i = l % 10;
+                                    const double ps = m.spectrometer_success[d];
+                                    Qs[l] += e.p * (ps * X(e, l, i * m.reward[p][1] + lw) + (1.0 - ps) * X(e, l, tmp[l]));
+                                }
+                            }
+                        }
+                        for (int l = 0; l < NL; ++l) {
+                            const int p = l / 30;
+                            double v = kNegInf;
+                            if (p < 2 && s > 0) {
+                                if (KP.affordable) v = Qp[l];
+                                if (KP.unaffordable) v = std::max(v, Qw[l]);
+                            } else {
+                                if (KS.affordable) v = Qs[l];
+                                if (KS.unaffordable) v = std::max(v, Qw[l]);
+                            }
+                            out[static_cast<std::size_t>(s) * NL + l] = v;
+                        }
+                        double w = 0.0;
+                        for (int l = 0; l < 30; ++l) {
+                            const int i = l % 10;
+                            const double left = i * m.reward[0][0] + LW_new[c];
+                            const double inv = out[static_cast<std::size_t>(s) * NL + l];
+                            const bool investigate = inv > left;
+                            pol[static_cast<std::size_t>(s) * NC + l] =
+                                static_cast<std::uint8_t>(investigate ? Choice::investigate : Choice::leave);
+                            w += investigate ? inv : left;
+                        }
+                        W_new[c] = w / 30.0;
+                    }
+                }
+            });
+            double diff = 0.0;
+            if (self) {
+                for (std::size_t x = 0; x < slot; ++x) diff = std::max(diff, std::fabs(scratch[x] - Uk[x]));
+                for (std::size_t x = 0; x < per_slice; ++x) diff = std::max(diff, std::fabs(W_new[x] - Wk[x]));
+                if (!prim) {
+                    for (std::size_t x = 0; x < per_slice; ++x) diff = std::max(diff, std::fabs(LW_new[x] - LWk[x]));
+                }
+            }
+            std::copy(scratch.begin(), scratch.end(), Uk);
+            std::copy(W_new.begin(), W_new.end(), Wk);
+            if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
+            if (!self || diff <= 1e-12) break;
+            if (iter >= kMaxSliceIterations) {
+                sol.truncated = true;
+                break;
+            }
+        }
+        if (o.progress && !o.progress(static_cast<double>(k + 1) / g.nT)) {
+            fail(ROVER_E_CANCELLED, "the solve was cancelled by the progress callback");
+        }
+    }
+
+    // The start state: T = L (the last time cell), the initial battery, full storage.
+    const int k0 = g.nT - 1, j0 = sol.grid.battery_cell(m.battery_initial), s0 = m.storage_capacity;
+    const std::size_t c0 = static_cast<std::size_t>(j0) * NS + s0;
+    const int d0 = m.start_difficulty, i0 = m.start_importance;
+    if (prim) {
+        sol.upper = U(k0)[c0 * NL + static_cast<std::size_t>(primitive_local(0, 0, d0, i0))];
+    } else {
+        const double left = i0 * m.reward[0][0] + LW[static_cast<std::size_t>(k0) * per_slice + c0];
+        const double inv = U(k0)[c0 * NL + static_cast<std::size_t>(d0 * 10 + i0)];
+        sol.upper = std::max(left, inv);
+    }
+    return sol;
+}
+
+}  // namespace rover
