@@ -20,7 +20,6 @@ constexpr double kWiden = 1e-9;
 constexpr int kPrimitiveLocals = 180;  // 3 pictures x 2 spectrometer x 3 difficulty x 10 importance
 constexpr int kMacroLocals = 90;       // investigating: 3 pictures x 3 difficulty x 10 importance (g = no)
 constexpr int kMacroChoices = 30;      // arrival: 3 difficulty x 10 importance
-constexpr int kMaxSliceIterations = 1000;
 
 // One primitive action as the battery and the clock see it.
 struct ActionSpec {
@@ -164,6 +163,14 @@ void check_options(const Model &m, const SolverOptions &o) {
              "the macro solver needs investigate_max_spectrometer_runs = 0 (a run limit would add the run count to the "
              "state)");
     }
+    const double shortest = std::min({m.picture_time_min, m.spectrometer_time_min, m.traverse_time_min, m.wait_time});
+    if (o.time_step > shortest) {
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "time_step = " + format_double(o.time_step) + " h is longer than the shortest action duration (" +
+                 format_double(shortest) +
+                 " h): an action could end in the cell it started from, which the bound does not cover "
+                 "(docs/solver.md)");
+    }
     const double cells = std::ceil(m.day_length / o.time_step) * std::ceil(m.battery_capacity / o.battery_step);
     if (!(cells < 4e9)) {
         fail(ROVER_E_LIMIT, "the grid has " + format_double(cells) + " (time, battery) cells, more than 4e9");
@@ -258,9 +265,6 @@ Solution solve(const Model &m, const SolverOptions &o) {
                              m.spectrometer_energy, 0.0, 0.0, m.spectrometer_energy};
     const ActionSpec wait{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0};
     const double q = m.picture_storage_probability;
-    double fmax = 0.0;
-    for (auto &row : m.reward) fmax = std::max({fmax, row[0], row[1]});
-    const double min_leave = std::max(m.traverse_time_min, 1e-12);
 
     const unsigned threads = resolve_threads(o.threads);
     std::vector<std::array<Kernel, 4>> kernels(g.nB);
@@ -271,21 +275,15 @@ Solution solve(const Model &m, const SolverOptions &o) {
             kernels[j] = {build_kernel(g, k, j, leave, R), build_kernel(g, k, j, picture, R),
                           build_kernel(g, k, j, spectro, R), build_kernel(g, k, j, wait, R)};
         });
-        bool self = false;
         for (auto &ks : kernels) {
-            for (auto &kn : ks) self = self || kn.self;
+            for (auto &kn : ks) {
+                // check_options() refuses a time step longer than the shortest duration.
+                if (kn.self) fail(ROVER_E_INTERNAL, "an action ends in the time cell it started from");
+            }
         }
         double *Uk = U(k);
         double *Wk = W + static_cast<std::size_t>(k) * per_slice;
         double *LWk = prim ? nullptr : LW.data() + static_cast<std::size_t>(k) * per_slice;
-        if (self) {
-            // A crude valid bound to start the in-slice iteration from: every
-            // site pays at most 9 fmax, and each further site costs a drive.
-            const double crude = 9.0 * fmax * (2.0 + std::floor(g.hi(k) / min_leave));
-            std::fill(Uk, Uk + slot, crude);
-            std::fill(Wk, Wk + per_slice, crude);
-            if (!prim) std::fill(LWk, LWk + per_slice, crude);
-        }
         // The block maximum over successor cells, one value per local state.
         auto block_max = [&](const double *base_of_slice_unused, const Entry &e, int s, double *out) {
             (void)base_of_slice_unused;
@@ -308,13 +306,11 @@ Solution solve(const Model &m, const SolverOptions &o) {
             return v;
         };
 
-        int iter = 0;
-        for (;;) {
-            ++iter;
-            ++sol.slice_iterations;
-            // Jacobi sweep: reads of the own slice see the previous iterate
-            // only, so the result does not depend on the order of the cells.
-            std::vector<double> W_old(Wk, Wk + per_slice);
+        {
+            // Every successor lies in an earlier slice: the cells of this
+            // slice are independent, so the order (and the thread count)
+            // does not change any value.
+            const std::vector<double> W_old(Wk, Wk + per_slice);
             std::vector<double> LW_old(prim ? 0 : per_slice);
             if (!prim) std::copy(LWk, LWk + per_slice, LW_old.begin());
             parallel_blocks(static_cast<std::uint64_t>(g.nB), threads, [&](std::uint64_t jb) {
@@ -479,22 +475,9 @@ Solution solve(const Model &m, const SolverOptions &o) {
                     }
                 }
             });
-            double diff = 0.0;
-            if (self) {
-                for (std::size_t x = 0; x < slot; ++x) diff = std::max(diff, std::fabs(scratch[x] - Uk[x]));
-                for (std::size_t x = 0; x < per_slice; ++x) diff = std::max(diff, std::fabs(W_new[x] - Wk[x]));
-                if (!prim) {
-                    for (std::size_t x = 0; x < per_slice; ++x) diff = std::max(diff, std::fabs(LW_new[x] - LWk[x]));
-                }
-            }
             std::copy(scratch.begin(), scratch.end(), Uk);
             std::copy(W_new.begin(), W_new.end(), Wk);
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
-            if (!self || diff <= 1e-12) break;
-            if (iter >= kMaxSliceIterations) {
-                sol.truncated = true;
-                break;
-            }
         }
         if (o.progress && !o.progress(static_cast<double>(k + 1) / g.nT)) {
             fail(ROVER_E_CANCELLED, "the solve was cancelled by the progress callback");

@@ -62,14 +62,13 @@ struct Solution {
     std::vector<double> arrival_value;
     double upper;                      // the bound at the start state
     std::uint64_t memory_bytes;        // the estimate, as allocated
-    std::uint64_t slice_iterations;    // Bellman sweeps over all slices (> slices when durations < time step)
-    bool truncated;                    // a within-slice iteration stopped at its cap (still a valid bound)
 };
 
 using SolutionPtr = std::shared_ptr<const Solution>;
 
 // Bytes the solve would allocate; throws ROVER_E_INVALID_ARGUMENT on steps
-// that are not positive and finite or a model the solver does not cover.
+// that are not positive and finite, a time step longer than the shortest
+// action duration, or a model the solver does not cover.
 std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o);
 
 // Throws ROVER_E_LIMIT (with the estimate) before allocating when the
