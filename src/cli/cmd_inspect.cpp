@@ -1,4 +1,7 @@
 // policy show, params show, params validate: inspecting files.
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
+
 #include <memory>
 
 #include "commands.hpp"
@@ -22,6 +25,31 @@ int run_policy_show(const PolicyShowOptions &o) {
     Policy policy = load_policy_file(model.get(), o.file, o.allow_mismatch);
     int kind = 0;
     check(rover_policy_kind_get(policy.get(), &kind), "cannot read the policy");
+    if (kind == ROVER_POLICY_SOLVER) {
+        // A solver policy decides from the full state: its grid and bound describe it.
+        double steps[2] = {0, 0}, upper = 0;
+        uint32_t dims[4] = {0, 0, 0, 0};
+        int set = 0;
+        check(rover_policy_solver_grid(policy.get(), steps, dims, &upper), "cannot read the policy");
+        check(rover_policy_action_set(policy.get(), &set), "cannot read the policy");
+        const char *actions = set == ROVER_SOLVER_PRIMITIVE ? "primitive" : "macro";
+        if (format == "json") {
+            ojson j;
+            j["file"] = o.file;
+            j["kind"] = "solver";
+            j["actions"] = actions;
+            j["grid"] = {{"time_step", steps[0]}, {"battery_step", steps[1]}, {"time_cells", dims[0]},
+                         {"battery_cells", dims[1]}, {"storage_levels", dims[2]}, {"locals", dims[3]}};
+            j["upper"] = upper;
+            out_json(j);
+        } else {
+            outf("%s: solver policy (%s actions), decided from the full state\n", o.file.c_str(), actions);
+            outf("grid: time step %g h x battery step %g Ah: %u x %u cells x %u storage levels x %u local states\n",
+                 steps[0], steps[1], dims[0], dims[1], dims[2], dims[3]);
+            outf("certified upper bound of the solve: %.3f\n", upper);
+        }
+        return kExitOk;
+    }
     std::vector<int> th = policy_thresholds(policy.get());
 
     // A learner file also loads as a learner: report its settings.

@@ -9,6 +9,13 @@
 // free, otherwise a spectrometer run), the leave as LEAVE steps until the
 // step counts agree (a LEAVE the battery cannot pay for is carried out as a
 // wait), and both simulators are checked to agree after every decision.
+//
+// A primitive-action solver policy (rover-mdp solve --actions primitive)
+// has no decisions: it is traced one primitive step per line, each chosen
+// by rover_policy_act.
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
+
 #include <memory>
 
 #include "commands.hpp"
@@ -127,16 +134,59 @@ int run_simulate(const SimulateOptions &o) {
     }
 
     const bool table = format == "table";
+    int action_set = ROVER_SOLVER_MACRO;
+    check(rover_policy_action_set(policy.get(), &action_set), "cannot read the policy");
     const auto ull = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
     if (table) {
         outf("episode %llu of seed %llu, policy %s, %s (fingerprint %s)\n", ull(episode), ull(seed), spec.text.c_str(),
              o.params.empty() ? "built-in defaults" : ("'" + o.params + "'").c_str(),
              model_fingerprint_hex(model.get()).c_str());
         outf("time = hours left in the day, battery in Ah, storage in free units of 1 M\n\n");
-        if (!o.primitive) {
+        if (!o.primitive && action_set != ROVER_SOLVER_PRIMITIVE) {
             outf("%4s  %9s  %7s  %7s  %10s  %-6s  %-11s  %8s  %8s\n", "#", "time left", "battery", "storage", "importance",
                  "diff.", "choice", "reward", "total");
         }
+    }
+    if (action_set == ROVER_SOLVER_PRIMITIVE) {
+        if (table) {
+            outf("primitive-action policy: one line per step\n");
+            outf("%5s  %-12s  %9s  %7s  %7s  %10s  %-6s  %4s  %4s  %8s  %8s\n", "step", "action", "time left", "battery",
+                 "storage", "importance", "diff.", "pics", "spec", "reward", "total");
+        }
+        ojson steps = ojson::array();
+        while (!is_done(sim.get())) {
+            const Obs before = observe(sim.get());
+            int action = 0;
+            check(rover_policy_act(policy.get(), sim.get(), &action), "the policy failed");
+            double r = 0;
+            int done = 0;
+            check(rover_sim_step(sim.get(), action, &r, &done), "the simulator failed");
+            const std::uint64_t k = step_count(sim.get());
+            const double total = total_reward(sim.get());
+            if (table) {
+                outf("%5llu  %-12s  %9.3f  %7.3f  %7d  %10d  %-6s  %4d  %4d  %8.3f  %8.3f\n", ull(k), action_name(action),
+                     before.time(), before.battery(), before.storage(), before.importance(),
+                     difficulty_name(before.difficulty()), before.pictures(), before.spectrometer(), r, total);
+            }
+            steps.push_back({{"step", k}, {"state", obs_json(before)}, {"action", action_name(action)}, {"reward", r},
+                             {"total", total}});
+        }
+        const double total = total_reward(sim.get());
+        if (table) {
+            outf("\nday over after %llu primitive steps: total reward %.3f\n", ull(step_count(sim.get())), total);
+        } else {
+            ojson j;
+            j["seed"] = seed;
+            j["episode"] = episode;
+            j["policy"] = spec.text;
+            j["primitive"] = true;
+            j["action_set"] = "primitive";
+            j["steps_trace"] = steps;
+            j["steps"] = step_count(sim.get());
+            j["total_reward"] = total;
+            out_json(j);
+        }
+        return kExitOk;
     }
     ojson decisions = ojson::array();
     std::uint64_t n = 0;

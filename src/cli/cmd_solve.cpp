@@ -34,7 +34,10 @@ int progress_cb(double fraction, void *) {
 }
 
 int run_solve(const SolveOptions &o) {
-    const std::string actions = parse_format(o.actions, {"macro", "primitive"});
+    const std::string &actions = o.actions;
+    if (actions != "macro" && actions != "primitive") {
+        throw UsageError("--actions: '" + actions + "' is not one of macro, primitive");
+    }
     const double inf = HUGE_VAL;
     rover_solver_options opts = ROVER_SOLVER_OPTIONS_INIT;
     opts.actions = actions == "macro" ? ROVER_SOLVER_MACRO : ROVER_SOLVER_PRIMITIVE;

@@ -2,7 +2,7 @@
 """Tests of the rover-mdp command (run by CTest, see CMakeLists.txt).
 
 Usage: test_cli.py ROVER_MDP_BINARY WORK_DIR GROUP
-GROUP is one of: help, success, json, errors, files, simulate, reproduce.
+GROUP is one of: help, success, json, errors, files, simulate, reproduce, solve.
 
 No figure of the model is hard-coded (the defaults are being recalibrated):
 the tests check exit codes, messages, JSON shapes and the consistency of
@@ -101,7 +101,7 @@ def learner_file(name="learned.json", *extra):
 
 
 SUBCOMMANDS = [["reproduce"], ["thresholds"], ["learn"], ["evaluate"], ["compare"], ["policy"], ["policy", "show"],
-               ["params"], ["params", "show"], ["params", "validate"], ["simulate"]]
+               ["params"], ["params", "show"], ["params", "validate"], ["simulate"], ["solve"]]
 
 
 def group_help():
@@ -445,8 +445,59 @@ def group_reproduce():
     check("Table 2" in out and "verdict: learned policy" in out.splitlines()[-1], "reproduce table: no Table 2 or verdict")
 
 
+def group_solve():
+    coarse = ["--time-step", "0.1", "--battery-step", "0.4", "--episodes", "2000"]
+    for actions in ("macro", "primitive"):
+        where = f"solve --actions {actions}"
+        path = os.path.join(WORK, f"{actions}.pol")
+        j = ok_json("solve", "--actions", actions, *coarse, "--out", path)
+        keys(j, ["actions", "grid", "upper", "lower", "seconds", "memory_bytes"], where)
+        check(j.get("actions") == actions, f"{where}: actions {j.get('actions')!r}")
+        keys(j.get("grid", {}), ["time_step", "battery_step"], where + " grid")
+        check(j.get("grid", {}).get("time_step") == 0.1 and j.get("grid", {}).get("battery_step") == 0.4,
+              f"{where}: grid steps {j.get('grid')}")
+        lo = j.get("lower", {})
+        summary_ok(lo, where + " lower")
+        keys(lo, ["episodes"], where + " lower")
+        check(lo.get("episodes") == 2000, f"{where}: lower.episodes {lo.get('episodes')}")
+        check(is_num(j.get("upper")) and j["upper"] >= lo["mean"] - 3 * lo["se"], f"{where}: upper below lower: {j}")
+        check(is_num(j.get("seconds")) and j.get("memory_bytes", 0) > 0, f"{where}: seconds/memory_bytes: {j}")
+        # the saved policy is the one simulated: evaluate reproduces the lower bound exactly
+        e = ok_json("evaluate", "--policy", path, "--episodes", "2000", "--seed", "1")
+        check(e.get("mean") == lo.get("mean") and e.get("sd") == lo.get("sd"), f"{where}: evaluate {e} != lower {lo}")
+        # thread count does not matter
+        j1 = ok_json("solve", "--actions", actions, *coarse, "--threads", "1")
+        j2 = ok_json("solve", "--actions", actions, *coarse, "--threads", "2")
+        check(j1.get("upper") == j2.get("upper") == j.get("upper") and j1.get("lower") == j2.get("lower"),
+              f"{where}: 1 and 2 threads differ: {j1.get('upper')} {j2.get('upper')}")
+        c = ok_json("compare", "--a", path, "--b", "threshold:5", "--episodes", "500")
+        check(is_num(c.get("difference")), f"{where}: compare with a solver policy: {c}")
+        p = ok_json("policy", "show", path)
+        check(p.get("kind") == "solver" and p.get("actions") == actions and p.get("upper") == j.get("upper"),
+              f"{where}: policy show: {p}")
+        check("solver policy" in ok("policy", "show", path), f"{where}: policy show table")
+        s = ok_json("simulate", "--policy", path, "--seed", "1", "--episode", "0")
+        e1 = ok_json("evaluate", "--policy", path, "--episodes", "1", "--seed", "1")
+        check(s.get("total_reward") == e1.get("mean"), f"{where}: simulate total {s.get('total_reward')} != evaluate {e1.get('mean')}")
+        if actions == "primitive":
+            trace = s.get("steps_trace", [])
+            check(len(trace) == s.get("steps") and trace and trace[0].get("action") in ("leave", "picture", "spectrometer", "wait"),
+                  f"{where}: simulate trace {str(s)[:200]}")
+        out = ok("solve", "--actions", actions, *coarse)
+        check("upper bound" in out and "lower bound" in out, f"{where}: table output")
+    # refusals
+    for bad in ("0", "-1", "nan", "inf", "x"):
+        fails(2, ["solve", "--time-step", bad], "--time-step")
+        fails(2, ["solve", "--battery-step", bad], "--battery-step")
+    fails(2, ["solve", "--actions", "both"], "--actions")
+    fails(1, ["solve", "--time-step", "0.2"], "shortest action duration")
+    fails(1, ["solve", "--time-step", "0.001", "--battery-step", "0.001"], "MB", "coarser")
+    fails(1, ["solve", "--time-step", "0.1", "--battery-step", "0.4", "--memory-limit", "1"], "MB")
+    fails(2, ["solve", "--memory-limit", "0"], "--memory-limit")
+
+
 GROUPS = {"help": group_help, "success": group_success, "json": group_json, "errors": group_errors,
-          "files": group_files, "simulate": group_simulate, "reproduce": group_reproduce}
+          "files": group_files, "simulate": group_simulate, "reproduce": group_reproduce, "solve": group_solve}
 
 if __name__ == "__main__":
     GROUPS[GROUP]()
