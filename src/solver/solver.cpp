@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 
 #include "eval/parallel.hpp"
 #include "model/error.hpp"
@@ -266,7 +267,9 @@ Solution solve(const Model &m, const SolverOptions &o) {
     const ActionSpec wait{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0};
     const double q = m.picture_storage_probability;
 
-    const unsigned threads = resolve_threads(o.threads);
+    // Not eval's resolve_threads(): the solver sits below the evaluation layer.
+    const unsigned hw = std::thread::hardware_concurrency();
+    const unsigned threads = o.threads != 0 ? o.threads : (hw == 0 ? 1u : hw);
     std::vector<std::array<Kernel, 4>> kernels(g.nB);
 
     for (int k = 0; k < g.nT; ++k) {

@@ -45,6 +45,7 @@ from .core import (
     t_two_sided_p,
     ttest,
 )
+from .solver import Solver
 from .env import AUTORESET_NEXT_STEP, HAVE_GYMNASIUM, RoverEnv, RoverVectorEnv
 from .errors import (
     CallbackError,

@@ -1,0 +1,234 @@
+"""The solver (experimental tier of the C API, rover-mdp/solver.h): dynamic
+programming of the full model over (time, battery) cells, with a certified
+upper bound on the optimal value and a greedy policy (docs/solver.md).
+
+    >>> import rover_mdp as rm
+    >>> s = rm.Solver(rm.Model(), actions="macro", time_step=0.0625, battery_step=0.2)
+    >>> s.run()
+    >>> s.upper, s.lower(episodes=10000, seed=1).mean
+    >>> V = s.value()          # NumPy array (time cells, battery cells, storage levels)
+    >>> P = s.policy_table()   # NumPy array, see Solver.policy_table
+
+The ctypes prototypes of the solver's functions live here, so that the
+experimental family stays out of the stable binding's table.
+"""
+
+from ctypes import CFUNCTYPE, POINTER, Structure, byref, c_double, c_int, c_size_t, c_uint, c_uint8, c_uint32
+from ctypes import c_uint64, c_void_p
+
+from . import _lib
+from ._lib import check, lib
+from .core import Model, Policy, Summary, np
+
+OPTIONS_VERSION = 1
+MACRO = 0
+PRIMITIVE = 1
+POLICY_SOLVER = 3
+_ACTIONS = {"macro": MACRO, "primitive": PRIMITIVE}
+
+
+class SolverOptions_c(Structure):
+    """struct rover_solver_options (solver.h)."""
+
+    _fields_ = [
+        ("version", c_uint),
+        ("actions", c_int),
+        ("time_step", c_double),
+        ("battery_step", c_double),
+        ("threads", c_uint32),
+        ("memory_limit", c_uint64),
+    ]
+
+
+_PROGRESS = CFUNCTYPE(c_int, c_double, c_void_p)
+_P_OPTS = POINTER(SolverOptions_c)
+_PROTOTYPES = {
+    "rover_solver_options_init": (c_int, [_P_OPTS, c_uint]),
+    "rover_solver_create": (c_int, [POINTER(c_void_p), c_void_p, _P_OPTS]),
+    "rover_solver_destroy": (None, [c_void_p]),
+    "rover_solver_memory_estimate": (c_int, [c_void_p, _P_OPTS, POINTER(c_uint64)]),
+    "rover_solver_run": (c_int, [c_void_p, _PROGRESS, c_void_p]),
+    "rover_solver_upper": (c_int, [c_void_p, POINTER(c_double)]),
+    "rover_solver_lower": (c_int, [c_void_p, c_uint64, c_uint64, c_uint32, POINTER(_lib.Summary_c)]),
+    "rover_solver_bracket": (c_int, [c_void_p, POINTER(c_double), POINTER(_lib.Summary_c)]),
+    "rover_solver_policy": (c_int, [c_void_p, POINTER(c_void_p)]),
+    "rover_solver_grid": (c_int, [c_void_p, POINTER(c_uint32)]),
+    "rover_solver_value": (c_int, [c_void_p, POINTER(c_double), c_size_t]),
+    "rover_solver_policy_table": (c_int, [c_void_p, POINTER(c_uint8), c_size_t]),
+    "rover_solver_stats": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint64)]),
+    "rover_policy_act": (c_int, [c_void_p, c_void_p, POINTER(c_int)]),
+    "rover_policy_action_set": (c_int, [c_void_p, POINTER(c_int)]),
+}
+for _name, (_res, _args) in _PROTOTYPES.items():
+    _fn = getattr(lib, _name)
+    _fn.restype = _res
+    _fn.argtypes = _args
+
+
+def _options(actions, time_step, battery_step, threads, memory_limit):
+    if actions not in _ACTIONS:
+        raise ValueError(f"actions = {actions!r} is neither 'macro' nor 'primitive'")
+    o = SolverOptions_c()
+    check(lib.rover_solver_options_init(byref(o), OPTIONS_VERSION))
+    o.actions = _ACTIONS[actions]
+    o.time_step = float(time_step)
+    o.battery_step = float(battery_step)
+    o.threads = int(threads)
+    if memory_limit is not None:
+        o.memory_limit = int(memory_limit)
+    return o
+
+
+def memory_estimate(model, actions="primitive", time_step=0.03125, battery_step=0.1):
+    """Bytes a solve with these steps would allocate (nothing is allocated)."""
+    o = _options(actions, time_step, battery_step, 0, None)
+    out = c_uint64()
+    check(lib.rover_solver_memory_estimate(model._handle(), byref(o), byref(out)))
+    return out.value
+
+
+class Solver:
+    """A solver of the full model for one action set ("macro" or "primitive").
+
+    The grid is refused at construction (LimitError, with the estimate) if
+    it would need more than ``memory_limit`` bytes, and (InvalidArgument) if
+    a step is not positive and finite or the time step is longer than the
+    model's shortest action duration.
+    """
+
+    def __init__(self, model, actions="primitive", time_step=0.03125, battery_step=0.1, threads=0,
+                 memory_limit=None):
+        if not isinstance(model, Model):
+            raise TypeError("Solver(model, ...): model must be a rover_mdp.Model")
+        self.actions = actions
+        o = _options(actions, time_step, battery_step, threads, memory_limit)
+        h = c_void_p()
+        check(lib.rover_solver_create(byref(h), model._handle(), byref(o)))
+        self._h = h
+
+    def _handle(self):
+        if self._h is None:
+            from .errors import ClosedError
+
+            raise ClosedError(None, "this Solver is closed")
+        return self._h
+
+    def close(self):
+        """Release the solver now (policies obtained from it stay valid)."""
+        if self._h is not None:
+            lib.rover_solver_destroy(self._h)
+            self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # pragma: no cover - interpreter shutdown
+            pass
+
+    def run(self, progress=None):
+        """Solve. ``progress(fraction)`` is called after each time slice; a true
+        return value cancels (Cancelled is raised, the earlier solution stays)."""
+        errors = []
+
+        def cb(fraction, _user):
+            try:
+                return 1 if progress(fraction) else 0
+            except BaseException as exc:  # re-raised below, after the library returns
+                errors.append(exc)
+                return 1
+
+        fn = _PROGRESS(cb) if progress is not None else _PROGRESS()
+        rc = lib.rover_solver_run(self._handle(), fn, None)
+        if errors:
+            raise errors[0]
+        check(rc)
+
+    @property
+    def upper(self) -> float:
+        """The certified upper bound on the optimal value of the start state."""
+        out = c_double()
+        check(lib.rover_solver_upper(self._handle(), byref(out)))
+        return out.value
+
+    def lower(self, episodes=100000, seed=1, threads=0) -> Summary:
+        """The greedy policy simulated for ``episodes`` episodes (the lower bound)."""
+        s = _lib.Summary_c()
+        check(lib.rover_solver_lower(self._handle(), int(episodes), int(seed), int(threads), byref(s)))
+        return Summary._from_c(s)
+
+    def bracket(self):
+        """(upper, lower Summary) of the last lower() call."""
+        u = c_double()
+        s = _lib.Summary_c()
+        check(lib.rover_solver_bracket(self._handle(), byref(u), byref(s)))
+        return u.value, Summary._from_c(s)
+
+    def policy(self) -> Policy:
+        """The greedy policy as an ordinary Policy (evaluate, compare, save, load)."""
+        h = c_void_p()
+        check(lib.rover_solver_policy(self._handle(), byref(h)))
+        return Policy._from_handle(h)
+
+    @property
+    def grid(self):
+        """(time cells, battery cells, storage levels, local states per cell)."""
+        dims = (c_uint32 * 4)()
+        check(lib.rover_solver_grid(self._handle(), dims))
+        return tuple(dims)
+
+    @property
+    def stats(self):
+        """(seconds of the last solve, bytes it allocated)."""
+        sec = c_double()
+        mem = c_uint64()
+        check(lib.rover_solver_stats(self._handle(), byref(sec), byref(mem)))
+        return sec.value, mem.value
+
+    def value(self):
+        """The upper bound on the value at arrival at a site (before its type is
+        drawn), per cell: shape (time cells, battery cells, storage levels).
+        Time cell k holds the time remaining in (k h, (k+1) h]; battery cell j
+        the battery in [j a, (j+1) a). A nested list without NumPy."""
+        nt, nb, ns, _ = self.grid
+        n = nt * nb * ns
+        if np is not None:
+            a = np.empty(n, dtype=np.float64)
+            check(lib.rover_solver_value(self._handle(), a.ctypes.data_as(POINTER(c_double)), n))
+            return a.reshape(nt, nb, ns)
+        buf = (c_double * n)()
+        check(lib.rover_solver_value(self._handle(), buf, n))
+        flat = list(buf)
+        return [[flat[(k * nb + j) * ns:(k * nb + j + 1) * ns] for j in range(nb)] for k in range(nt)]
+
+    def policy_table(self):
+        """The greedy policy, per cell and local state. Primitive: a rover
+        action (0 leave, 1 picture, 2 spectrometer, 3 wait) of shape (time,
+        battery, storage, pictures 3, spectrometer 2, difficulty 3, importance
+        10). Macro: a choice (0 leave, 1 investigate) on arrival, of shape
+        (time, battery, storage, difficulty 3, importance 10). Needs NumPy."""
+        if np is None:
+            raise RuntimeError("policy_table() needs NumPy")
+        nt, nb, ns, nl = self.grid
+        a = np.empty(nt * nb * ns * nl, dtype=np.uint8)
+        check(lib.rover_solver_policy_table(self._handle(), a.ctypes.data_as(POINTER(c_uint8)), a.size))
+        tail = (3, 2, 3, 10) if nl == 180 else (3, 10)
+        return a.reshape((nt, nb, ns) + tail)
+
+
+def act(policy, sim) -> int:
+    """The primitive action (rover_mdp.Action value) ``policy`` takes in ``sim``'s state."""
+    out = c_int()
+    check(lib.rover_policy_act(policy._handle(), sim._handle(), byref(out)))
+    return out.value
+
+
+# Policy.kind names the solver kind too (the table is core's; the kind is this family's).
+from . import core as _core  # noqa: E402
+
+_core._KIND_NAMES.setdefault(POLICY_SOLVER, "solver")

@@ -1,0 +1,98 @@
+"""The solver binding (rover_mdp.solver): bracket, arrays, policy handle."""
+
+import pytest
+
+import rover_mdp as rm
+from rover_mdp import solver as rs
+
+np = pytest.importorskip("numpy")
+
+COARSE = dict(time_step=0.1, battery_step=0.4)
+
+
+@pytest.mark.parametrize("actions", ["macro", "primitive"])
+def test_bracket_and_arrays(model, actions):
+    with rm.Solver(model, actions=actions, **COARSE) as s:
+        s.run()
+        up = s.upper
+        lo = s.lower(episodes=2000, seed=1)
+        assert lo.mean - 3 * lo.se <= up
+        u2, lo2 = s.bracket()
+        assert u2 == up and lo2.mean == lo.mean
+        nt, nb, ns, nl = s.grid
+        assert (nt, nb, ns) == (120, 25, 5)
+        V = s.value()
+        assert V.shape == (nt, nb, ns) and V.dtype == np.float64
+        assert (V >= 0).all()
+        # with at most 0.1 h left nothing can be completed (the shortest action
+        # takes 0.107 h), and a site arrived at with nothing done pays f(0, 0) = 0
+        assert (V[0] == 0).all()
+        assert V.max() > 0
+        P = s.policy_table()
+        if actions == "primitive":
+            assert P.shape == (nt, nb, ns, 3, 2, 3, 10)
+            assert P.max() <= 3
+            # an important site with nothing done is worked on somewhere
+            assert np.isin(P[:, :, :, 0, 0, :, 9], (1, 2)).any()
+        else:
+            assert P.shape == (nt, nb, ns, 3, 10)
+            assert set(np.unique(P)) <= {0, 1}
+            # investigating is chosen for important sites at least somewhere
+            assert P[..., 9].max() == 1
+        p = s.policy()
+        assert p.kind == "solver"
+        r = rm.evaluate(model, p, episodes=2000, seed=1)
+        assert r.mean == lo.mean
+        sec, mem = s.stats
+        assert sec >= 0 and mem > 0
+
+
+def test_policy_file_and_act(model, tmp_path):
+    s = rm.Solver(model, actions="primitive", **COARSE)
+    s.run()
+    p = s.policy()
+    path = tmp_path / "solver.pol"
+    p.save(path, model)
+    q = rm.load_policy(path, model)
+    assert q.kind == "solver"
+    a = rm.evaluate(model, p, episodes=500, seed=4)
+    b = rm.evaluate(model, q, episodes=500, seed=4)
+    assert a.mean == b.mean
+    sim = rm.Simulator(model, seed=1)
+    assert rs.act(q, sim) in (0, 1, 2, 3)
+    with pytest.raises(rm.InvalidArgument):
+        q.choose(sim)
+
+
+def test_refusals_and_cancel(model):
+    with pytest.raises(rm.InvalidArgument):
+        rm.Solver(model, time_step=0.0)
+    with pytest.raises(rm.InvalidArgument):
+        rm.Solver(model, battery_step=float("nan"))
+    with pytest.raises(ValueError):
+        rm.Solver(model, actions="both")
+    with pytest.raises(rm.LimitError):
+        rm.Solver(model, time_step=1e-3, battery_step=1e-3)
+    assert rs.memory_estimate(model, time_step=1e-3, battery_step=1e-3) > 2e9
+    s = rm.Solver(model, actions="macro", **COARSE)
+    calls = []
+    with pytest.raises(rm.Cancelled):
+        s.run(lambda f: calls.append(f) or len(calls) >= 2)
+    assert len(calls) == 2
+    with pytest.raises(rm.RoverError):
+        s.upper  # noqa: B018 - not run
+    # an exception in the callback stops the solve and is re-raised
+    with pytest.raises(ZeroDivisionError):
+        s.run(lambda f: 1 / 0)
+    s.run()
+    assert s.upper > 0
+
+
+def test_threads_identical(model):
+    a = rm.Solver(model, actions="primitive", threads=1, **COARSE)
+    b = rm.Solver(model, actions="primitive", threads=2, **COARSE)
+    a.run()
+    b.run()
+    assert a.upper == b.upper
+    assert np.array_equal(a.value(), b.value())
+    assert np.array_equal(a.policy_table(), b.policy_table())
