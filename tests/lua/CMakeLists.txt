@@ -31,3 +31,12 @@ set_tests_properties(lua-loading PROPERTIES
   FAIL_REGULAR_EXPRESSION "${_lua_fail}"
   TIMEOUT 120
   LABELS "lua")
+
+# The solver's binding (experimental tier).
+add_test(NAME lua-solver
+  COMMAND "${ROVER_LUAJIT}" "${CMAKE_CURRENT_SOURCE_DIR}/test_solver.lua")
+set_tests_properties(lua-solver PROPERTIES
+  ENVIRONMENT "${_lua_env}"
+  TIMEOUT 300
+  LABELS "lua"
+  FAIL_REGULAR_EXPRESSION "${_lua_fail}")
