@@ -72,6 +72,12 @@ set_tests_properties(python-example-quickstart python-example-gym-loop python-ex
   ENVIRONMENT "${_py_env}"
   TIMEOUT 600
   LABELS "python;example")
+add_test(NAME python-example-solver-plots
+  COMMAND "${ROVER_PYTHON}" "${_examples}/solver_plots.py" "${CMAKE_CURRENT_BINARY_DIR}/solver-plots" --quick)
+set_tests_properties(python-example-solver-plots PROPERTIES
+  ENVIRONMENT "${_py_env}"
+  TIMEOUT 300
+  LABELS "python;example")
 
 # The C side of the evaluation benchmark, and a smoke run of the benchmark
 # script (tiny sizes: it checks that the script works, it measures nothing).

@@ -49,7 +49,10 @@ def test_prototypes_cover_the_version_script():
         for line in mapfile.read_text().splitlines()
         if line.strip().startswith("rover_") and line.strip().endswith(";")
     }
-    assert names == set(_lib._PROTOTYPES)
+    from rover_mdp import solver as _solver  # the experimental solver family declares its own
+
+    assert not set(_lib._PROTOTYPES) & set(_solver._PROTOTYPES)
+    assert names == set(_lib._PROTOTYPES) | set(_solver._PROTOTYPES)
 
 
 def _run(code, **env):

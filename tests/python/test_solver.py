@@ -55,6 +55,8 @@ def test_policy_file_and_act(model, tmp_path):
     p.save(path, model)
     q = rm.load_policy(path, model)
     assert q.kind == "solver"
+    h, a, dims, up = rs.policy_grid(q)
+    assert (h, a) == (0.1, 0.4) and dims == s.grid and up == s.upper
     a = rm.evaluate(model, p, episodes=500, seed=4)
     b = rm.evaluate(model, q, episodes=500, seed=4)
     assert a.mean == b.mean

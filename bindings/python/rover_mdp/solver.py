@@ -58,6 +58,7 @@ _PROTOTYPES = {
     "rover_solver_stats": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint64)]),
     "rover_policy_act": (c_int, [c_void_p, c_void_p, POINTER(c_int)]),
     "rover_policy_action_set": (c_int, [c_void_p, POINTER(c_int)]),
+    "rover_policy_solver_grid": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint32), POINTER(c_double)]),
 }
 for _name, (_res, _args) in _PROTOTYPES.items():
     _fn = getattr(lib, _name)
@@ -219,6 +220,15 @@ class Solver:
         check(lib.rover_solver_policy_table(self._handle(), a.ctypes.data_as(POINTER(c_uint8)), a.size))
         tail = (3, 2, 3, 10) if nl == 180 else (3, 10)
         return a.reshape((nt, nb, ns) + tail)
+
+
+def policy_grid(policy):
+    """(time step, battery step, (time cells, battery cells, storage levels, locals), upper) of a solver policy."""
+    steps = (c_double * 2)()
+    dims = (c_uint32 * 4)()
+    up = c_double()
+    check(lib.rover_policy_solver_grid(policy._handle(), steps, dims, byref(up)))
+    return steps[0], steps[1], tuple(dims), up.value
 
 
 def act(policy, sim) -> int:
