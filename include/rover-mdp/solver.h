@@ -219,6 +219,23 @@ ROVER_API int rover_solver_stats(const rover_solver *solver, double *seconds, ui
  */
 ROVER_API int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out);
 
+/** Largest number of cell states (cells x 180) rover_solver_export() writes. */
+#define ROVER_SOLVER_EXPORT_MAX_STATES 2000000u
+
+/**
+ * @brief Write the optimistic MDP of a primitive solver's grid as sparse text.
+ *
+ * Value iteration of the written MDP gives the solver's values exactly
+ * (docs/solver.md, "The exported MDP", documents the format). Meant for
+ * coarse grids and outside checks; the solver need not have run.
+ * @param solver A solver of the primitive action set.
+ * @param path Destination file (overwritten).
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, macro action set);
+ *         ROVER_E_LIMIT (more than ROVER_SOLVER_EXPORT_MAX_STATES cell
+ *         states: nothing is written); ROVER_E_IO.
+ */
+ROVER_API int rover_solver_export(const rover_solver *solver, const char *path);
+
 /**
  * @brief The action set a policy decides in.
  * @param policy The policy.

@@ -2,7 +2,10 @@
 #define ROVER_MDP_EXPERIMENTAL
 #include "rover-mdp/solver.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <optional>
 
 #include "capi/capi.hpp"
@@ -205,6 +208,19 @@ int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out)
             else if (!st.spectrometer) a = Action::spectrometer;
         }
         *out = static_cast<int>(a);
+    });
+}
+
+int rover_solver_export(const rover_solver *solver, const char *path) {
+    return guard(__func__, [&] {
+        const rover_solver &s = require(solver, "solver");
+        require(path, "path");
+        const std::string text = export_mdp(*s.model, s.options, ROVER_SOLVER_EXPORT_MAX_STATES);
+        std::FILE *f = std::fopen(path, "wb");
+        if (!f) fail(ROVER_E_IO, std::string("cannot create '") + path + "': " + std::strerror(errno));
+        const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+        const bool closed = std::fclose(f) == 0;
+        if (!ok || !closed) fail(ROVER_E_IO, std::string("cannot write '") + path + "'");
     });
 }
 

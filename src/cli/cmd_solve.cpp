@@ -23,6 +23,7 @@ struct SolveOptions {
     std::string seed = "1";
     std::string memory = "2000";
     std::string out;
+    std::string export_path;
     std::string format = "table";
 };
 
@@ -53,6 +54,9 @@ int run_solve(const SolveOptions &o) {
     rover_solver *raw = nullptr;
     check(rover_solver_create(&raw, model.get(), &opts), "cannot create the solver");
     std::unique_ptr<rover_solver, SolverDeleter> solver(raw);
+    if (!o.export_path.empty()) {
+        check(rover_solver_export(solver.get(), o.export_path.c_str()), "cannot export the MDP");
+    }
     check(rover_solver_run(solver.get(), stderr_is_tty() ? progress_cb : nullptr, nullptr), "the solve failed");
     progress_done();
     double upper = 0, seconds = 0;
@@ -90,6 +94,7 @@ int run_solve(const SolveOptions &o) {
         j["memory_bytes"] = memory;
         j["threads"] = opts.threads;
         j["out"] = o.out.empty() ? ojson(nullptr) : ojson(o.out);
+        j["export"] = o.export_path.empty() ? ojson(nullptr) : ojson(o.export_path);
         out_json(j);
     } else {
         outf("Solver of the %s action set on the %s (fingerprint %s)\n",
@@ -104,6 +109,7 @@ int run_solve(const SolveOptions &o) {
         outf("gap                         %10.3f  (%.2f%% of the upper bound)\n", gap, upper > 0 ? 100.0 * gap / upper : 0.0);
         outf("solve time %.2f s, memory %.1f MB\n", seconds, static_cast<double>(memory) / 1e6);
         if (!o.out.empty()) outf("policy saved to '%s'\n", o.out.c_str());
+        if (!o.export_path.empty()) outf("optimistic MDP exported to '%s'\n", o.export_path.c_str());
     }
     return kExitOk;
 }
@@ -122,6 +128,10 @@ void register_solve(CLI::App &app, Action &action) {
     sub->add_option("--memory-limit", o->memory, "Refuse a grid whose estimate exceeds this many MB (default: 2000)")
         ->type_name("MB");
     sub->add_option("--out", o->out, "Save the greedy policy to FILE (a solver-policy file)")
+        ->type_name("FILE")
+        ->check(NonEmptyFile);
+    sub->add_option("--export", o->export_path,
+                    "Write the grid's optimistic MDP as sparse text (primitive set, coarse grids; docs/solver.md)")
         ->type_name("FILE")
         ->check(NonEmptyFile);
     add_params_option(sub, o->params);

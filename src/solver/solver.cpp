@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <thread>
@@ -499,6 +500,109 @@ Solution solve(const Model &m, const SolverOptions &o) {
         sol.upper = std::max(left, inv);
     }
     return sol;
+}
+
+std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max_states) {
+    if (o.actions != ActionSet::primitive) {
+        fail(ROVER_E_INVALID_ARGUMENT, "the export covers the primitive action set only");
+    }
+    check_options(m, o);
+    const Geometry g = geometry(m, o);
+    const int NS = m.storage_capacity + 1, NL = kPrimitiveLocals;
+    const std::uint64_t cells = static_cast<std::uint64_t>(g.nT) * g.nB * NS;
+    const std::uint64_t nx = cells * NL;
+    if (nx > max_states) {
+        fail(ROVER_E_LIMIT, "the export of this grid has " + std::to_string(nx) + " cell states, more than " +
+                                std::to_string(max_states) + ": export a coarser grid");
+    }
+    const int R = ring_slots(m, g);
+    const ActionSpec leave{m.traverse_time_min, m.traverse_time_min + m.traverse_time_span, 0.0,
+                           m.traverse_energy_rate, 0.0, m.traverse_energy_max};
+    const ActionSpec picture{m.picture_time_min, m.picture_time_min + m.picture_time_span, m.picture_energy, 0.0, 0.0,
+                             m.picture_energy};
+    const ActionSpec spectro{m.spectrometer_time_min, m.spectrometer_time_min + m.spectrometer_time_span,
+                             m.spectrometer_energy, 0.0, 0.0, m.spectrometer_energy};
+    const ActionSpec wait{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0};
+    const double q = m.picture_storage_probability;
+    auto X = [&](int k, int j, int s, int l) {
+        return 1 + ((static_cast<std::uint64_t>(k) * g.nB + j) * NS + s) * NL + static_cast<std::uint64_t>(l);
+    };
+    auto A = [&](int k, int j, int s) { return 1 + nx + (static_cast<std::uint64_t>(k) * g.nB + j) * NS + s; };
+    std::uint64_t next = 1 + nx + cells;  // choice nodes are numbered from here
+    std::string body;
+    char line[160];
+    auto tr = [&](std::uint64_t from, int action, std::uint64_t to, double p, double r) {
+        std::snprintf(line, sizeof line, "T %llu %d %llu %.17g %.17g\n", static_cast<unsigned long long>(from), action,
+                      static_cast<unsigned long long>(to), p, r);
+        body += line;
+    };
+    // A choice node: the block maximum (and the day's end) as the agent's choice.
+    auto choice = [&](const Entry &e, int s2, int l2, bool arrival, double end_reward) {
+        const std::uint64_t y = next++;
+        int a = 0;
+        if (e.end || e.m_hi < 0) tr(y, a++, 0, 1.0, end_reward);
+        if (e.m_hi >= 0) {
+            for (int mc = e.m_lo; mc <= e.m_hi; ++mc) {
+                for (int jj = e.j_lo; jj <= e.j_hi; ++jj) tr(y, a++, arrival ? A(mc, jj, s2) : X(mc, jj, s2, l2), 1.0, 0.0);
+            }
+        }
+        return y;
+    };
+    for (int k = 0; k < g.nT; ++k) {
+        for (int j = 0; j < g.nB; ++j) {
+            const Kernel KL = build_kernel(g, k, j, leave, R), KP = build_kernel(g, k, j, picture, R),
+                         KS = build_kernel(g, k, j, spectro, R), KW = build_kernel(g, k, j, wait, R);
+            for (int s = 0; s < NS; ++s) {
+                for (int l = 0; l < 30; ++l) tr(A(k, j, s), 0, X(k, j, s, l), 1.0 / 30.0, 0.0);
+                for (int l = 0; l < NL; ++l) {
+                    const int i = l % 10, pg = l / 30, d = (l / 10) % 3, p = l / 60, g1 = (l / 30) % 2;
+                    const double de = i * m.reward[pg / 2][pg % 2];
+                    const std::uint64_t x = X(k, j, s, l);
+                    int a = 0;
+                    auto waits = [&] {
+                        const int act = a++;
+                        for (const Entry &e : KW.entries) tr(x, act, choice(e, s, l, false, de), e.p, 0.0);
+                    };
+                    if (KL.affordable) {
+                        const int act = a++;
+                        for (const Entry &e : KL.entries) tr(x, act, choice(e, s, 0, true, 0.0), e.p, de);
+                    }
+                    if (KL.unaffordable) waits();
+                    if (s > 0 && KP.affordable) {
+                        const int act = a++;
+                        const int lp = l + (p < 2 ? 60 : 0);
+                        for (const Entry &e : KP.entries) {
+                            tr(x, act, choice(e, s, lp, false, de), e.p * (1.0 - q), 0.0);
+                            tr(x, act, choice(e, s - 1, lp, false, de), e.p * q, 0.0);
+                        }
+                    }
+                    if (s == 0 || KP.unaffordable) waits();
+                    if (KS.affordable) {
+                        const int act = a++;
+                        const double ps = m.spectrometer_success[d];
+                        for (const Entry &e : KS.entries) {
+                            tr(x, act, choice(e, s, g1 ? l : l + 30, false, de), e.p * ps, 0.0);
+                            tr(x, act, choice(e, s, l, false, de), e.p * (1.0 - ps), 0.0);
+                        }
+                    }
+                    if (KS.unaffordable) waits();
+                    waits();
+                }
+            }
+        }
+    }
+    const int j0 = std::clamp(static_cast<int>(std::floor(m.battery_initial / g.a)), 0, g.nB - 1);
+    std::string head = "# rover-mdp optimistic MDP of the primitive action set (docs/solver.md, \"The exported MDP\")\n";
+    head += "format rover-mdp/optimistic-mdp 1\n";
+    std::snprintf(line, sizeof line, "grid %.17g %.17g %d %d %d\n", g.h, g.a, g.nT, g.nB, NS);
+    head += line;
+    std::snprintf(line, sizeof line, "states %llu\nterminal 0\nstart %llu\narrivals %llu %llu\n",
+                  static_cast<unsigned long long>(next),
+                  static_cast<unsigned long long>(X(g.nT - 1, j0, m.storage_capacity,
+                                                    primitive_local(0, 0, m.start_difficulty, m.start_importance))),
+                  static_cast<unsigned long long>(1 + nx), static_cast<unsigned long long>(cells));
+    head += line;
+    return head + body;
 }
 
 }  // namespace rover

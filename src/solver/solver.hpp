@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "sim/model.hpp"
@@ -74,5 +75,10 @@ std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o);
 // Throws ROVER_E_LIMIT (with the estimate) before allocating when the
 // estimate exceeds o.memory_limit, ROVER_E_CANCELLED when progress says stop.
 Solution solve(const Model &m, const SolverOptions &o);
+
+// The optimistic MDP whose value iteration gives exactly the primitive
+// solve's values (docs/solver.md, "The exported MDP"), as sparse text.
+// Throws ROVER_E_LIMIT when it would have more than max_states cell states.
+std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max_states);
 
 }  // namespace rover

@@ -90,6 +90,14 @@ static void test_refusals(void **state) {
     rover_policy *p = NULL;
     EXPECT_ERROR(rover_solver_upper(s, &u), ROVER_E_STATE, "not run");
     EXPECT_ERROR(rover_solver_policy(s, &p), ROVER_E_STATE, "not run");
+    /* The default grid is far too large to export; nothing is written. */
+    char dir[512], path[600];
+    test_mkdtemp(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/mdp.txt", dir);
+    EXPECT_ERROR(rover_solver_export(s, path), ROVER_E_LIMIT, "coarser");
+    assert_int_equal(test_dir_entries(dir), 0);
+    EXPECT_ERROR(rover_solver_export(s, NULL), ROVER_E_INVALID_ARGUMENT, "path");
+    test_rmdir(dir);
     rover_solver_destroy(s);
     rover_solver_destroy(NULL);
     rover_model_destroy(m);

@@ -494,6 +494,15 @@ def group_solve():
     fails(1, ["solve", "--time-step", "0.001", "--battery-step", "0.001"], "MB", "coarser")
     fails(1, ["solve", "--time-step", "0.1", "--battery-step", "0.4", "--memory-limit", "1"], "MB")
     fails(2, ["solve", "--memory-limit", "0"], "--memory-limit")
+    # the export: a coarse grid's MDP, refused for the macro set and for a fine grid
+    path = os.path.join(WORK, "mdp.txt")
+    j = ok_json("solve", "--time-step", "0.1", "--battery-step", "5", "--episodes", "10", "--params",
+                write("small.json", '{"day_length": 1, "storage_capacity": 1}'), "--export", path)
+    with open(path) as f:
+        head = [next(f) for _ in range(6)]
+    check(head[1].startswith("format rover-mdp/optimistic-mdp 1") and j.get("export") == path, f"solve --export: {head}")
+    fails(1, ["solve", "--actions", "macro", "--time-step", "0.1", "--battery-step", "5", "--export", path], "primitive")
+    fails(1, ["solve", "--export", path], "coarser")
 
 
 GROUPS = {"help": group_help, "success": group_success, "json": group_json, "errors": group_errors,

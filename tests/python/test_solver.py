@@ -98,3 +98,64 @@ def test_threads_identical(model):
     assert a.upper == b.upper
     assert np.array_equal(a.value(), b.value())
     assert np.array_equal(a.policy_table(), b.policy_table())
+
+
+def _value_iteration(path):
+    """An independent value iteration of an exported MDP (docs/solver.md)."""
+    meta = {}
+    src, act, dst, prob, rew = [], [], [], [], []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#"):
+                continue
+            parts = line.split()
+            if parts[0] == "T":
+                src.append(int(parts[1]))
+                act.append(int(parts[2]))
+                dst.append(int(parts[3]))
+                prob.append(float(parts[4]))
+                rew.append(float(parts[5]))
+            else:
+                meta[parts[0]] = parts[1:]
+    n = int(meta["states"][0])
+    src, act, dst = np.array(src), np.array(act), np.array(dst)
+    prob, rew = np.array(prob), np.array(rew)
+    # (state, action) pairs, numbered in order of appearance
+    key = src * 64 + act
+    pairs, pair_of = np.unique(key, return_inverse=True)
+    pair_state = pairs // 64
+    V = np.zeros(n)
+    for _ in range(100000):
+        q = np.zeros(len(pairs))
+        np.add.at(q, pair_of, prob * (rew + V[dst]))
+        new = np.full(n, -np.inf)
+        np.maximum.at(new, pair_state, q)
+        new[np.isinf(new)] = 0.0  # states without actions (the terminal) are worth 0
+        if np.array_equal(new, V):
+            break
+        V = new
+    return meta, V
+
+
+def test_export_matches_value_iteration(tmp_path):
+    # A small model keeps the file small: one hour, one storage unit, 2 battery cells.
+    m = rm.Model()
+    m["day_length"] = 1.0
+    m["storage_capacity"] = 1
+    s = rm.Solver(m, actions="primitive", time_step=0.1, battery_step=5.0)
+    s.run()
+    path = tmp_path / "mdp.txt"
+    s.export(path)
+    meta, V = _value_iteration(path)
+    assert meta["format"] == ["rover-mdp/optimistic-mdp", "1"]
+    start = int(meta["start"][0])
+    assert abs(V[start] - s.upper) <= 1e-9 * max(1.0, abs(s.upper))
+    first, count = (int(x) for x in meta["arrivals"])
+    W = s.value().reshape(-1)
+    assert count == W.size
+    assert np.max(np.abs(V[first:first + count] - W)) <= 1e-9 * max(1.0, W.max())
+    assert s.upper > 0
+    with pytest.raises(rm.InvalidArgument):
+        rm.Solver(m, actions="macro", time_step=0.1, battery_step=5.0).export(tmp_path / "macro.txt")
+    with pytest.raises(rm.LimitError):
+        rm.Solver(rm.Model(), actions="primitive").export(tmp_path / "big.txt")

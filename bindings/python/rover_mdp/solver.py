@@ -14,7 +14,7 @@ experimental family stays out of the stable binding's table.
 """
 
 from ctypes import CFUNCTYPE, POINTER, Structure, byref, c_double, c_int, c_size_t, c_uint, c_uint8, c_uint32
-from ctypes import c_uint64, c_void_p
+from ctypes import c_char_p, c_uint64, c_void_p
 
 from . import _lib
 from ._lib import check, lib
@@ -56,6 +56,7 @@ _PROTOTYPES = {
     "rover_solver_value": (c_int, [c_void_p, POINTER(c_double), c_size_t]),
     "rover_solver_policy_table": (c_int, [c_void_p, POINTER(c_uint8), c_size_t]),
     "rover_solver_stats": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint64)]),
+    "rover_solver_export": (c_int, [c_void_p, c_char_p]),
     "rover_policy_act": (c_int, [c_void_p, c_void_p, POINTER(c_int)]),
     "rover_policy_action_set": (c_int, [c_void_p, POINTER(c_int)]),
     "rover_policy_solver_grid": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint32), POINTER(c_double)]),
@@ -206,6 +207,10 @@ class Solver:
         check(lib.rover_solver_value(self._handle(), buf, n))
         flat = list(buf)
         return [[flat[(k * nb + j) * ns:(k * nb + j + 1) * ns] for j in range(nb)] for k in range(nt)]
+
+    def export(self, path):
+        """Write the grid's optimistic MDP as sparse text (primitive set; docs/solver.md)."""
+        check(lib.rover_solver_export(self._handle(), _lib.fspath(path)))
 
     def policy_table(self):
         """The greedy policy, per cell and local state. Primitive: a rover
