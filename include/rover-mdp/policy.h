@@ -238,7 +238,9 @@ ROVER_API int rover_policy_abstraction(const rover_policy *policy, rover_abstrac
  * @brief Save a threshold or tabular policy as versioned JSON, atomically.
  *
  * The file records the format version, the abstraction and the fingerprint
- * of @p model (see docs/formats.md).
+ * of @p model (see docs/formats.md). A solver policy (kind 3, from the
+ * experimental rover-mdp/solver.h) is saved in the solver-policy format of
+ * docs/solver.md, which rover_policy_load() reads too.
  * @param policy The policy.
  * @param model The model the policy is meant for.
  * @param path Destination path.
