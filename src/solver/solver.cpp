@@ -317,8 +317,14 @@ Solution solve(const Model &m, const SolverOptions &o) {
             const std::vector<double> W_old(Wk, Wk + per_slice);
             std::vector<double> LW_old(prim ? 0 : per_slice);
             if (!prim) std::copy(LWk, LWk + per_slice, LW_old.begin());
-            parallel_blocks(static_cast<std::uint64_t>(g.nB), threads, [&](std::uint64_t jb) {
-                const int j = static_cast<int>(jb);
+            // Inside the solar window the battery does not matter: every
+            // battery cell of the slice has the same kernel (always
+            // affordable, battery full after the action) and so the same
+            // values, bit for bit. The top cell is computed and copied.
+            const bool in_window = g.lo(k) >= g.wl + g.eps && g.hi(k) <= g.wh - g.eps;
+            const int first = in_window ? g.nB - 1 : 0;
+            parallel_blocks(static_cast<std::uint64_t>(g.nB - first), threads, [&](std::uint64_t jb) {
+                const int j = first + static_cast<int>(jb);
                 const auto &KN = kernels[j];
                 const Kernel &KL = KN[0], &KP = KN[1], &KS = KN[2], &KW = KN[3];
                 std::vector<double> Ms(static_cast<std::size_t>(NS) * NL), Qw(NL), Qp(NL), Qs(NL), tmp(NL);
@@ -479,6 +485,21 @@ Solution solve(const Model &m, const SolverOptions &o) {
                     }
                 }
             });
+            for (int j = 0; j < first; ++j) {
+                const std::size_t top = static_cast<std::size_t>(g.nB - 1);
+                std::copy_n(scratch.begin() + static_cast<std::ptrdiff_t>(top * NS * NL), NS * NL,
+                            scratch.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS * NL));
+                std::copy_n(W_new.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
+                            W_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
+                std::copy_n(CL.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
+                            CL.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
+                if (!prim) {
+                    std::copy_n(LW_new.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
+                                LW_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
+                }
+                std::uint8_t *pol = sol.policy.data() + static_cast<std::size_t>(k) * per_slice * NC;
+                std::copy_n(pol + top * NS * NC, NS * NC, pol + static_cast<std::size_t>(j) * NS * NC);
+            }
             std::copy(scratch.begin(), scratch.end(), Uk);
             std::copy(W_new.begin(), W_new.end(), Wk);
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
