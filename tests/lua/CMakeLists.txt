@@ -44,3 +44,12 @@ if(ROVER_LUA51)
 else()
   message(STATUS "rover-mdp: lua5.1 not found; the plain-Lua message is not tested")
 endif()
+
+# The solver's binding (experimental tier).
+add_test(NAME lua-solver
+  COMMAND "${ROVER_LUAJIT}" "${CMAKE_CURRENT_SOURCE_DIR}/test_solver.lua")
+set_tests_properties(lua-solver PROPERTIES
+  ENVIRONMENT "${_lua_env}"
+  TIMEOUT 300
+  LABELS "lua"
+  FAIL_REGULAR_EXPRESSION "${_lua_fail}")

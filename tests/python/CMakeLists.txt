@@ -157,6 +157,12 @@ if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
     TIMEOUT 300
     LABELS "python;example")
 endif()
+add_test(NAME python-example-solver-plots
+  COMMAND "${ROVER_PYTHON}" "${_examples}/solver_plots.py" "${CMAKE_CURRENT_BINARY_DIR}/solver-plots" --quick)
+set_tests_properties(python-example-solver-plots PROPERTIES
+  ENVIRONMENT "${_py_env}"
+  TIMEOUT 300
+  LABELS "python;example")
 
 # The C side of the evaluation benchmark, and a smoke run of the benchmark
 # script (tiny sizes: it checks that the script works, it measures nothing).

@@ -23,6 +23,7 @@ from .learner import Learner, Progress
 from .model import Model, ParamInfo, param_info
 from .policies import Abstraction, CallbackPolicy, Policy, TabularPolicy, ThresholdPolicy, load_policy
 from .simulator import OBS_NAMES, Action, Choice, Difficulty, Observation, Simulator, SimulatorState
+from .solver import Solver
 from .env import AUTORESET_NEXT_STEP, HAVE_GYMNASIUM, RoverEnv, RoverVectorEnv
 from .errors import (
     CallbackError,
