@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <type_traits>
 
 #include "model/error.hpp"
 
@@ -16,34 +17,10 @@ namespace {
 // Defaults are the calibrated values documented in docs/model.md; the
 // calibration that produced them is `rover-mdp calibrate`.
 const std::array<ParamInfo, kParamCount> kTable = {{
-    {"day_length", "h", 1.0, 1000.0, false, 12.0, "length of the day between two communications"},
-    {"battery_capacity", "Ah", 0.1, 1000.0, false, 10.0, "battery capacity; the charge during the solar window"},
-    {"battery_initial", "Ah", 0.0, 1000.0, false, 9.56, "battery charge at the start of the day"},
-    {"storage_capacity", "M", 0.0, 64.0, true, 4.0, "free data storage at the start of the day, in units of 1 M"},
-    {"picture_time_min", "h", 1e-3, 24.0, false, 0.153, "shortest duration of a picture"},
-    {"picture_time_max", "h", 1e-3, 24.0, false, 0.242, "longest duration of a picture"},
-    {"picture_energy", "Ah", 0.0, 1000.0, false, 0.0474, "battery used by a picture"},
-    {"picture_storage_probability", "1", 0.0, 1.0, false, 0.394, "probability that a picture fills one unit of storage"},
-    {"spectrometer_time_min", "h", 1e-3, 24.0, false, 0.107, "shortest duration of a spectrometer run"},
-    {"spectrometer_time_max", "h", 1e-3, 24.0, false, 0.227, "longest duration of a spectrometer run"},
-    {"spectrometer_energy", "Ah", 0.0, 1000.0, false, 0.247, "battery used by a spectrometer run"},
-    {"spectrometer_success_easy", "1", 0.0, 1.0, false, 0.918, "probability that a run gives satisfactory data at an easy site"},
-    {"spectrometer_success_medium", "1", 0.0, 1.0, false, 0.676, "probability that a run gives satisfactory data at a medium site"},
-    {"spectrometer_success_hard", "1", 0.0, 1.0, false, 0.32, "probability that a run gives satisfactory data at a hard site"},
-    {"wait_time", "h", 1e-3, 24.0, false, 0.25, "duration of one wait"},
-    {"wait_recharge_rate", "Ah/h", 0.0, 1000.0, false, 0.0931, "charging rate while waiting outside the solar window"},
-    {"traverse_time_min", "h", 1e-3, 24.0, false, 0.152, "shortest traversal to the next site"},
-    {"traverse_time_max", "h", 1e-3, 24.0, false, 0.179, "longest traversal to the next site"},
-    {"traverse_energy_rate", "Ah/h", 0.0, 1000.0, false, 14.8, "battery used per hour of driving"},
-    {"reward_pictures0_spectrometer0", "1", 0.0, 1000.0, false, 0.0, "f(0 pictures, no spectrometer data)"},
-    {"reward_pictures1_spectrometer0", "1", 0.0, 1000.0, false, 0.541, "f(1 picture, no spectrometer data)"},
-    {"reward_pictures2_spectrometer0", "1", 0.0, 1000.0, false, 1.082, "f(2 pictures, no spectrometer data)"},
-    {"reward_pictures0_spectrometer1", "1", 0.0, 1000.0, false, 1.93, "f(0 pictures, spectrometer data)"},
-    {"reward_pictures1_spectrometer1", "1", 0.0, 1000.0, false, 2.471, "f(1 picture, spectrometer data)"},
-    {"reward_pictures2_spectrometer1", "1", 0.0, 1000.0, false, 3.012, "f(2 pictures, spectrometer data)"},
-    {"start_importance", "1", 0.0, 9.0, true, 0.0, "importance of the site where the day starts"},
-    {"start_difficulty", "1", 0.0, 2.0, true, 0.0, "difficulty of the site where the day starts (0 easy, 1 medium, 2 hard)"},
-    {"investigate_max_spectrometer_runs", "1", 0.0, 1000.0, true, 0.0, "spectrometer runs the investigate macro makes at most (0: no limit)"},
+#define ROVER_PARAM_INFO(field, unit, min, max, kind, def, doc) \
+    {#field, unit, min, max, std::is_same_v<Param##kind, int>, def, doc},
+    ROVER_PARAMS(ROVER_PARAM_INFO)
+#undef ROVER_PARAM_INFO
 }};
 
 void check_order(const std::array<double, kParamCount> &v, P lo, P hi) {
@@ -122,6 +99,14 @@ void Params::validate(const std::array<double, kParamCount> &v) {
                  " Ah must not exceed battery_capacity = " +
                  format_double(v[static_cast<std::size_t>(P::battery_capacity)]) + " Ah (the rover could never leave a site)");
     }
+}
+
+ParamFields Params::fields() const {
+    ParamFields f;
+#define ROVER_PARAM_GET(field, unit, min, max, kind, def, doc) f.field = static_cast<Param##kind>(get(P::field));
+    ROVER_PARAMS(ROVER_PARAM_GET)
+#undef ROVER_PARAM_GET
+    return f;
 }
 
 Params Params::from_values(const std::array<double, kParamCount> &v) {

@@ -7,39 +7,16 @@
 #include <string>
 #include <string_view>
 
+#include "model/params_list.hpp"
+
 namespace rover {
 
-// Index of every parameter; the order is the order of the JSON dump and of
-// the fingerprint, so append new parameters at the end.
+// Index of every parameter, in the order of the list (params_list.hpp),
+// which is the order of the JSON dump and of the fingerprint.
 enum class P : std::size_t {
-    day_length,
-    battery_capacity,
-    battery_initial,
-    storage_capacity,
-    picture_time_min,
-    picture_time_max,
-    picture_energy,
-    picture_storage_probability,
-    spectrometer_time_min,
-    spectrometer_time_max,
-    spectrometer_energy,
-    spectrometer_success_easy,
-    spectrometer_success_medium,
-    spectrometer_success_hard,
-    wait_time,
-    wait_recharge_rate,
-    traverse_time_min,
-    traverse_time_max,
-    traverse_energy_rate,
-    reward_pictures0_spectrometer0,
-    reward_pictures1_spectrometer0,
-    reward_pictures2_spectrometer0,
-    reward_pictures0_spectrometer1,
-    reward_pictures1_spectrometer1,
-    reward_pictures2_spectrometer1,
-    start_importance,
-    start_difficulty,
-    investigate_max_spectrometer_runs,
+#define ROVER_PARAM_ENUM(field, unit, min, max, kind, def, doc) field,
+    ROVER_PARAMS(ROVER_PARAM_ENUM)
+#undef ROVER_PARAM_ENUM
     count_
 };
 
@@ -56,6 +33,19 @@ struct ParamInfo {
 };
 
 const std::array<ParamInfo, kParamCount> &param_table();
+
+// The C++ type of a parameter of kind REAL or INTEGER in ParamFields.
+using ParamREAL = double;
+using ParamINTEGER = int;
+
+// Every parameter as a named field of its own type, generated from the list:
+// the raw inputs the simulator reads (sim/model.hpp derives from this), so a
+// new parameter is usable as model.<field> without further declarations.
+struct ParamFields {
+#define ROVER_PARAM_FIELD(field, unit, min, max, kind, def, doc) Param##kind field;
+    ROVER_PARAMS(ROVER_PARAM_FIELD)
+#undef ROVER_PARAM_FIELD
+};
 
 // Index of a parameter by name; kParamCount when unknown.
 std::size_t param_index(std::string_view name);
@@ -79,6 +69,10 @@ public:
     static Params from_values(const std::array<double, kParamCount> &v);
 
     std::uint64_t fingerprint() const;
+
+    // The values as named fields (integers converted to int: validation
+    // guarantees they are integers within int's range).
+    ParamFields fields() const;
 
     bool operator==(const Params &o) const { return v_ == o.v_; }
 

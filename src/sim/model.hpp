@@ -8,25 +8,21 @@
 
 namespace rover {
 
-struct Model {
+// Every parameter of the list (model/params_list.hpp) is a field inherited
+// from ParamFields, under its own name (m.day_length, m.picture_energy, ...);
+// the members below are only what is computed from them.
+struct Model : ParamFields {
     explicit Model(const Params &p);
 
     Params params;
 
-    double day_length;
     double window_low;   // time remaining at which the solar window ends (L/3)
     double window_high;  // time remaining at which it starts (2L/3)
-    double battery_capacity;
-    double battery_initial;
-    int storage_capacity;
-
-    double picture_time_min, picture_time_span, picture_energy, picture_storage_probability;
-    double spectrometer_time_min, spectrometer_time_span, spectrometer_energy;
-    double spectrometer_success[3];
-    double wait_time, wait_recharge_rate;
-    double traverse_time_min, traverse_time_span, traverse_energy_rate, traverse_energy_max;
+    double picture_time_span;
+    double spectrometer_time_span;
+    double spectrometer_success[3];  // by difficulty
+    double traverse_time_span, traverse_energy_max;
     double reward[3][2];  // f(pictures, spectrometer)
-    int start_importance, start_difficulty;
     int max_spectrometer_runs;  // 0: unlimited
 };
 

@@ -2,5 +2,14 @@
 # pages in docs/ with the library.
 add_test(NAME docs.model_defaults
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_model_doc.py
-          $<TARGET_FILE:rover-mdp> ${PROJECT_SOURCE_DIR}/docs/model.md)
+          $<TARGET_FILE:rover-mdp> ${PROJECT_SOURCE_DIR}/docs/model.md
+          ${PROJECT_SOURCE_DIR}/src/model/params_list.hpp)
 set_tests_properties(docs.model_defaults PROPERTIES LABELS "docs")
+
+# The check above must be able to fail: hand-edited copies of the table.
+add_test(NAME docs.model_defaults_refuses_edits
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_model_doc_fails.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/check_model_doc.py
+          $<TARGET_FILE:rover-mdp> ${PROJECT_SOURCE_DIR}/docs/model.md
+          ${PROJECT_SOURCE_DIR}/src/model/params_list.hpp)
+set_tests_properties(docs.model_defaults_refuses_edits PROPERTIES LABELS "docs")
