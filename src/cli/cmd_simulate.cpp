@@ -138,6 +138,15 @@ int run_simulate(const SimulateOptions &o) {
                  "diff.", "choice", "reward", "total");
         }
     }
+    // The affordability rule of a drive (docs/model.md), with the library's
+    // own double operations so that the result is the library's.
+    const double day = model_param(model.get(), "day_length");
+    const double window_low = day / 3.0, window_high = 2.0 * day / 3.0;
+    const double drive_energy =
+        model_param(model.get(), "traverse_energy_rate") * model_param(model.get(), "traverse_time_max");
+    auto can_drive = [&](const Obs &s) {
+        return (s.time() <= window_high && s.time() >= window_low) || s.battery() >= drive_energy;
+    };
     ojson decisions = ojson::array();
     std::uint64_t n = 0;
     auto step_header = [&] {
@@ -231,8 +240,15 @@ int run_simulate(const SimulateOptions &o) {
         while (step_count(sim.get()) < target) {
             if (is_done(sim.get())) disagree(strf("(decision %llu: the day ended before the leave's last step)", ull(n)));
             const bool last = step_count(sim.get()) + 1 == target;
-            do_step(ROVER_ACTION_LEAVE, last ? "leave: drive to the next site"
-                                             : "leave: battery too low to drive, waits");
+            // Every step but the last is a wait; the last one drives, unless
+            // the day ends during a wait first. Which one it is follows from
+            // the affordability rule, checked against the step counts.
+            const bool drives = can_drive(observe(sim.get()));
+            if (drives != last && !(last && is_done(ref.get()))) {
+                disagree(strf("(decision %llu: the affordability of the drive)", ull(n)));
+            }
+            do_step(ROVER_ACTION_LEAVE, drives ? "leave: drive to the next site"
+                                               : "leave: battery too low to drive, waits");
         }
         if (!(observe(sim.get()) == observe(ref.get())) || is_done(sim.get()) != is_done(ref.get()) ||
             total_reward(sim.get()) != total_reward(ref.get())) {

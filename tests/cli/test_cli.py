@@ -269,6 +269,34 @@ def group_simulate():
     check(e.get("mean") == s.get("total_reward"), "evaluate of 1 episode != simulate of episode 0")
     out = ok("simulate", "--threshold", "3", "--primitive")
     check("investigate: picture" in out and "leave: drive" in out, "simulate --primitive: no macro steps visible")
+    # The label of each step of a leave says what the step did: a wait
+    # lasts wait_time and, outside the solar window, does not lose charge;
+    # a drive lasts a traversal time and loses charge. That also holds for
+    # the step the day ends in.
+    wait_time = json.loads(ok("params", "show"))["wait_time"]
+    day_ending_waits = 0
+    for threshold in ("9", "0"):
+        for episode in range(4):
+            b = ok_json("simulate", "--threshold", threshold, "--episode", str(episode), "--primitive")
+            for d in b.get("decisions", []):
+                before = d["state"]
+                for st in d.get("steps", []):
+                    after = st["state"]
+                    if st["action"] == "leave":
+                        waits = "waits" in st["label"]
+                        where = f"simulate --threshold {threshold} --episode {episode} step {st['step']}"
+                        if after["time"] > 0:
+                            lasted_wait = abs(before["time"] - after["time"] - wait_time) < 1e-9
+                            check(waits == lasted_wait, f"{where}: label {st['label']!r} but lasted "
+                                                        f"{before['time'] - after['time']} h")
+                        else:
+                            # the day ends in the afternoon, outside the window
+                            check(waits == (after["battery"] >= before["battery"]),
+                                  f"{where}: label {st['label']!r} of the last step, battery "
+                                  f"{before['battery']} -> {after['battery']}")
+                            day_ending_waits += waits
+                    before = after
+    check(day_ending_waits > 0, "simulate --primitive: no day ending inside a leave's wait among the episodes tried")
 
 
 def group_errors():
