@@ -55,7 +55,8 @@ unsigned worker_count(std::uint32_t threads) {
 
 Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index) {
     rover_abstraction *a = nullptr;
-    check(rover_abstraction_create(&a, model, s.time_bins, 1, 1, 1), "cannot create the abstraction");
+    check(rover_abstraction_create(&a, model, s.time_bins, s.battery_bins, s.storage_bins, s.difficulty_bins),
+          "cannot create the abstraction");
     Abstraction abstraction(a);
     rover_learner *l = nullptr;
     check(rover_learner_create(&l, model, abstraction.get(), s.seed), "cannot create the learner");
@@ -119,10 +120,52 @@ struct LearnOptions {
     std::string alpha = "0.01";
     std::string epsilon = "0.3";
     std::string time_bins = "6";
+    bool time_bins_given = false;
+    std::string abstraction;
+    bool abstraction_given = false;
     std::string initial_q = "0";
     std::string seed = "1";
     std::string format = "table";
 };
+
+// --abstraction time=T,battery=B,storage=S,difficulty=D: any subset, each
+// key once, in any order; the keys not given keep their defaults (6 time
+// bins or --time-bins, no other bins). Bounds that depend on the model
+// (storage) are checked here too, so that every bad spec is a usage error.
+void parse_abstraction(const std::string &text, bool time_bins_given, const rover_model *model, LearnSettings &s) {
+    const std::string opt = "--abstraction";
+    const std::string form = " (expected KEY=N[,KEY=N...] with KEY one of time, battery, storage, difficulty)";
+    if (text.empty()) throw UsageError(opt + ": empty specification" + form);
+    const int storage_capacity = static_cast<int>(model_param(model, "storage_capacity"));
+    std::vector<std::string> seen;
+    for (const std::string &item : split_list(text)) {
+        const std::size_t eq = item.find('=');
+        if (item.empty() || eq == std::string::npos || eq == 0) {
+            throw UsageError(opt + ": '" + item + "' is not KEY=N" + form);
+        }
+        const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+        if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+            throw UsageError(opt + ": '" + key + "' is given twice");
+        }
+        seen.push_back(key);
+        const std::string what = opt + " " + key;
+        if (key == "time") {
+            if (time_bins_given) throw UsageError(opt + ": time= and --time-bins both give the time bins; give one");
+            s.time_bins = static_cast<std::uint32_t>(parse_uint(what, value, 1, ROVER_MAX_BINS));
+        } else if (key == "battery") {
+            s.battery_bins = static_cast<std::uint32_t>(parse_uint(what, value, 1, ROVER_MAX_BINS));
+        } else if (key == "storage") {
+            // Storage bins split the values 0..storage_capacity: at most one bin per value.
+            s.storage_bins = static_cast<std::uint32_t>(
+                parse_uint(what, value, 1, static_cast<std::uint64_t>(storage_capacity) + 1));
+        } else if (key == "difficulty") {
+            s.difficulty_bins = static_cast<std::uint32_t>(parse_uint(what, value, 1, 3));
+            if (s.difficulty_bins == 2) throw UsageError(what + ": 2 bins are not allowed (1: not binned, 3: one per difficulty)");
+        } else {
+            throw UsageError(opt + ": unknown key '" + key + "'" + form);
+        }
+    }
+}
 
 int run_learn(const LearnOptions &o) {
     LearnSettings s;
@@ -135,6 +178,7 @@ int run_learn(const LearnOptions &o) {
     const std::string format = parse_format(o.format, {"table", "json"});
     if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
     Model model = load_model(o.params);
+    if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
 
     LearnProgress progress;
     progress.label = "learning";
@@ -160,6 +204,9 @@ int run_learn(const LearnOptions &o) {
         j["epsilon"] = s.epsilon;
         j["initial_q"] = s.initial_q;
         j["time_bins"] = s.time_bins;
+        j["battery_bins"] = s.battery_bins;
+        j["storage_bins"] = s.storage_bins;
+        j["difficulty_bins"] = s.difficulty_bins;
         j["states"] = states;
         j["model_fingerprint"] = model_fingerprint_hex(model.get());
         j["thresholds_per_time_bin"] = th;
@@ -168,8 +215,14 @@ int run_learn(const LearnOptions &o) {
         outf("learned %llu episodes (seed %llu, alpha %g, epsilon %g, initial Q %g)\n",
              static_cast<unsigned long long>(s.episodes), static_cast<unsigned long long>(s.seed), s.alpha, s.epsilon,
              s.initial_q);
-        outf("abstraction: %u time bins x %d importance values = %zu states\n", s.time_bins, ROVER_IMPORTANCE_LEVELS,
-             states);
+        if (s.battery_bins == 1 && s.storage_bins == 1 && s.difficulty_bins == 1) {
+            outf("abstraction: %u time bins x %d importance values = %zu states\n", s.time_bins, ROVER_IMPORTANCE_LEVELS,
+                 states);
+        } else {
+            outf("abstraction: %u time x %u battery x %u storage x %u difficulty bins x %d importance values = %zu "
+                 "states\n",
+                 s.time_bins, s.battery_bins, s.storage_bins, s.difficulty_bins, ROVER_IMPORTANCE_LEVELS, states);
+        }
         outf("thresholds per time bin (bin 0 = start of the day): %s\n", join(th).c_str());
         outf("saved to %s\n", o.out.c_str());
     }
@@ -190,15 +243,24 @@ void register_learn(CLI::App &app, Action &action) {
     sub->add_option("--alpha", o->alpha, "Learning rate, in (0, 1] (default: " + o->alpha + ")")->type_name("X");
     sub->add_option("--epsilon", o->epsilon, "Exploration probability, in [0, 1] (default: " + o->epsilon + ")")
         ->type_name("X");
-    sub->add_option("--time-bins", o->time_bins,
-                    "Time bins of the abstraction, 1 to " + std::to_string(ROVER_MAX_BINS) + " (default: " +
-                        o->time_bins + "; x 10 importance values)")
-        ->type_name("N");
+    CLI::Option *time_bins = sub->add_option("--time-bins", o->time_bins,
+                                             "Time bins of the abstraction, 1 to " + std::to_string(ROVER_MAX_BINS) +
+                                                 " (default: " + o->time_bins + "; x 10 importance values)")
+                                 ->type_name("N");
+    CLI::Option *abstraction =
+        sub->add_option("--abstraction", o->abstraction,
+                        "Abstraction bins, any subset of time=T,battery=B,storage=S,difficulty=D (default: time=" +
+                            o->time_bins + " or --time-bins, the others 1: not binned; difficulty 1 or 3)")
+            ->type_name("SPEC");
     sub->add_option("--initial-q", o->initial_q, "Initial value of every Q entry, finite (default: " + o->initial_q + ")")
         ->type_name("X");
     add_seed_option(sub, o->seed, "; learning episode k uses the stream (seed, k)");
     add_format_option(sub, o->format, {"table", "json"});
-    sub->callback([o, &action] { action = [o] { return run_learn(*o); }; });
+    sub->callback([o, time_bins, abstraction, &action] {
+        o->time_bins_given = time_bins->count() > 0;
+        o->abstraction_given = abstraction->count() > 0;
+        action = [o] { return run_learn(*o); };
+    });
 }
 
 }  // namespace rover_cli

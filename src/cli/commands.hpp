@@ -52,14 +52,16 @@ struct LearnSettings {
     double initial_q = 0.0;
     std::uint32_t time_bins = 6;
     std::uint64_t seed = 1;
+    // The other factors of the abstraction (rover_abstraction_create); 1: not binned.
+    std::uint32_t battery_bins = 1, storage_bins = 1, difficulty_bins = 1;
 };
 
 // Shared progress of one or several learners running at once (shown on a
 // terminal only).
 struct LearnProgress;
 
-// Creates a learner with the paper's abstraction (time_bins x 10
-// importance), applies the settings and runs it.
+// Creates a learner with the abstraction of the settings (the paper's:
+// time_bins x 10 importance, no other bins), applies them and runs it.
 Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index);
 
 // Runs one learner per seed, up to `workers` at a time on their own threads

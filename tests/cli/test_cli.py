@@ -226,6 +226,22 @@ def group_json():
     l = ok_json("learn", "--out", os.path.join(WORK, "l2.json"), "--episodes", "20000", "--time-bins", "4")
     keys(l, ["out", "episodes", "seed", "alpha", "epsilon", "initial_q", "time_bins", "states", "thresholds_per_time_bin"], "learn json")
     check(l.get("states") == 40 and len(l.get("thresholds_per_time_bin", [])) == 4, "learn json: 4 time bins = 40 states")
+    # --abstraction: time=4 is --time-bins 4 (the same learner file, byte for byte); the other bins multiply
+    a4 = ok_json("learn", "--out", os.path.join(WORK, "a4.json"), "--episodes", "20000", "--abstraction", "time=4")
+    check(a4.get("states") == 40, "learn --abstraction time=4: 40 states")
+    check(open(os.path.join(WORK, "a4.json"), "rb").read() == open(os.path.join(WORK, "l2.json"), "rb").read(),
+          "learn --abstraction time=4 and --time-bins 4 write different learner files")
+    for extra, bins, states in (
+            (["--abstraction", "battery=3,time=2"], (2, 3, 1, 1), 60),
+            (["--time-bins", "2", "--abstraction", "storage=5,difficulty=3"], (2, 1, 5, 3), 300),
+            (["--abstraction", "difficulty=1"], (6, 1, 1, 1), 60)):
+        path_a = os.path.join(WORK, "abst.json")
+        la = ok_json("learn", "--out", path_a, "--episodes", "2000", *extra)
+        got = tuple(la.get(k) for k in ("time_bins", "battery_bins", "storage_bins", "difficulty_bins"))
+        check(got == bins and la.get("states") == states, f"learn {' '.join(extra)}: bins {got}, {la.get('states')} states")
+        pa = ok_json("policy", "show", path_a)
+        got = tuple(pa.get(k) for k in ("time_bins", "battery_bins", "storage_bins", "difficulty_bins"))
+        check(got == bins and pa.get("states") == states, f"policy show of learn {' '.join(extra)}: bins {got}")
 
     p = ok_json("policy", "show", path)
     keys(p, ["kind", "time_bins", "states", "choices", "grid", "thresholds_per_time_bin"], "policy show json")
@@ -334,6 +350,11 @@ def group_errors():
                      ("--initial-q", "nan"), ("--initial-q", "inf"), ("--time-bins", "0"), ("--time-bins", "1025"),
                      ("--episodes", "0")):
         fails(2, ["learn", "--out", "x.json", opt, bad], opt)
+    for bad, needle in (("", "empty"), ("time", "KEY=N"), ("=3", "KEY=N"), ("time=3,", "KEY=N"), ("speed=3", "speed"),
+                        ("time=0", "time"), ("time=1025", "time"), ("battery=x", "battery"), ("storage=6", "storage"),
+                        ("difficulty=2", "difficulty"), ("difficulty=4", "difficulty"), ("time=2,time=3", "twice")):
+        fails(2, ["learn", "--out", "x.json", "--abstraction", bad], "--abstraction", needle)
+    fails(2, ["learn", "--out", "x.json", "--time-bins", "4", "--abstraction", "time=4"], "--abstraction", "--time-bins")
     check(not os.path.exists(os.path.join(WORK, "x.json")), "a refused learn must not write its file")
     fails(2, ["reproduce", "--learning-seeds", "0"], "--learning-seeds")
     fails(2, ["reproduce", "--learning-seeds", "1001"], "--learning-seeds")
