@@ -34,8 +34,8 @@ extern "C" {
 /** Largest number of bins allowed for any one variable of an abstraction. */
 #define ROVER_MAX_BINS 1024
 
-/** Largest number of abstract states an abstraction may have. */
-#define ROVER_MAX_ABSTRACT_STATES 1048576
+/** Largest number of abstract states an abstraction may have (1048576 before release 1.2). */
+#define ROVER_MAX_ABSTRACT_STATES 10000000
 
 /** Opaque abstraction handle. */
 typedef struct rover_abstraction rover_abstraction;

@@ -78,12 +78,12 @@ nlohmann::json parse(std::string_view text, const std::string &origin) {
     }
 }
 
-void write_atomic(const std::string &path, const std::string &text) {
-    // Never write a file that read_file() would refuse (a learner of a few
-    // hundred thousand abstract states exceeds the limit); the old file stays.
-    if (text.size() > kMaxFileBytes) {
+void write_atomic(const std::string &path, const std::string &text, std::size_t max_bytes) {
+    // Never write a file that its reader would refuse (a tabular policy of a
+    // few million abstract states exceeds the JSON limit); the old file stays.
+    if (text.size() > max_bytes) {
         fail(ROVER_E_LIMIT, "'" + path + "' would have " + std::to_string(text.size()) +
-                                " bytes, over the limit of " + std::to_string(kMaxFileBytes) +
+                                " bytes, over the limit of " + std::to_string(max_bytes) +
                                 " bytes that the loaders accept; nothing was written");
     }
     // The temporary is created exclusively (O_EXCL, never through a symlink

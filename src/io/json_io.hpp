@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "model/params.hpp"
+
 namespace rover::io {
 
 // Whole file, refusing files over kMaxFileBytes; throws Error(ROVER_E_IO / ROVER_E_LIMIT).
@@ -17,7 +19,9 @@ nlohmann::json parse(std::string_view text, const std::string &origin);
 // Write to a new "<path>.tmp.<pid>.<n>" in the same directory (created with
 // O_EXCL | O_NOFOLLOW, unique per call), flush and fsync, then rename over
 // path, so that an interrupted or failed save never replaces a good file.
-void write_atomic(const std::string &path, const std::string &text);
+// max_bytes: the largest file its reader accepts (the JSON readers' limit
+// unless a format says otherwise); a larger text is refused, nothing written.
+void write_atomic(const std::string &path, const std::string &text, std::size_t max_bytes = kMaxFileBytes);
 
 inline constexpr int kMaxJsonDepth = 32;
 

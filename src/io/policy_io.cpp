@@ -1,8 +1,12 @@
 #include "io/policy_io.hpp"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "io/json_io.hpp"
 #include "model/error.hpp"
@@ -14,6 +18,20 @@ namespace {
 constexpr const char *kPolicyFormat = "rover-mdp/policy";
 constexpr const char *kLearnerFormat = "rover-mdp/learner";
 constexpr std::uint64_t kVersion = 1;
+
+// Learner format version 2 (docs/formats.md, "Learner files, version 2"):
+// the magic, a 32-bit little-endian header length, a JSON header, then Q and
+// the visit counts as raw little-endian arrays whose checksum is in the header.
+constexpr std::uint64_t kBinaryVersion = 2;
+constexpr unsigned char kMagic[8] = {0x89, 'R', 'M', 'L', '\r', '\n', 0x1A, '\n'};
+constexpr std::size_t kPrefixBytes = sizeof kMagic + 4;
+constexpr std::size_t kMaxHeaderBytes = 65536;
+// Learners up to this many abstract states keep the JSON format of version
+// 1, which every 1.x library reads; even at the longest number texts such a
+// file stays well under the 16 MiB limit of the JSON readers (about 134
+// bytes per state at most: 8.8 MB).
+constexpr std::size_t kJsonLearnerMaxStates = 65536;
+constexpr const char *kChecksumName = "fnv1a64-words";
 
 using json = nlohmann::json;
 using ojson = nlohmann::ordered_json;
@@ -118,6 +136,201 @@ void read_pairs(const json &doc, const char *key, std::size_t states, const std:
 
 std::string origin_of(const std::string &path) { return "'" + path + "'"; }
 
+// --- version 2: binary payload ------------------------------------------------
+
+constexpr bool kLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+
+// FNV-1a over 64-bit little-endian words (the fingerprint's FNV-1a, a word at a
+// time: 8 times fewer dependent multiplications, fast enough for 320 MB).
+// It detects corruption and truncation; it is not a defence against forgery,
+// which the reader does not need: every value is validated anyway.
+struct WordHash {
+    std::uint64_t h = 1469598103934665603ull;
+    void add(std::uint64_t word) {
+        h ^= word;
+        h *= 1099511628211ull;
+    }
+};
+
+std::uint64_t to_le(std::uint64_t w) { return kLittleEndian ? w : __builtin_bswap64(w); }
+
+template <class T>
+std::uint64_t word_of(T v) {
+    static_assert(sizeof(T) == 8, "the payload holds 64-bit words");
+    std::uint64_t w;
+    std::memcpy(&w, &v, 8);
+    return w;
+}
+
+bool has_magic(const std::string &path) {
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;  // the reader that follows reports the error
+    unsigned char buf[sizeof kMagic];
+    bool yes = std::fread(buf, 1, sizeof buf, f) == sizeof buf && std::memcmp(buf, kMagic, sizeof kMagic) == 0;
+    std::fclose(f);
+    return yes;
+}
+
+void put_u32(std::string &out, std::uint32_t v) {
+    for (int b = 0; b < 4; ++b) out.push_back(static_cast<char>((v >> (8 * b)) & 0xFF));
+}
+
+ojson learner_header(const McLearner &l, std::uint64_t version) {
+    ojson doc;
+    doc["format"] = kLearnerFormat;
+    doc["version"] = version;
+    doc["model_fingerprint"] = fingerprint_hex(l.model()->params.fingerprint());
+    doc["abstraction"] = abstraction_json(l.abstraction());
+    doc["settings"] = {{"alpha", l.settings.alpha}, {"epsilon", l.settings.epsilon}, {"initial_q", l.settings.initial_q}};
+    doc["seed"] = l.seed();
+    doc["episodes"] = l.episodes();
+    return doc;
+}
+
+void save_learner_binary(const McLearner &l, const std::string &path) {
+    const std::size_t n = static_cast<std::size_t>(l.q.rows()) * 2;
+    const std::size_t payload = 16 * n;
+    WordHash hash;
+    const double *q = l.q.data();
+    const std::uint64_t *v = l.visits.data();
+    for (std::size_t i = 0; i < n; ++i) hash.add(word_of(q[i]));
+    for (std::size_t i = 0; i < n; ++i) hash.add(v[i]);
+    ojson doc = learner_header(l, kBinaryVersion);
+    doc["payload"] = {{"layout", "q float64 [states][2], then visits uint64 [states][2], little-endian"},
+                      {"bytes", payload},
+                      {"checksum", kChecksumName},
+                      {"checksum_value", fingerprint_hex(hash.h)}};
+    std::string header = doc.dump(1) + "\n";
+    // Spaces (JSON whitespace) so that the payload starts on an 8-byte boundary.
+    while ((kPrefixBytes + header.size()) % 8 != 0) header.push_back(' ');
+    if (header.size() > kMaxHeaderBytes) fail(ROVER_E_INTERNAL, "learner header over its limit");
+    std::string text;
+    text.reserve(kPrefixBytes + header.size() + payload);
+    text.append(reinterpret_cast<const char *>(kMagic), sizeof kMagic);
+    put_u32(text, static_cast<std::uint32_t>(header.size()));
+    text += header;
+    const std::size_t at = text.size();
+    text.resize(at + payload);
+    char *out = &text[at];
+    for (std::size_t i = 0; i < n; ++i, out += 8) {
+        const std::uint64_t w = to_le(word_of(q[i]));
+        std::memcpy(out, &w, 8);
+    }
+    for (std::size_t i = 0; i < n; ++i, out += 8) {
+        const std::uint64_t w = to_le(v[i]);
+        std::memcpy(out, &w, 8);
+    }
+    write_atomic(path, text, kPrefixBytes + kMaxHeaderBytes + 32 * static_cast<std::size_t>(ROVER_MAX_ABSTRACT_STATES));
+}
+
+struct File {
+    std::FILE *f;
+    ~File() {
+        if (f) std::fclose(f);
+    }
+};
+
+void read_exact(std::FILE *f, void *dst, std::size_t n, const std::string &origin) {
+    if (std::fread(dst, 1, n, f) != n) {
+        if (std::ferror(f)) fail(ROVER_E_IO, "cannot read " + origin + ": " + std::strerror(errno));
+        fail(ROVER_E_PARSE, origin + ": the file ends early");
+    }
+}
+
+// Reads and validates everything the header declares before allocating the
+// learner: the abstraction (bounded by ROVER_MAX_ABSTRACT_STATES), the
+// settings, the model fingerprint, and that the file's size is exactly what
+// the header declares. Only then are the tables allocated and read, and the
+// checksum and every Q value checked.
+std::unique_ptr<McLearner> load_learner_binary(const ModelPtr &m, const std::string &path, LoadOptions opt,
+                                               LoadReport &report) {
+    const std::string origin = origin_of(path);
+    File file{std::fopen(path.c_str(), "rb")};
+    if (!file.f) fail(ROVER_E_IO, "cannot open " + origin + ": " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(::fileno(file.f), &st) != 0) fail(ROVER_E_IO, "cannot stat " + origin + ": " + std::strerror(errno));
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    unsigned char prefix[kPrefixBytes];
+    read_exact(file.f, prefix, sizeof prefix, origin);
+    if (std::memcmp(prefix, kMagic, sizeof kMagic) != 0) fail(ROVER_E_PARSE, origin + ": not a binary learner file");
+    std::uint32_t hlen = 0;
+    for (int b = 0; b < 4; ++b) hlen |= static_cast<std::uint32_t>(prefix[sizeof kMagic + b]) << (8 * b);
+    if (hlen < 2 || hlen > kMaxHeaderBytes) {
+        fail(ROVER_E_PARSE, origin + ": header length " + std::to_string(hlen) + " is outside [2, " +
+                                std::to_string(kMaxHeaderBytes) + "]");
+    }
+    std::string header(hlen, '\0');
+    read_exact(file.f, header.data(), hlen, origin);
+    json doc = parse(header, origin + " (header)");
+    if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the header must be a JSON object");
+    const json &f = get_member(doc, "format", json::value_t::string, origin);
+    if (f.get<std::string>() != kLearnerFormat) {
+        fail(ROVER_E_PARSE, origin + ": field \"format\" is \"" + f.get<std::string>() + "\", expected \"" +
+                                kLearnerFormat + "\"");
+    }
+    const std::uint64_t version = get_uint(doc, "version", origin);
+    if (version != kBinaryVersion) {
+        fail(ROVER_E_PARSE, origin + ": binary learner format version " + std::to_string(version) +
+                                " is not supported (this library reads version " + std::to_string(kBinaryVersion) + ")");
+    }
+    Abstraction a = read_abstraction(doc, *m, origin);
+    const json &set = get_member(doc, "settings", json::value_t::object, origin);
+    LearnerSettings ls;
+    ls.alpha = get_number(set, "alpha", origin);
+    ls.epsilon = get_number(set, "epsilon", origin);
+    ls.initial_q = get_number(set, "initial_q", origin);
+    if (!(ls.alpha > 0.0 && ls.alpha <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.alpha must lie in (0, 1]");
+    if (!(ls.epsilon >= 0.0 && ls.epsilon <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.epsilon must lie in [0, 1]");
+    const std::uint64_t seed = get_uint(doc, "seed", origin);
+    const std::uint64_t episodes = get_uint(doc, "episodes", origin);
+    const json &pl = get_member(doc, "payload", json::value_t::object, origin);
+    const std::uint64_t bytes = get_uint(pl, "bytes", origin);
+    const std::uint64_t expected = 32 * static_cast<std::uint64_t>(a.states);
+    if (bytes != expected) {
+        fail(ROVER_E_PARSE, origin + ": payload.bytes = " + std::to_string(bytes) + ", but " +
+                                std::to_string(a.states) + " states take " + std::to_string(expected));
+    }
+    if (get_member(pl, "checksum", json::value_t::string, origin).get<std::string>() != kChecksumName) {
+        fail(ROVER_E_PARSE, origin + ": payload.checksum must be \"" + kChecksumName + "\"");
+    }
+    const std::string sum = get_member(pl, "checksum_value", json::value_t::string, origin).get<std::string>();
+    if (size != kPrefixBytes + hlen + expected) {
+        fail(ROVER_E_PARSE, origin + ": the file has " + std::to_string(size) + " bytes; its header declares " +
+                                std::to_string(kPrefixBytes + hlen + expected));
+    }
+    check_fingerprint(doc, *m, origin, opt, report);
+
+    auto l = std::make_unique<McLearner>(m, a, seed);
+    const std::size_t n = a.states * 2;
+    double *q = l->q.data();
+    std::uint64_t *v = l->visits.data();
+    read_exact(file.f, q, 8 * n, origin);
+    read_exact(file.f, v, 8 * n, origin);
+    WordHash hash;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t w = to_le(word_of(q[i]));
+        std::memcpy(&q[i], &w, 8);
+        hash.add(w);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        v[i] = to_le(v[i]);
+        hash.add(v[i]);
+    }
+    if (fingerprint_hex(hash.h) != sum) {
+        fail(ROVER_E_PARSE, origin + ": the payload's checksum is " + fingerprint_hex(hash.h) + ", the header says " + sum +
+                                " (a damaged file)");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(q[i])) {
+            fail(ROVER_E_PARSE, origin + ": q[" + std::to_string(i / 2) + "][" + std::to_string(i % 2) +
+                                    "] must be a finite number");
+        }
+    }
+    l->settings = ls;
+    l->set_episodes(episodes);
+    return l;
+}
+
 }  // namespace
 
 std::string fingerprint_hex(std::uint64_t fp) {
@@ -147,6 +360,10 @@ void save_policy(const Policy &p, const Model &m, const std::string &path) {
 
 Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, LoadReport &report) {
     const std::string origin = origin_of(path);
+    if (has_magic(path)) {
+        auto l = load_learner_binary(std::make_shared<const Model>(m), path, opt, report);
+        return l->greedy();
+    }
     json doc = parse(read_file(path), origin);
     if (doc.is_object() && doc.contains("format") && doc["format"] == kLearnerFormat) {
         // A learner file serves as its greedy policy.
@@ -169,14 +386,11 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
 }
 
 void save_learner(const McLearner &l, const std::string &path) {
-    ojson doc;
-    doc["format"] = kLearnerFormat;
-    doc["version"] = kVersion;
-    doc["model_fingerprint"] = fingerprint_hex(l.model()->params.fingerprint());
-    doc["abstraction"] = abstraction_json(l.abstraction());
-    doc["settings"] = {{"alpha", l.settings.alpha}, {"epsilon", l.settings.epsilon}, {"initial_q", l.settings.initial_q}};
-    doc["seed"] = l.seed();
-    doc["episodes"] = l.episodes();
+    if (l.abstraction().states > kJsonLearnerMaxStates) {
+        save_learner_binary(l, path);
+        return;
+    }
+    ojson doc = learner_header(l, kVersion);
     ojson q = ojson::array(), visits = ojson::array();
     for (Eigen::Index s = 0; s < l.q.rows(); ++s) {
         q.push_back({l.q(s, 0), l.q(s, 1)});
@@ -191,6 +405,7 @@ void save_learner(const McLearner &l, const std::string &path) {
 std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
                                         LoadReport &report) {
     const std::string origin = origin_of(path);
+    if (has_magic(path)) return load_learner_binary(m, path, opt, report);
     json doc = parse(read_file(path), origin);
     check_header(doc, kLearnerFormat, origin);
     Abstraction a = read_abstraction(doc, *m, origin);

@@ -771,7 +771,7 @@ static void abstraction_fields(void **state) {
         {"6", "1", "1", "1", "12", "10", "[4]", ROVER_E_PARSE, "storage_capacity"},
         /* Too many states. */
         {"1024", "1024", "1", "1", "12", "10", "4", ROVER_E_LIMIT, "states"},
-        {"1024", "103", "1", "1", "12", "10", "4", ROVER_E_LIMIT, "states"},
+        {"1000", "1001", "1", "1", "12", "10", "4", ROVER_E_LIMIT, "states"},
         /* Ranges of another model. */
         {"6", "1", "1", "1", "13", "10", "4", ROVER_E_MISMATCH, "day_length"},
         {"6", "1", "1", "1", "12", "9.5", "4", ROVER_E_MISMATCH, "battery_capacity"},

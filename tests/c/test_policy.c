@@ -159,13 +159,13 @@ static void abstraction_create_errors(void **state) {
     EXPECT_ERROR(rover_abstraction_create(&a, m, UINT32_MAX, 1, 1, 1), ROVER_E_INVALID_ARGUMENT, "time_bins");
     EXPECT_ERROR(rover_abstraction_create(&a, NULL, 6, 1, 1, 1), ROVER_E_INVALID_ARGUMENT, "model");
     EXPECT_ERROR(rover_abstraction_create(NULL, m, 6, 1, 1, 1), ROVER_E_INVALID_ARGUMENT, "out");
-    /* The state limit: 1024 * 102 * 10 fits, 1024 * 103 * 10 does not. */
+    /* The state limit: 1000 * 1000 * 10 fits, 1000 * 1001 * 10 does not. */
     EXPECT_ERROR(rover_abstraction_create(&a, m, ROVER_MAX_BINS, ROVER_MAX_BINS, 1, 1), ROVER_E_LIMIT, "states");
-    EXPECT_ERROR(rover_abstraction_create(&a, m, 1024, 103, 1, 1), ROVER_E_LIMIT, "states");
+    EXPECT_ERROR(rover_abstraction_create(&a, m, 1000, 1001, 1, 1), ROVER_E_LIMIT, "states");
     EXPECT_ERROR(rover_abstraction_create(&a, m, 1024, 1024, 5, 3), ROVER_E_LIMIT, "states");
     assert_true(a == (rover_abstraction *)&a);
-    rover_abstraction *big = new_abstraction(m, 1024, 102, 1, 1);
-    assert_int_equal(state_count(big), 1024u * 102u * 10u);
+    rover_abstraction *big = new_abstraction(m, 1000, 1000, 1, 1);
+    assert_int_equal(state_count(big), 1000u * 1000u * 10u);
     assert_true(state_count(big) <= ROVER_MAX_ABSTRACT_STATES);
     rover_abstraction_destroy(big);
     rover_abstraction *edge = new_abstraction(m, 6, ROVER_MAX_BINS, 5, 3);

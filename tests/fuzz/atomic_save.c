@@ -336,27 +336,31 @@ int main(void) {
     run_cases("learner", "learner.json", save_learner, l1, save_learner, l2, load_learner);
 
     /* Case 7: a save bigger than the loaders accept (16 MiB) is refused with
-     * ROVER_E_LIMIT, and the good file stays: a learner of 1024 x 100 x 10
-     * abstract states (within ROVER_MAX_ABSTRACT_STATES) dumps to ~50 MB. */
+     * ROVER_E_LIMIT, and the good file stays: a tabular policy of 1000 x 500
+     * x 10 abstract states (within ROVER_MAX_ABSTRACT_STATES) dumps to ~20 MB.
+     * (Learners that large are saved in the binary format of version 2.) */
     {
         char path[512];
-        snprintf(path, sizeof path, "%s/big-learner.json", dir);
-        CHECK(save_learner(path, l1) == ROVER_OK, "big: first save");
+        snprintf(path, sizeof path, "%s/big-policy.json", dir);
+        CHECK(save_policy(path, &good) == ROVER_OK, "big: first save");
         size_t n = 0;
-        char *good = slurp(path, &n);
+        char *good_text = slurp(path, &n);
         rover_abstraction *big = NULL;
-        rover_learner *lbig = NULL;
-        CHECK(rover_abstraction_create(&big, g_default, 1024, 100, 1, 1) == ROVER_OK, "big abstraction");
-        CHECK(rover_learner_create(&lbig, g_default, big, 3) == ROVER_OK, "big learner");
-        int rc = rover_learner_save(lbig, path);
+        rover_policy *pbig = NULL;
+        CHECK(rover_abstraction_create(&big, g_default, 1000, 500, 1, 1) == ROVER_OK, "big abstraction");
+        size_t states = 5000000;
+        int32_t *choices = calloc(states, sizeof *choices);
+        CHECK(choices && rover_policy_create_tabular(&pbig, big, choices, states) == ROVER_OK, "big policy");
+        int rc = rover_policy_save(pbig, g_default, path);
         CHECK(rc == ROVER_E_LIMIT, "an oversized save returned %s (%s)", rover_status_name(rc), rover_last_error());
-        CHECK(good && same_content(path, good, n), "an oversized save changed the good file");
-        CHECK(load_learner(path), "the good file no longer loads after an oversized save");
-        const char *expected[] = {"big-learner.json"};
+        CHECK(good_text && same_content(path, good_text, n), "an oversized save changed the good file");
+        CHECK(load_policy(path), "the good file no longer loads after an oversized save");
+        const char *expected[] = {"big-policy.json"};
         CHECK(strays(expected, 1) == 0, "an oversized save left files behind");
         unlink(path);
-        free(good);
-        rover_learner_destroy(lbig);
+        free(good_text);
+        free(choices);
+        rover_policy_destroy(pbig);
         rover_abstraction_destroy(big);
     }
 
