@@ -183,14 +183,18 @@ ROVER_API int rover_learner_policy(const rover_learner *learner, rover_policy **
 
 /**
  * @brief Save the learner (settings, Q, visit counts, episode count,
- *        abstraction, model fingerprint) as versioned JSON, atomically.
+ *        abstraction, model fingerprint) as a versioned file, atomically.
  *
- * The file can also be loaded as a policy by rover_policy_load(), which
- * takes its greedy policy.
+ * A learner of at most 65536 abstract states is written as JSON (learner
+ * format version 1, which every 1.x release reads); a larger one in learner
+ * format version 2, a JSON header followed by the tables in binary with a
+ * checksum (since release 1.2; see docs/formats.md), which scales to
+ * ROVER_MAX_ABSTRACT_STATES. The file can also be loaded as a policy by
+ * rover_policy_load(), which takes its greedy policy.
  * @param learner The learner.
  * @param path Destination path.
- * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT (a learner too
- *         large for the loaders' file size limit; nothing is written) or
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT (a file larger
+ *         than its loader accepts; nothing is written), ROVER_E_NO_MEMORY or
  *         ROVER_E_IO.
  */
 ROVER_API int rover_learner_save(const rover_learner *learner, const char *path);
@@ -198,7 +202,10 @@ ROVER_API int rover_learner_save(const rover_learner *learner, const char *path)
 /**
  * @brief Load a learner saved by rover_learner_save().
  *
- * Validation and the model check are those of rover_policy_load().
+ * Reads both learner formats (version 1, JSON, and version 2, binary).
+ * Validation and the model check are those of rover_policy_load(); a file
+ * of version 2 has its header and its exact size checked before any table
+ * is allocated, then its checksum and every value.
  * @param[out] out Receives the learner, owned by the caller. Untouched on failure.
  * @param model The model to continue learning on.
  * @param path The file.

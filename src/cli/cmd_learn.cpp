@@ -234,7 +234,7 @@ int run_learn(const LearnOptions &o) {
 void register_learn(CLI::App &app, Action &action) {
     auto o = std::make_shared<LearnOptions>();
     CLI::App *sub = app.add_subcommand("learn", "Learn a policy by first-visit Monte Carlo control and save the learner");
-    sub->add_option("--out", o->out, "Where to write the learner file (JSON; also loadable as a policy)")
+    sub->add_option("--out", o->out, "Where to write the learner file (JSON, or binary over 65536 abstract states; also loadable as a policy)")
         ->type_name("FILE")
         ->required()
         ->check(NonEmptyFile);

@@ -140,12 +140,13 @@ std::string origin_of(const std::string &path) { return "'" + path + "'"; }
 
 constexpr bool kLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
 
-// FNV-1a over 64-bit little-endian words (the fingerprint's FNV-1a, a word at a
-// time: 8 times fewer dependent multiplications, fast enough for 320 MB).
-// It detects corruption and truncation; it is not a defence against forgery,
-// which the reader does not need: every value is validated anyway.
+// FNV-1a-64 (the standard offset basis and prime) over 64-bit little-endian
+// words instead of bytes: 8 times fewer dependent multiplications, fast
+// enough for 320 MB. It detects corruption and truncation; it is not a
+// defence against forgery, which the reader does not need: every value is
+// validated anyway.
 struct WordHash {
-    std::uint64_t h = 1469598103934665603ull;
+    std::uint64_t h = 14695981039346656037ull;
     void add(std::uint64_t word) {
         h ^= word;
         h *= 1099511628211ull;

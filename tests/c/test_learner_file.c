@@ -30,7 +30,7 @@ static const unsigned char MAGIC[8] = {0x89, 'R', 'M', 'L', '\r', '\n', 0x1A, '\
 /* The checksum of the specification: FNV-1a over the payload's 64-bit
  * little-endian words. */
 static uint64_t word_hash(const unsigned char *p, size_t words) {
-    uint64_t h = 1469598103934665603ULL;
+    uint64_t h = 14695981039346656037ULL;
     for (size_t i = 0; i < words; ++i) {
         uint64_t w = 0;
         for (int b = 0; b < 8; ++b) w |= (uint64_t)p[8 * i + b] << (8 * b);

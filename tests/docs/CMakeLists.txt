@@ -13,3 +13,12 @@ add_test(NAME docs.model_defaults_refuses_edits
           $<TARGET_FILE:rover-mdp> ${PROJECT_SOURCE_DIR}/docs/model.md
           ${PROJECT_SOURCE_DIR}/src/model/params_list.hpp)
 set_tests_properties(docs.model_defaults_refuses_edits PROPERTIES LABELS "docs")
+
+# Every relative link (and #anchor) of README.md and docs/*.md resolves; the
+# second test shows that the check catches broken ones.
+add_test(NAME docs.links
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.links PROPERTIES LABELS "docs")
+add_test(NAME docs.links_refuses_broken
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py --self-test ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.links_refuses_broken PROPERTIES LABELS "docs")
