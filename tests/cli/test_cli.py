@@ -226,6 +226,16 @@ def group_json():
     l = ok_json("learn", "--out", os.path.join(WORK, "l2.json"), "--episodes", "20000", "--time-bins", "4")
     keys(l, ["out", "episodes", "seed", "alpha", "epsilon", "initial_q", "time_bins", "states", "thresholds_per_time_bin"], "learn json")
     check(l.get("states") == 40 and len(l.get("thresholds_per_time_bin", [])) == 4, "learn json: 4 time bins = 40 states")
+    # A learner over 65536 states is saved in the binary format; policy show reads it
+    big = os.path.join(WORK, "big.rml")
+    lb = ok_json("learn", "--out", big, "--episodes", "200", "--abstraction", "time=1024,battery=7")
+    check(lb.get("states") == 71680, f"learn time=1024,battery=7: {lb.get('states')} states")
+    check(open(big, "rb").read(4) == b"\x89RML", "a learner of 71680 states is not in the binary format")
+    pb = ok_json("policy", "show", big)
+    check(pb.get("states") == 71680 and len(pb.get("choices", [])) == 71680, "policy show of a binary learner file")
+    check(pb.get("learner", {}).get("episodes") == 200, "policy show of a binary learner file: its learner settings")
+    check(pb.get("thresholds_per_time_bin") == lb.get("thresholds_per_time_bin"),
+          "policy show of a binary learner file: thresholds differ from learn's")
     # --abstraction: time=4 is --time-bins 4 (the same learner file, byte for byte); the other bins multiply
     a4 = ok_json("learn", "--out", os.path.join(WORK, "a4.json"), "--episodes", "20000", "--abstraction", "time=4")
     check(a4.get("states") == 40, "learn --abstraction time=4: 40 states")
