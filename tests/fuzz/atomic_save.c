@@ -337,7 +337,7 @@ int main(void) {
 
     /* Case 7: a save bigger than the loaders accept (16 MiB) is refused with
      * ROVER_E_LIMIT, and the good file stays: a tabular policy of 1000 x 500
-     * x 10 abstract states (within ROVER_MAX_ABSTRACT_STATES) dumps to ~20 MB.
+     * x 10 abstract states (within ROVER_MAX_ABSTRACT_STATES) dumps to ~25 MB.
      * (Learners that large are saved in the binary format of version 2.) */
     {
         char path[512];
