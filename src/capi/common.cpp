@@ -4,17 +4,21 @@
 #include <cstring>
 
 #include "capi/capi.hpp"
+#include "util/escape.hpp"
 
 namespace rover::capi {
 
 thread_local char last_error[2048] = "";
 
-void set_error(const char *message) noexcept {
-    std::snprintf(last_error, sizeof last_error, "%s", message ? message : "");
-}
+// The messages quote input (file names, keys, field values): control bytes
+// and bytes that are not UTF-8 are escaped here too, as a last line behind
+// the quoting at each site, so rover_last_error() is always safe to print.
+void set_error(const char *message) noexcept { util::sanitize_into(last_error, sizeof last_error, message); }
 
 void set_error(const char *function, const char *message) noexcept {
-    std::snprintf(last_error, sizeof last_error, "%s: %s", function, message ? message : "");
+    char raw[sizeof last_error];
+    std::snprintf(raw, sizeof raw, "%s: %s", function, message ? message : "");
+    util::sanitize_into(last_error, sizeof last_error, raw);
 }
 
 void check_episodes(std::uint64_t episodes, std::uint64_t min_episodes) {

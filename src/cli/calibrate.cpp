@@ -375,7 +375,7 @@ int run_calibrate(const CalibrateOptions &o) {
         }
         return 0;
     } catch (const std::exception &e) {
-        std::fprintf(stderr, "rover-mdp: error: %s\n", e.what());
+        print_error(e.what());
         return 1;
     }
 }

@@ -41,6 +41,7 @@ int run(const CalibrateText &t) {
                          std::to_string(o.room_thresholds.size()));
     }
     o.room_min = parse_real("--room-min", t.room_min, 0.0, 1000.0);
+    if (!o.out_file.empty()) check_writable("--out", o.out_file);
     return run_calibrate(o);
 }
 

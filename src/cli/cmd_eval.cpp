@@ -17,7 +17,7 @@ std::string csv_field(const std::string &s) {
     return q + "\"";
 }
 
-std::string params_label(const std::string &params) { return params.empty() ? "built-in defaults" : "'" + params + "'"; }
+std::string params_label(const std::string &params) { return params.empty() ? "built-in defaults" : quoted(params); }
 
 // --- thresholds -------------------------------------------------------------
 
@@ -50,7 +50,7 @@ int run_thresholds(const ThresholdsOptions &o) {
         ojson j;
         j["episodes"] = episodes;
         j["seed"] = seed;
-        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
+        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(name(o.params));
         j["model_fingerprint"] = model_fingerprint_hex(model.get());
         ojson arr = ojson::array();
         for (int k = 0; k <= 9; ++k) {
@@ -111,7 +111,7 @@ int run_evaluate(const EvaluateOptions &o) {
         spec.text = "threshold:" + std::to_string(spec.threshold);
     } else {
         spec.path = o.policy;
-        spec.text = o.policy;
+        spec.text = name(o.policy);
     }
     Model model = load_model(o.params);
     Policy policy = make_policy(model.get(), spec, o.allow_mismatch);

@@ -35,13 +35,13 @@ int run_policy_show(const PolicyShowOptions &o) {
     if (kind == ROVER_POLICY_THRESHOLD) {
         if (format == "json") {
             ojson j;
-            j["file"] = o.file;
+            j["file"] = name(o.file);
             j["kind"] = "threshold";
             j["threshold"] = th.at(0);
             j["thresholds_per_time_bin"] = th;
             out_json(j);
         } else {
-            outf("%s: threshold policy: investigate iff importance >= %d\n", o.file.c_str(), th.at(0));
+            outf("%s: threshold policy: investigate iff importance >= %d\n", name(o.file).c_str(), th.at(0));
         }
         return kExitOk;
     }
@@ -64,7 +64,7 @@ int run_policy_show(const PolicyShowOptions &o) {
 
     if (format == "json") {
         ojson j;
-        j["file"] = o.file;
+        j["file"] = name(o.file);
         j["kind"] = "tabular";
         j["time_bins"] = T;
         j["battery_bins"] = B;
@@ -96,7 +96,7 @@ int run_policy_show(const PolicyShowOptions &o) {
 
     outf("%s: tabular policy over %zu abstract states (%u time x %u battery x %u storage x %u difficulty bins x %d "
          "importance)\n",
-         o.file.c_str(), states, T, B, S, D, ROVER_IMPORTANCE_LEVELS);
+         name(o.file).c_str(), states, T, B, S, D, ROVER_IMPORTANCE_LEVELS);
     if (learner) {
         uint64_t episodes = 0;
         double alpha = 0, epsilon = 0;
@@ -163,7 +163,7 @@ int run_params_show(const ParamsShowOptions &o) {
         out(buf);
         return kExitOk;
     }
-    outf("%s (fingerprint %s)\n", o.file.empty() ? "built-in defaults" : ("'" + o.file + "'").c_str(),
+    outf("%s (fingerprint %s)\n", o.file.empty() ? "built-in defaults" : quoted(o.file).c_str(),
          model_fingerprint_hex(model.get()).c_str());
     outf("%-36s %14s  %-5s %s\n", "parameter", "value", "unit", "allowed range");
     const std::size_t n = rover_model_param_count();
@@ -180,7 +180,7 @@ int run_params_show(const ParamsShowOptions &o) {
 
 int run_params_validate(const ParamsValidateOptions &o) {
     Model model = load_model(o.file);
-    outf("%s: valid parameter file (%zu parameters, fingerprint %s)\n", o.file.c_str(), rover_model_param_count(),
+    outf("%s: valid parameter file (%zu parameters, fingerprint %s)\n", name(o.file).c_str(), rover_model_param_count(),
          model_fingerprint_hex(model.get()).c_str());
     return kExitOk;
 }

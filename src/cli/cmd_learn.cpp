@@ -5,6 +5,8 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <new>
+#include <system_error>
 #include <thread>
 
 #include "commands.hpp"
@@ -96,13 +98,17 @@ std::vector<Learner> learn_seeds(const rover_model *model, const LearnSettings &
         }
     };
     workers = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(seeds.size())));
-    if (workers == 1) {
-        work();
-    } else {
-        std::vector<std::thread> pool;
-        for (unsigned w = 0; w < workers; ++w) pool.emplace_back(work);
-        for (auto &t : pool) t.join();
+    // The calling thread is one of the workers. A thread the system cannot
+    // start (EAGAIN under a thread or memory limit) leaves its seeds to the
+    // others: each seed's result does not depend on which thread learns it.
+    std::vector<std::thread> pool;
+    try {
+        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+    } catch (const std::system_error &) {
+    } catch (const std::bad_alloc &) {
     }
+    work();
+    for (auto &t : pool) t.join();
     progress_done();
     for (auto &e : errors) {
         if (e) std::rethrow_exception(e);
@@ -135,6 +141,7 @@ int run_learn(const LearnOptions &o) {
     const std::string format = parse_format(o.format, {"table", "json"});
     if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
     Model model = load_model(o.params);
+    check_writable("--out", o.out);
 
     LearnProgress progress;
     progress.label = "learning";
@@ -142,7 +149,7 @@ int run_learn(const LearnOptions &o) {
     progress.total = s.episodes;
     Learner learner = learn(model.get(), s, &progress, 0);
     progress_done();
-    check(rover_learner_save(learner.get(), o.out.c_str()), "cannot save the learner to '" + o.out + "'");
+    check(rover_learner_save(learner.get(), o.out.c_str()), "cannot save the learner to " + quoted(o.out));
 
     rover_policy *p = nullptr;
     check(rover_learner_policy(learner.get(), &p), "cannot extract the learned policy");
@@ -153,7 +160,7 @@ int run_learn(const LearnOptions &o) {
 
     if (format == "json") {
         ojson j;
-        j["out"] = o.out;
+        j["out"] = name(o.out);
         j["episodes"] = s.episodes;
         j["seed"] = s.seed;
         j["alpha"] = s.alpha;
@@ -171,7 +178,7 @@ int run_learn(const LearnOptions &o) {
         outf("abstraction: %u time bins x %d importance values = %zu states\n", s.time_bins, ROVER_IMPORTANCE_LEVELS,
              states);
         outf("thresholds per time bin (bin 0 = start of the day): %s\n", join(th).c_str());
-        outf("saved to %s\n", o.out.c_str());
+        outf("saved to %s\n", name(o.out).c_str());
     }
     return kExitOk;
 }

@@ -182,7 +182,7 @@ int run_reproduce(const ReproduceOptions &o) {
     if (format == "json") {
         ojson j;
         j["library_version"] = rover_version_string();
-        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
+        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(name(o.params));
         j["model_fingerprint"] = model_fingerprint_hex(model.get());
         j["seed"] = seed;
         j["seed_plan"] = {{"threshold_paper_protocol", strf("seed + %llu + k", static_cast<unsigned long long>(kThreshold500Offset))},
@@ -260,7 +260,7 @@ int run_reproduce(const ReproduceOptions &o) {
     // --- table ---
     const auto ull = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
     outf("rover-mdp %s reproduce: Bernstein, Zilberstein, Washington & Bresina (2001)\n", rover_version_string());
-    outf("model: %s (fingerprint %s)\n", o.params.empty() ? "built-in defaults" : ("'" + o.params + "'").c_str(),
+    outf("model: %s (fingerprint %s)\n", o.params.empty() ? "built-in defaults" : quoted(o.params).c_str(),
          model_fingerprint_hex(model.get()).c_str());
     outf("seeds (--seed %llu): threshold k on seed %llu+k (500 episodes) and %llu+k (%llu episodes);\n", ull(seed),
          ull(seed + kThreshold500Offset), ull(seed + kThresholdPreciseOffset), ull(kPreciseEpisodes));

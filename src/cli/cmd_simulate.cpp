@@ -110,7 +110,8 @@ int run_simulate(const SimulateOptions &o) {
         spec.threshold = static_cast<int>(parse_uint("--threshold", o.threshold, 0, 10));
         spec.text = "threshold:" + std::to_string(spec.threshold);
     } else {
-        spec.path = spec.text = o.policy;
+        spec.path = o.policy;
+        spec.text = name(o.policy);
     }
     Model model = load_model(o.params);
     Policy policy = make_policy(model.get(), spec, o.allow_mismatch);
@@ -130,7 +131,7 @@ int run_simulate(const SimulateOptions &o) {
     const auto ull = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
     if (table) {
         outf("episode %llu of seed %llu, policy %s, %s (fingerprint %s)\n", ull(episode), ull(seed), spec.text.c_str(),
-             o.params.empty() ? "built-in defaults" : ("'" + o.params + "'").c_str(),
+             o.params.empty() ? "built-in defaults" : quoted(o.params).c_str(),
              model_fingerprint_hex(model.get()).c_str());
         outf("time = hours left in the day, battery in Ah, storage in free units of 1 M\n\n");
         if (!o.primitive) {

@@ -12,6 +12,9 @@
 #include <limits>
 #include <mutex>
 
+#include "../util/escape.hpp"
+#include "../util/save_path.hpp"
+
 namespace rover_cli {
 
 namespace {
@@ -41,20 +44,40 @@ bool g_progress_shown = false;
 
 }  // namespace
 
-void print_error(const std::string &message) {
+namespace {
+
+// One line, control and non-UTF-8 bytes escaped (a message may quote a
+// hostile file's content); a fixed text if even that cannot be allocated.
+void print_line(const char *kind, const std::string &message) noexcept {
     std::lock_guard<std::mutex> lock(g_stderr_mutex);
     if (g_progress_shown) {
         std::fputs("\r\033[K", stderr);
         g_progress_shown = false;
     }
-    std::fprintf(stderr, "rover-mdp: error: %s\n", one_line(message).c_str());
+    try {
+        std::fprintf(stderr, "rover-mdp: %s: %s\n", kind, rover::util::sanitize(one_line(message)).c_str());
+    } catch (...) {
+        std::fprintf(stderr, "rover-mdp: %s: (out of memory while formatting the message)\n", kind);
+    }
     std::fflush(stderr);
 }
 
-void print_warning(const std::string &message) {
-    std::lock_guard<std::mutex> lock(g_stderr_mutex);
-    std::fprintf(stderr, "rover-mdp: warning: %s\n", one_line(message).c_str());
-    std::fflush(stderr);
+}  // namespace
+
+void print_error(const std::string &message) { print_line("error", message); }
+
+void print_warning(const std::string &message) { print_line("warning", message); }
+
+std::string name(const std::string &s) { return rover::util::escape(s); }
+
+std::string quoted(const std::string &s) { return rover::util::quote(s); }
+
+std::string sanitized(const std::string &s) { return rover::util::sanitize(s); }
+
+void check_writable(const std::string &option, const std::string &path) {
+    rover::util::PathCheck c = rover::util::check_save_path(path);
+    if (c.problem == rover::util::PathProblem::invalid) throw UsageError(option + ": " + c.message);
+    if (!c) throw RuntimeError(option + ": " + c.message + " (checked before starting; nothing was run)");
 }
 
 void check(int rc, const std::string &what) {
@@ -67,10 +90,10 @@ void check(int rc, const std::string &what) {
 std::uint64_t parse_uint(const std::string &option, const std::string &text, std::uint64_t lo, std::uint64_t hi) {
     const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     auto malformed = [&]() -> UsageError {
-        return UsageError(option + ": '" + text + "' is not a whole number (expected one in " + range + ")");
+        return UsageError(option + ": " + quoted(text) + " is not a whole number (expected one in " + range + ")");
     };
     auto out_of_range = [&]() -> UsageError {
-        return UsageError(option + ": " + text + " is outside the allowed range " + range);
+        return UsageError(option + ": " + name(text) + " is outside the allowed range " + range);
     };
     std::size_t i = 0;
     if (text.empty()) throw malformed();
@@ -112,15 +135,15 @@ std::uint64_t parse_uint(const std::string &option, const std::string &text, std
 std::int64_t parse_int(const std::string &option, const std::string &text, std::int64_t lo, std::int64_t hi) {
     const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     std::size_t i = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
-    if (i == text.size()) throw UsageError(option + ": '" + text + "' is not a whole number (expected one in " + range + ")");
+    if (i == text.size()) throw UsageError(option + ": " + quoted(text) + " is not a whole number (expected one in " + range + ")");
     for (std::size_t j = i; j < text.size(); ++j) {
         if (text[j] < '0' || text[j] > '9') {
-            throw UsageError(option + ": '" + text + "' is not a whole number (expected one in " + range + ")");
+            throw UsageError(option + ": " + quoted(text) + " is not a whole number (expected one in " + range + ")");
         }
     }
     errno = 0;
     long long v = std::strtoll(text.c_str(), nullptr, 10);
-    if (errno == ERANGE || v < lo || v > hi) throw UsageError(option + ": " + text + " is outside the allowed range " + range);
+    if (errno == ERANGE || v < lo || v > hi) throw UsageError(option + ": " + name(text) + " is outside the allowed range " + range);
     return v;
 }
 
@@ -131,19 +154,22 @@ double parse_real(const std::string &option, const std::string &text, double lo,
     if (std::isinf(lo) && std::isinf(hi)) range = "";
     else range = std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
     if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) {
-        throw UsageError(option + ": '" + text + "' is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
+        throw UsageError(option + ": " + quoted(text) + " is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
     }
     char *end = nullptr;
     errno = 0;
     double v = std::strtod(text.c_str(), &end);
     if (end == text.c_str() || *end != '\0') {
-        throw UsageError(option + ": '" + text + "' is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
+        throw UsageError(option + ": " + quoted(text) + " is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
     }
-    if (!std::isfinite(v) || errno == ERANGE) {
-        throw UsageError(option + ": " + text + " is not a finite number" + (range.empty() ? "" : " (expected one in " + range + ")"));
+    // ERANGE also reports an underflow (1e-320 reads as a subnormal, 1e-400
+    // as 0): the value is then exact enough and checked against the range;
+    // only an overflow (HUGE_VAL) is "not finite".
+    if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) == HUGE_VAL)) {
+        throw UsageError(option + ": " + name(text) + " is not a finite number" + (range.empty() ? "" : " (expected one in " + range + ")"));
     }
     bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-    if (!ok) throw UsageError(option + ": " + text + " is outside the allowed range " + range);
+    if (!ok) throw UsageError(option + ": " + name(text) + " is outside the allowed range " + range);
     return v;
 }
 
@@ -168,7 +194,7 @@ std::string parse_format(const std::string &text, const std::vector<std::string>
         if (a == text) return text;
         list += (list.empty() ? "" : ", ") + a;
     }
-    throw UsageError("--format: '" + text + "' is not one of " + list);
+    throw UsageError("--format: " + quoted(text) + " is not one of " + list);
 }
 
 // --- handles ----------------------------------------------------------------
@@ -178,7 +204,7 @@ Model load_model(const std::string &path) {
     if (path.empty()) {
         check(rover_model_create(&m), "cannot create the default model");
     } else {
-        check(rover_model_create_from_file(&m, path.c_str()), "cannot load the parameter file '" + path + "'");
+        check(rover_model_create_from_file(&m, path.c_str()), "cannot load the parameter file " + quoted(path));
     }
     return Model(m);
 }
@@ -193,7 +219,7 @@ Policy load_policy_file(const rover_model *model, const std::string &path, bool 
     rover_policy *p = nullptr;
     rover_clear_error();
     check(rover_policy_load(&p, model, path.c_str(), allow_mismatch ? ROVER_LOAD_ALLOW_MODEL_MISMATCH : 0u),
-          "cannot load the policy file '" + path + "'");
+          "cannot load the policy file " + quoted(path));
     std::string warning = rover_last_error();
     if (!warning.empty()) print_warning(warning);
     return Policy(p);
@@ -201,7 +227,7 @@ Policy load_policy_file(const rover_model *model, const std::string &path, bool 
 
 PolicySpec parse_policy_spec(const std::string &option, const std::string &text) {
     PolicySpec s;
-    s.text = text;
+    s.text = name(text);  // for display; path keeps the bytes
     const std::string prefix = "threshold:";
     if (text.compare(0, prefix.size(), prefix) == 0) {
         s.is_threshold = true;
@@ -272,7 +298,9 @@ void flush_stdout() {
     }
 }
 
-void out_json(const ojson &j) { out(j.dump(2) + "\n"); }
+// Names are escaped where they are put in (name()); replace is the last line
+// so that a missed one can never turn finished work into a type_error.
+void out_json(const ojson &j) { out(j.dump(2, ' ', false, ojson::error_handler_t::replace) + "\n"); }
 
 ojson summary_json(const rover_summary &s) {
     ojson j;

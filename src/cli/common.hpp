@@ -38,6 +38,19 @@ struct RuntimeError : std::runtime_error {
 void print_error(const std::string &message);
 void print_warning(const std::string &message);
 
+// Names are bytes (src/util/escape.hpp): name() is the escaped form to put
+// in JSON output or a table, quoted() the 'escaped' form messages use.
+std::string name(const std::string &s);
+std::string quoted(const std::string &s);
+// Text that may already hold escapes: control and non-UTF-8 bytes escaped.
+std::string sanitized(const std::string &s);
+
+// Before long work: refuses a destination a save could not write now (an
+// empty path: UsageError; a device, FIFO or directory in its place, a
+// missing or unwritable directory: RuntimeError), so that an hour of
+// learning is not lost to a typo. The save itself stays atomic at the end.
+void check_writable(const std::string &option, const std::string &path);
+
 // Throws RuntimeError("<what>: <rover_last_error()>") when rc is not ROVER_OK.
 void check(int rc, const std::string &what);
 

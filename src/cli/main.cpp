@@ -113,7 +113,7 @@ void check_subcommand_words(const CLI::App &app, int argc, char **argv) {
         if (!word.empty() && word[0] == '-') {
             // The top level has only --help and --version; subcommands' options are left to CLI11.
             if (cur == &app && word != "-h" && word != "--help" && word != "--version") {
-                throw UsageError("unknown option '" + word + "' before the subcommand (see 'rover-mdp --help')");
+                throw UsageError("unknown option " + rover_cli::quoted(word) + " before the subcommand (see 'rover-mdp --help')");
             }
             return;
         }
@@ -169,7 +169,14 @@ int run(int argc, char **argv) {
         app.exit(e, std::cout, err);
         std::string text = err.str();
         if (text.empty()) text = failure_formatter(&app, e);
-        std::fputs(text.c_str(), stderr);
+        // CLI11 quotes the offending argument: escape it, line by line.
+        std::size_t start = 0;
+        while (start < text.size()) {
+            std::size_t end = text.find('\n', start);
+            if (end == std::string::npos) end = text.size();
+            std::fputs((sanitized(text.substr(start, end - start)) + "\n").c_str(), stderr);
+            start = end + 1;
+        }
         return kExitUsage;
     }
     if (!action) throw UsageError("no subcommand given (see 'rover-mdp --help')");
@@ -183,7 +190,9 @@ int run(int argc, char **argv) {
 
 }  // namespace rover_cli
 
-int main(int argc, char **argv) {
+namespace {
+
+int main_inner(int argc, char **argv) {
     using namespace rover_cli;
     if (ROVER_CHECK_VERSION() != ROVER_OK) {
         print_error(std::string("incompatible library: ") + rover_last_error());
@@ -204,5 +213,18 @@ int main(int argc, char **argv) {
     } catch (const std::exception &e) {
         print_error(std::string("unexpected failure: ") + e.what());
         return kExitRuntime;
+    }
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    // A handler above that cannot allocate its message (out of memory)
+    // throws again; the command still ends with an error, not an abort.
+    try {
+        return main_inner(argc, argv);
+    } catch (...) {
+        std::fputs("rover-mdp: error: out of memory\n", stderr);
+        return rover_cli::kExitRuntime;
     }
 }

@@ -2,13 +2,16 @@
 // Work is split into blocks whose boundaries depend only on the problem
 // size, never on the thread count, which is what makes results identical
 // for every thread count. The first exception thrown by any block is
-// rethrown in the caller after all threads have joined.
+// rethrown in the caller after all threads have joined. If threads cannot
+// be created, the blocks run on fewer (at least the caller's).
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <exception>
 #include <mutex>
+#include <new>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -41,14 +44,16 @@ void parallel_blocks(std::uint64_t blocks, unsigned threads, Fn &&fn) {
             stop = true;
         }
     };
+    // When the system cannot start another thread (EAGAIN: a thread or
+    // memory limit; bad_alloc for the pool itself) the work runs on the
+    // threads already started and the caller: results do not depend on the
+    // thread count, so fewer threads change only the time taken.
     std::vector<std::thread> pool;
-    pool.reserve(threads - 1);
     try {
+        pool.reserve(threads - 1);
         for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-    } catch (...) {
-        stop = true;
-        for (auto &th : pool) th.join();
-        throw;
+    } catch (const std::system_error &) {
+    } catch (const std::bad_alloc &) {
     }
     worker();
     for (auto &th : pool) th.join();

@@ -9,29 +9,32 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <vector>
 
 #include "model/error.hpp"
 #include "model/params.hpp"
+#include "util/escape.hpp"
+#include "util/save_path.hpp"
 
 namespace rover::io {
 
 std::string read_file(const std::string &path) {
     std::FILE *f = std::fopen(path.c_str(), "rb");
-    if (!f) fail(ROVER_E_IO, "cannot open '" + path + "': " + std::strerror(errno));
+    if (!f) fail(ROVER_E_IO, "cannot open " + util::quote(path) + ": " + std::strerror(errno));
     std::string text;
     char buf[65536];
     std::size_t n;
     while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
         if (text.size() + n > kMaxFileBytes) {
             std::fclose(f);
-            fail(ROVER_E_LIMIT, "'" + path + "' is larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes");
+            fail(ROVER_E_LIMIT, util::quote(path) + " is larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes");
         }
         text.append(buf, n);
     }
     bool bad = std::ferror(f) != 0;
     int err = errno;
     std::fclose(f);
-    if (bad) fail(ROVER_E_IO, "cannot read '" + path + "': " + std::strerror(err));
+    if (bad) fail(ROVER_E_IO, "cannot read " + util::quote(path) + ": " + std::strerror(err));
     return text;
 }
 
@@ -61,28 +64,128 @@ void check_depth(std::string_view text, const std::string &origin) {
 
 }  // namespace
 
-nlohmann::json parse(std::string_view text, const std::string &origin) {
-    if (text.size() > kMaxFileBytes) {
-        fail(ROVER_E_LIMIT, origin + ": document larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes");
+void teardown(nlohmann::json &j) noexcept {
+    if (j.is_array()) {
+        auto &a = j.get_ref<nlohmann::json::array_t &>();
+        for (auto &c : a) teardown(c);
+        a.clear();  // every element is now a scalar or an empty container
+    } else if (j.is_object()) {
+        auto &o = j.get_ref<nlohmann::json::object_t &>();
+        for (auto &kv : o) teardown(kv.second);
+        o.clear();
     }
-    check_depth(text, origin);
-    try {
-        return nlohmann::json::parse(text.begin(), text.end());
-    } catch (const nlohmann::json::exception &e) {
+}
+
+Document::~Document() { teardown(root_); }
+
+namespace {
+
+// Builds the tree from nlohmann's SAX events, so that the root is ours to
+// take apart when the parse fails (out of memory included), and refuses
+// what no rover-mdp file contains before it costs memory.
+class Builder {
+public:
+    using json = nlohmann::json;
+    Builder(json &root, const std::string &origin) : root_(root), origin_(origin) {}
+
+    bool null() { return put(json(nullptr)); }
+    bool boolean(bool v) { return put(json(v)); }
+    bool number_integer(json::number_integer_t v) { return put(json(v)); }
+    bool number_unsigned(json::number_unsigned_t v) { return put(json(v)); }
+    bool number_float(json::number_float_t v, const json::string_t &) { return put(json(v)); }
+    bool string(json::string_t &v) { return put(json(std::move(v))); }
+    bool binary(json::binary_t &) { return put(json(nullptr)); }  // not produced by the JSON reader
+    bool start_object(std::size_t) { return open(json::value_t::object); }
+    bool start_array(std::size_t) { return open(json::value_t::array); }
+    bool end_object() { return close(); }
+    bool end_array() { return close(); }
+    bool key(json::string_t &k) {
+        auto &obj = stack_.back()->get_ref<json::object_t &>();
+        if (++members_ > kMaxJsonMembers) {
+            fail(ROVER_E_PARSE, origin_ + ": more than " + std::to_string(kMaxJsonMembers) +
+                                    " object members in all; no rover-mdp file has that many");
+        }
+        auto [it, inserted] = obj.emplace(k, json());
+        if (!inserted) {
+            fail(ROVER_E_PARSE, origin_ + ": duplicate key \"" + util::escape(k) +
+                                    "\" in one object (each key may appear once)");
+        }
+        slot_ = &it->second;
+        return true;
+    }
+    bool parse_error(std::size_t, const std::string &, const nlohmann::detail::exception &e) {
         // parse_error, and out_of_range for a number that overflows a double
         // ("1e400"): both are a bad document, not a library bug.
         // e.what() carries nlohmann's id prefix; keep its position and reason.
         std::string what = e.what();
         auto pos = what.find("] ");
-        fail(ROVER_E_PARSE, origin + ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+        fail(ROVER_E_PARSE, origin_ + ": invalid JSON: " +
+                                util::sanitize(pos == std::string::npos ? what : what.substr(pos + 2)));
     }
+
+private:
+    json *place(json &&v) {
+        if (stack_.empty()) {
+            root_ = std::move(v);
+            return &root_;
+        }
+        json &top = *stack_.back();
+        if (top.is_array()) return &top.get_ref<json::array_t &>().emplace_back(std::move(v));
+        *slot_ = std::move(v);
+        return slot_;
+    }
+    bool put(json &&v) {
+        ++values_;
+        place(std::move(v));
+        return true;
+    }
+    bool open(json::value_t t) {
+        // A container costs tens of bytes, a scalar 16: a tree of mostly
+        // empty or one-element containers is the expensive kind.
+        if (++containers_ > kMaxJsonContainers + values_ / 2 + stack_.size()) {
+            fail(ROVER_E_PARSE, origin_ + ": more arrays and objects than values (" + std::to_string(containers_) +
+                                    " containers for " + std::to_string(values_) +
+                                    " values so far); no rover-mdp file is shaped like that");
+        }
+        stack_.push_back(place(json(t)));
+        return true;
+    }
+    bool close() {
+        stack_.pop_back();
+        return true;
+    }
+
+    json &root_;
+    const std::string &origin_;
+    std::vector<json *> stack_;
+    json *slot_ = nullptr;
+    std::size_t members_ = 0, containers_ = 0, values_ = 0;
+};
+
+}  // namespace
+
+Document parse(std::string_view text, const std::string &origin) {
+    if (text.size() > kMaxFileBytes) {
+        fail(ROVER_E_LIMIT, origin + ": document larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes");
+    }
+    check_depth(text, origin);
+    Document doc;
+    Builder b(doc.root(), origin);
+    // Exceptions (ours, bad_alloc) leave through sax_parse; doc's destructor
+    // frees the partial tree without allocating.
+    nlohmann::json::sax_parse(text.begin(), text.end(), &b);
+    return doc;
 }
 
 void write_atomic(const std::string &path, const std::string &text) {
+    util::SaveTarget target;
+    if (util::PathCheck c = target.open(path); !c) {
+        fail(c.problem == util::PathProblem::invalid ? ROVER_E_INVALID_ARGUMENT : ROVER_E_IO, c.message);
+    }
     // Never write a file that read_file() would refuse (a learner of a few
     // hundred thousand abstract states exceeds the limit); the old file stays.
     if (text.size() > kMaxFileBytes) {
-        fail(ROVER_E_LIMIT, "'" + path + "' would have " + std::to_string(text.size()) +
+        fail(ROVER_E_LIMIT, util::quote(path) + " would have " + std::to_string(text.size()) +
                                 " bytes, over the limit of " + std::to_string(kMaxFileBytes) +
                                 " bytes that the loaders accept; nothing was written");
     }
@@ -93,18 +196,17 @@ void write_atomic(const std::string &path, const std::string &text) {
     std::string tmp;
     int fd = -1;
     for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." +
-              std::to_string(counter.fetch_add(1, std::memory_order_relaxed));
-        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        tmp = target.temp_name(counter.fetch_add(1, std::memory_order_relaxed));
+        fd = target.create(tmp);
         if (fd < 0 && errno != EEXIST) break;
     }
-    if (fd < 0) fail(ROVER_E_IO, "cannot create '" + tmp + "': " + std::strerror(errno));
+    if (fd < 0) fail(ROVER_E_IO, "cannot create " + target.shown(tmp) + ": " + std::strerror(errno));
     std::FILE *f = ::fdopen(fd, "wb");
     if (!f) {
         int err = errno;
         ::close(fd);
-        std::remove(tmp.c_str());
-        fail(ROVER_E_IO, "cannot create '" + tmp + "': " + std::strerror(err));
+        target.remove(tmp);
+        fail(ROVER_E_IO, "cannot create " + target.shown(tmp) + ": " + std::strerror(err));
     }
     // Report the first failure's errno, not a later call's.
     int err = 0;
@@ -117,13 +219,13 @@ void write_atomic(const std::string &path, const std::string &text) {
     step(std::fclose(f) == 0);
     bool ok = err == 0;
     if (!ok) {
-        std::remove(tmp.c_str());
-        fail(ROVER_E_IO, "cannot write '" + tmp + "': " + std::strerror(err));
+        target.remove(tmp);
+        fail(ROVER_E_IO, "cannot write " + target.shown(tmp) + ": " + std::strerror(err));
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    if (target.rename_over(tmp) != 0) {
         err = errno;
-        std::remove(tmp.c_str());
-        fail(ROVER_E_IO, "cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(err));
+        target.remove(tmp);
+        fail(ROVER_E_IO, "cannot rename " + target.shown(tmp) + " to " + util::quote(path) + ": " + std::strerror(err));
     }
 }
 

@@ -10,16 +10,49 @@ namespace rover::io {
 // Whole file, refusing files over kMaxFileBytes; throws Error(ROVER_E_IO / ROVER_E_LIMIT).
 std::string read_file(const std::string &path);
 
-// Parse with the position of the first problem in the message; refuses
-// nesting deeper than kMaxJsonDepth before building anything.
-nlohmann::json parse(std::string_view text, const std::string &origin);
+// A parsed document. Its destructor takes the tree apart from the leaves up
+// first: nlohmann::json's own destructor moves a container's children into
+// a std::vector it allocates, inside a noexcept path, so destroying a large
+// tree when memory is exhausted (the unwinding of a bad_alloc) would call
+// std::terminate. Taken apart this way, destruction allocates nothing.
+class Document {
+public:
+    Document() = default;
+    Document(Document &&) = default;
+    Document &operator=(Document &&) = delete;
+    Document(const Document &) = delete;
+    ~Document();
+    const nlohmann::json &root() const { return root_; }
+    nlohmann::json &root() { return root_; }
 
-// Write to a new "<path>.tmp.<pid>.<n>" in the same directory (created with
-// O_EXCL | O_NOFOLLOW, unique per call), flush and fsync, then rename over
-// path, so that an interrupted or failed save never replaces a good file.
+private:
+    nlohmann::json root_;
+};
+
+// Frees a tree without allocating (children first, then the emptied
+// containers); depth is bounded by kMaxJsonDepth.
+void teardown(nlohmann::json &j) noexcept;
+
+// Parse with the position of the first problem in the message; refuses
+// nesting deeper than kMaxJsonDepth before building anything, a key that
+// appears twice in one object, more than kMaxJsonMembers object members in
+// all, and more than kMaxJsonContainers + (values so far) / 2 arrays and
+// objects at any point of the parse (so the tree costs about the same per
+// input byte as a legitimate file: `[{},{},...]` is refused after a few
+// dozen containers instead of growing to 34 times its size).
+Document parse(std::string_view text, const std::string &origin);
+
+// Write to a new ".rover-tmp.<pid>.<n>.<name>" in the destination's
+// directory (util/save_path.hpp: created with O_EXCL | O_NOFOLLOW, unique per
+// call, its name within NAME_MAX), flush and fsync, then rename over path,
+// so that an interrupted or failed save never replaces a good file. A
+// destination that exists and is not a regular file (or a symlink to one)
+// is refused with ROVER_E_IO, an empty path with ROVER_E_INVALID_ARGUMENT.
 void write_atomic(const std::string &path, const std::string &text);
 
 inline constexpr int kMaxJsonDepth = 32;
+inline constexpr std::size_t kMaxJsonMembers = 4096;
+inline constexpr std::size_t kMaxJsonContainers = 64;
 
 // Accessors that name the field in their errors.
 double get_number(const nlohmann::json &obj, const char *key, const std::string &origin);

@@ -6,6 +6,7 @@
 
 #include "io/json_io.hpp"
 #include "model/error.hpp"
+#include "util/escape.hpp"
 
 namespace rover::io {
 
@@ -63,7 +64,7 @@ void check_header(const json &doc, const char *format, const std::string &origin
     if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the document must be a JSON object");
     const json &f = get_member(doc, "format", json::value_t::string, origin);
     if (f.get<std::string>() != format) {
-        fail(ROVER_E_PARSE, origin + ": field \"format\" is \"" + f.get<std::string>() + "\", expected \"" + format + "\"");
+        fail(ROVER_E_PARSE, origin + ": field \"format\" is \"" + util::escape(f.get<std::string>()) + "\", expected \"" + format + "\"");
     }
     std::uint64_t v = get_uint(doc, "version", origin);
     if (v != kVersion) {
@@ -77,7 +78,7 @@ void check_fingerprint(const json &doc, const Model &m, const std::string &origi
     const std::string fp = get_member(doc, "model_fingerprint", json::value_t::string, origin).get<std::string>();
     const std::string mine = fingerprint_hex(m.params.fingerprint());
     if (fp == mine) return;
-    std::string msg = origin + ": made for the model with fingerprint " + fp + ", but this model's is " + mine;
+    std::string msg = origin + ": made for the model with fingerprint " + util::escape(fp) + ", but this model's is " + mine;
     if (!opt.allow_model_mismatch) fail(ROVER_E_MISMATCH, msg + " (allow it explicitly to load anyway)");
     report.warning = "warning: " + msg;
 }
@@ -116,7 +117,7 @@ void read_pairs(const json &doc, const char *key, std::size_t states, const std:
     }
 }
 
-std::string origin_of(const std::string &path) { return "'" + path + "'"; }
+std::string origin_of(const std::string &path) { return util::quote(path); }
 
 }  // namespace
 
@@ -147,7 +148,8 @@ void save_policy(const Policy &p, const Model &m, const std::string &path) {
 
 Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, LoadReport &report) {
     const std::string origin = origin_of(path);
-    json doc = parse(read_file(path), origin);
+    Document parsed = parse(read_file(path), origin);
+    const json &doc = parsed.root();
     if (doc.is_object() && doc.contains("format") && doc["format"] == kLearnerFormat) {
         // A learner file serves as its greedy policy.
         auto l = load_learner(std::make_shared<const Model>(m), path, opt, report);
@@ -161,7 +163,7 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
         check_fingerprint(doc, m, origin, opt, report);
         return ThresholdPolicy{static_cast<int>(k)};
     }
-    if (kind != "tabular") fail(ROVER_E_PARSE, origin + ": \"kind\" must be \"threshold\" or \"tabular\", not \"" + kind + "\"");
+    if (kind != "tabular") fail(ROVER_E_PARSE, origin + ": \"kind\" must be \"threshold\" or \"tabular\", not \"" + util::escape(kind) + "\"");
     Abstraction a = read_abstraction(doc, m, origin);
     std::vector<std::uint8_t> table = read_choices(doc, a.states, origin);
     check_fingerprint(doc, m, origin, opt, report);
@@ -191,7 +193,8 @@ void save_learner(const McLearner &l, const std::string &path) {
 std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
                                         LoadReport &report) {
     const std::string origin = origin_of(path);
-    json doc = parse(read_file(path), origin);
+    Document parsed = parse(read_file(path), origin);
+    const json &doc = parsed.root();
     check_header(doc, kLearnerFormat, origin);
     Abstraction a = read_abstraction(doc, *m, origin);
     const json &set = get_member(doc, "settings", json::value_t::object, origin);
@@ -221,6 +224,18 @@ std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &pa
         l->visits.data()[i] = visits[i];
     }
     l->set_episodes(episodes);
+    // "choices" is written for readers of the file (the greedy policy of q);
+    // a file whose choices disagree with its q was edited or damaged.
+    if (doc.contains("choices")) {
+        std::vector<std::uint8_t> choices = read_choices(doc, a.states, origin);
+        std::vector<std::uint8_t> greedy = l->greedy().table;
+        for (std::size_t s = 0; s < a.states; ++s) {
+            if (choices[s] != greedy[s]) {
+                fail(ROVER_E_PARSE, origin + ": choices[" + std::to_string(s) + "] = " + std::to_string(choices[s]) +
+                                        " disagrees with q, whose greedy choice is " + std::to_string(greedy[s]));
+            }
+        }
+    }
     return l;
 }
 

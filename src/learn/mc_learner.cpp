@@ -1,5 +1,7 @@
 #include "learn/mc_learner.hpp"
 
+#include <cstdint>
+
 namespace rover {
 
 McLearner::McLearner(ModelPtr model, const Abstraction &abstraction, std::uint64_t seed)
@@ -44,7 +46,8 @@ double McLearner::learn_episode() {
         g += it->reward;
         if (it->first) {
             qd[it->sa] = (1.0 - alpha) * qd[it->sa] + alpha * g;
-            ++vd[it->sa];
+            // Saturates: a count loaded from a file may sit at the maximum.
+            if (vd[it->sa] != UINT64_MAX) ++vd[it->sa];
         }
     }
     episodes_ = k + 1;

@@ -4,6 +4,7 @@
 #include "io/json_io.hpp"
 #include "model/error.hpp"
 #include "model/params.hpp"
+#include "util/escape.hpp"
 
 namespace rover {
 
@@ -12,7 +13,8 @@ constexpr const char *kFormat = "rover-mdp/params";
 }
 
 Params params_from_json(std::string_view text, const std::string &origin) {
-    nlohmann::json doc = io::parse(text, origin);
+    io::Document parsed = io::parse(text, origin);
+    const nlohmann::json &doc = parsed.root();
     if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the document must be a JSON object of parameters");
     std::array<double, kParamCount> v = Params().values();
     for (auto it = doc.begin(); it != doc.end(); ++it) {
@@ -30,9 +32,9 @@ Params params_from_json(std::string_view text, const std::string &origin) {
             continue;
         }
         std::size_t i = param_index(key);
-        if (i == kParamCount) fail(ROVER_E_PARSE, origin + ": unknown parameter \"" + key + "\"");
+        if (i == kParamCount) fail(ROVER_E_PARSE, origin + ": unknown parameter \"" + util::escape(key) + "\"");
         if (!it->is_number()) {
-            fail(ROVER_E_PARSE, origin + ": parameter \"" + key + "\" must be a number, not " + it->type_name());
+            fail(ROVER_E_PARSE, origin + ": parameter \"" + util::escape(key) + "\" must be a number, not " + it->type_name());
         }
         v[i] = it->get<double>();
     }
@@ -44,7 +46,7 @@ Params params_from_json(std::string_view text, const std::string &origin) {
 }
 
 Params params_from_file(const std::string &path) {
-    return params_from_json(io::read_file(path), "'" + path + "'");
+    return params_from_json(io::read_file(path), util::quote(path));
 }
 
 std::string params_to_json(const Params &p) {

@@ -35,11 +35,15 @@ TTest ttest(const Summary &a, const Summary &b, bool welch, double confidence) {
         const double pooled = ((na - 1.0) * va + (nb - 1.0) * vb) / df;
         se = std::sqrt(pooled * (1.0 / na + 1.0 / nb));
     }
+    // Zero variances first: Welch's df is then 0 / 0, which is not an overflow.
+    if (se == 0.0) {
+        fail(ROVER_E_INVALID_ARGUMENT, "both samples have zero variance: the t statistic is undefined");
+    }
     if (!std::isfinite(se) || !std::isfinite(df)) {
         fail(ROVER_E_INVALID_ARGUMENT, "the samples' variances overflow a double: the t statistic cannot be computed");
     }
     if (!(se > 0.0)) {
-        fail(ROVER_E_INVALID_ARGUMENT, "both samples have zero variance: the t statistic is undefined");
+        fail(ROVER_E_INVALID_ARGUMENT, "the standard error is not positive: the t statistic is undefined");
     }
     TTest r{};
     r.a = a;
