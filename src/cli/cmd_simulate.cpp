@@ -11,6 +11,8 @@
 // wait), and both simulators are checked to agree after every decision.
 #include <memory>
 
+#include <optional>
+
 #include "commands.hpp"
 
 namespace rover_cli {
@@ -99,6 +101,43 @@ ojson obs_json(const Obs &o) {
                        " (a library bug: please report it)");
 }
 
+// The JSON output is written as the episode runs, never held whole: a legal
+// parameter set (day_length 1000 h, every duration 0.001 h) makes an
+// episode of about 10^6 primitive steps, whose tree would take gigabytes.
+// The text is what ordered_json::dump(2) prints for the whole document.
+std::string reindent(const std::string &text, std::size_t spaces) {
+    std::string pad(spaces, ' '), r = pad;
+    for (char c : text) {
+        r += c;
+        if (c == '\n') r += pad;
+    }
+    return r;
+}
+
+// Writes the elements of one JSON array: "[", then each element on its own
+// line, then "]" ("[]" when empty), at the given indentation.
+class ArrayStream {
+public:
+    explicit ArrayStream(std::size_t indent) : indent_(indent) { out("["); }
+    void add(const ojson &element) {
+        out(std::string(first_ ? "\n" : ",\n") + reindent(element.dump(2), indent_ + 2));
+        first_ = false;
+    }
+    void add_raw_start() {
+        out(std::string(first_ ? "\n" : ",\n") + std::string(indent_ + 2, ' '));
+        first_ = false;
+    }
+    void close() { out(first_ ? "]" : "\n" + std::string(indent_, ' ') + "]"); }
+
+private:
+    std::size_t indent_;
+    bool first_ = true;
+};
+
+std::string json_field(std::size_t indent, const char *key, const ojson &v) {
+    return std::string(indent, ' ') + ojson(key).dump() + ": " + reindent(v.dump(2), indent).substr(indent);
+}
+
 int run_simulate(const SimulateOptions &o) {
     const std::uint64_t seed = parse_seed(o.seed);
     const std::uint64_t episode = parse_uint("--episode", o.episode, 0, UINT64_MAX);
@@ -139,7 +178,13 @@ int run_simulate(const SimulateOptions &o) {
                  "diff.", "choice", "reward", "total");
         }
     }
-    ojson decisions = ojson::array();
+    std::optional<ArrayStream> decisions;
+    if (!table) {
+        out("{\n" + json_field(2, "seed", seed) + ",\n" + json_field(2, "episode", episode) + ",\n" +
+            json_field(2, "policy", spec.text) + ",\n" + json_field(2, "primitive", o.primitive) + ",\n" +
+            "  \"decisions\": ");
+        decisions.emplace(2);
+    }
     std::uint64_t n = 0;
     auto step_header = [&] {
         outf("    %5s  %-38s  %9s  %7s  %7s  %4s  %4s  %8s\n", "step", "action", "time left", "battery", "storage", "pics",
@@ -168,8 +213,9 @@ int run_simulate(const SimulateOptions &o) {
             if (table) {
                 outf("%4llu  %9.3f  %7.3f  %7d  %10d  %-6s  %-11s  %8.3f  %8.3f\n", ull(n), before.time(), before.battery(),
                      before.storage(), before.importance(), difficulty_name(before.difficulty()), choice_name, r, total);
+            } else {
+                decisions->add(d);
             }
-            decisions.push_back(d);
             continue;
         }
 
@@ -180,7 +226,15 @@ int run_simulate(const SimulateOptions &o) {
                  before.storage(), choice_name);
             step_header();
         }
-        ojson steps = ojson::array();
+        // In JSON the decision's steps come before its reward and total,
+        // which are known only after them.
+        std::optional<ArrayStream> steps;
+        if (!table) {
+            decisions->add_raw_start();
+            out("{\n" + json_field(6, "decision", n) + ",\n" + json_field(6, "state", obs_json(before)) + ",\n" +
+                json_field(6, "choice", choice_name) + ",\n      \"steps\": ");
+            steps.emplace(6);
+        }
         double decision_reward = 0.0;
         auto do_step = [&](int action, const std::string &label) {
             double r = 0;
@@ -189,9 +243,12 @@ int run_simulate(const SimulateOptions &o) {
             decision_reward += r;
             const Obs after = observe(sim.get());
             const std::uint64_t k = step_count(sim.get());
-            if (table) step_line(k, label, after, r);
-            steps.push_back({{"step", k}, {"action", action_name(action)}, {"label", label}, {"reward", r},
-                             {"state", obs_json(after)}});
+            if (table) {
+                step_line(k, label, after, r);
+            } else {
+                steps->add({{"step", k}, {"action", action_name(action)}, {"label", label}, {"reward", r},
+                            {"state", obs_json(after)}});
+            }
             return after;
         };
 
@@ -240,14 +297,14 @@ int run_simulate(const SimulateOptions &o) {
             disagree(strf("after decision %llu", ull(n)));
         }
         const double total = total_reward(sim.get());
-        d["reward"] = decision_reward;
-        d["total"] = total;
-        d["steps"] = steps;
         if (table) {
             outf("    reward of the decision %.3f, total %.3f%s\n\n", decision_reward, total,
                  is_done(sim.get()) ? " (the day is over)" : "");
+        } else {
+            steps->close();
+            if (d.contains("macro_steps")) out(",\n" + json_field(6, "macro_steps", d["macro_steps"]));
+            out(",\n" + json_field(6, "reward", decision_reward) + ",\n" + json_field(6, "total", total) + "\n    }");
         }
-        decisions.push_back(d);
     }
 
     const double total = total_reward(sim.get());
@@ -256,16 +313,9 @@ int run_simulate(const SimulateOptions &o) {
         outf("%sday over after %llu decisions and %llu primitive steps: total reward %.3f\n", o.primitive ? "" : "\n",
              ull(n), ull(steps), total);
     } else {
-        ojson j;
-        j["seed"] = seed;
-        j["episode"] = episode;
-        j["policy"] = spec.text;
-        j["primitive"] = o.primitive;
-        j["decisions"] = decisions;
-        j["decision_count"] = n;
-        j["steps"] = steps;
-        j["total_reward"] = total;
-        out_json(j);
+        decisions->close();
+        out(",\n" + json_field(2, "decision_count", n) + ",\n" + json_field(2, "steps", steps) + ",\n" +
+            json_field(2, "total_reward", total) + "\n}\n");
     }
     return kExitOk;
 }
