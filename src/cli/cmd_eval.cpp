@@ -178,8 +178,12 @@ int run_compare(const CompareOptions &o) {
     const int kind = o.welch ? ROVER_TTEST_WELCH : ROVER_TTEST_STUDENT;
     const char *test = o.welch ? "welch" : "student";
     progress_line(strf("comparing (%llu episodes each)", static_cast<unsigned long long>(episodes)));
-    rover_ttest_result r{};
-    check(rover_compare(model.get(), pa.get(), pb.get(), episodes, seed, threads, kind, &r), "comparison failed");
+    // rover_compare() evaluates A with seed and B with seed + 1, then tests;
+    // done in steps here so that a degenerate test still prints the summaries.
+    const rover_summary ea = evaluate(model.get(), pa.get(), episodes, seed, threads);
+    const rover_summary eb = evaluate(model.get(), pb.get(), episodes, seed + 1, threads);
+    bool degenerate = false;
+    rover_ttest_result r = ttest(ea, eb, kind, 0.95, degenerate);
     progress_done();
 
     if (format == "json") {
@@ -197,6 +201,7 @@ int run_compare(const CompareOptions &o) {
         j["df"] = r.df;
         j["p_value"] = r.p_value;
         j["ci"] = {{"confidence", r.confidence}, {"low", r.ci_low}, {"high", r.ci_high}};
+        if (degenerate) j["note"] = kDegenerateNote;
         out_json(j);
     } else if (format == "csv") {
         out("a,b,test,n_a,mean_a,sd_a,n_b,mean_b,sd_b,difference,t,df,p_value,ci_low,ci_high\n");
@@ -212,6 +217,7 @@ int run_compare(const CompareOptions &o) {
         outf("difference A - B: %+.3f, %.0f%% CI [%+.3f, %+.3f]\n", r.difference, r.confidence * 100.0, r.ci_low,
              r.ci_high);
         outf("%s t = %.4f, df = %.1f, two-sided p = %.4g\n", o.welch ? "Welch" : "Student", r.t, r.df, r.p_value);
+        if (degenerate) outf("note: %s\n", kDegenerateNote);
     }
     return kExitOk;
 }

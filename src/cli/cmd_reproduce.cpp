@@ -147,6 +147,7 @@ int run_reproduce(const ReproduceOptions &o) {
                     nseeds == 1 ? std::string("learning") : strf("learning (%llu seeds)", static_cast<unsigned long long>(nseeds)));
 
     std::vector<SeedResult> results;
+    bool degenerate = false;
     for (std::uint64_t j = 0; j < nseeds; ++j) {
         progress_line(strf("evaluating the learned policy of seed %llu", static_cast<unsigned long long>(seed + j)));
         rover_policy *raw = nullptr;
@@ -156,11 +157,11 @@ int run_reproduce(const ReproduceOptions &o) {
         r.seed = seed + j;
         r.paper = evaluate(model.get(), policy.get(), kPaperEpisodes, seed + kLearned500Offset + j, threads);
         r.precise = evaluate(model.get(), policy.get(), kPreciseEpisodes, seed + kLearnedPreciseOffset + j, threads);
-        check(rover_ttest_summary(&r.paper, &t500[static_cast<std::size_t>(best500)], ROVER_TTEST_STUDENT, 0.95, &r.test500),
-              "t-test failed");
-        check(rover_ttest_summary(&r.precise, &tprecise[static_cast<std::size_t>(best_precise)], ROVER_TTEST_WELCH, 0.95,
-                                  &r.test_precise),
-              "t-test failed");
+        bool d500 = false, dprecise = false;
+        r.test500 = ttest(r.paper, t500[static_cast<std::size_t>(best500)], ROVER_TTEST_STUDENT, 0.95, d500);
+        r.test_precise = ttest(r.precise, tprecise[static_cast<std::size_t>(best_precise)], ROVER_TTEST_WELCH, 0.95,
+                               dprecise);
+        degenerate = degenerate || d500 || dprecise;
         r.difference = r.precise.mean - tprecise[static_cast<std::size_t>(best_precise)].mean;
         r.thresholds = policy_thresholds(policy.get());
         results.push_back(std::move(r));
@@ -253,6 +254,7 @@ int run_reproduce(const ReproduceOptions &o) {
                            static_cast<double>(p_below_better) / static_cast<double>(nseeds)}};
         }
         j["verdict"] = verdict;
+        if (degenerate) j["note"] = kDegenerateNote;
         out_json(j);
         return kExitOk;
     }
@@ -318,6 +320,7 @@ int run_reproduce(const ReproduceOptions &o) {
              median(diffs), *std::min_element(diffs.begin(), diffs.end()), p_below, ull(nseeds),
              100.0 * static_cast<double>(p_below) / static_cast<double>(nseeds), p_below_better);
     }
+    if (degenerate) outf("\nnote: %s\n", kDegenerateNote);
     outf("\nverdict: %s\n", verdict.c_str());
     return kExitOk;
 }

@@ -263,6 +263,30 @@ rover_summary evaluate(const rover_model *model, const rover_policy *policy, std
     return s;
 }
 
+const char *const kDegenerateNote =
+    "both samples have zero variance: the t statistic is undefined; p = 1 if the means are equal, 0 if they differ";
+
+rover_ttest_result ttest(const rover_summary &a, const rover_summary &b, int kind, double confidence,
+                         bool &degenerate) {
+    rover_ttest_result r{};
+    degenerate = false;
+    if (a.sd == 0.0 && b.sd == 0.0 && a.episodes >= 2 && b.episodes >= 2) {
+        degenerate = true;
+        r.a = a;
+        r.b = b;
+        r.difference = a.mean - b.mean;
+        r.t = std::nan("");
+        r.df = kind == ROVER_TTEST_WELCH ? std::nan("")
+                                         : static_cast<double>(a.episodes) + static_cast<double>(b.episodes) - 2.0;
+        r.p_value = r.difference == 0.0 ? 1.0 : 0.0;
+        r.ci_low = r.ci_high = r.difference;
+        r.confidence = confidence;
+        return r;
+    }
+    check(rover_ttest_summary(&a, &b, kind, confidence, &r), "t-test failed");
+    return r;
+}
+
 std::vector<int> policy_thresholds(const rover_policy *policy) {
     std::size_t states = 0;
     check(rover_policy_state_count(policy, &states), "cannot read the policy");

@@ -120,6 +120,16 @@ std::string model_fingerprint_hex(const rover_model *model);
 rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
                        std::uint64_t seed, std::uint32_t threads);
 
+// rover_ttest_summary(), except that two samples without variance (a
+// reward-free model: every episode returns the same value) give a result
+// instead of an error: t undefined (NaN, null in JSON), df as usual
+// (Welch: NaN), p = 1 when the means are equal and 0 when they differ (the
+// difference is then exact), the interval [difference, difference]; and
+// degenerate is set so that the output can say so.
+rover_ttest_result ttest(const rover_summary &a, const rover_summary &b, int kind, double confidence,
+                         bool &degenerate);
+extern const char *const kDegenerateNote;
+
 // The per-time-bin thresholds of a threshold or tabular policy.
 std::vector<int> policy_thresholds(const rover_policy *policy);
 
