@@ -2,7 +2,7 @@
 """Tests of the rover-mdp command (run by CTest, see CMakeLists.txt).
 
 Usage: test_cli.py ROVER_MDP_BINARY WORK_DIR GROUP
-GROUP is one of: help, success, json, errors, files, simulate, reproduce.
+GROUP is one of: help, success, json, errors, files, simulate, reproduce, hardening.
 
 No figure of the model is hard-coded (the defaults are being recalibrated):
 the tests check exit codes, messages, JSON shapes and the consistency of
@@ -445,8 +445,210 @@ def group_reproduce():
     check("Table 2" in out and "verdict: learned policy" in out.splitlines()[-1], "reproduce table: no Table 2 or verdict")
 
 
+def is_sanitized():
+    """ASan and TSan reserve terabytes of address space: no RLIMIT_AS runs."""
+    try:
+        with open(BIN, "rb") as f:
+            data = f.read()
+        lib = os.path.join(os.path.dirname(BIN), "..", "librover-mdp.so")
+        if os.path.exists(lib):
+            with open(lib, "rb") as f:
+                data += f.read()
+    except OSError:
+        return False
+    return b"__asan_init" in data or b"__tsan_init" in data
+
+
+def run_limited(args, limit_bytes, stdout=subprocess.DEVNULL, timeout=120):
+    """Runs the command under RLIMIT_AS; returns (returncode, stderr)."""
+    import resource
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (limit_bytes, limit_bytes))
+
+    r = subprocess.run([BIN, *args], stdout=stdout, stderr=subprocess.PIPE, cwd=WORK, preexec_fn=limit,
+                       timeout=timeout)
+    return r.returncode, r.stderr.decode("utf-8", "replace")
+
+
+def no_raw_controls(text, where):
+    bad = [c for c in text if (ord(c) < 0x20 and c not in "\n") or 0x7f <= ord(c) < 0xa0]
+    check(not bad, f"{where}: raw control characters in the output: {text!r}")
+
+
+def group_hardening():
+    """Issue 14: one check per defect and per other place of the same class."""
+    # --- 1. out of memory: an error, never an abort; the parse's memory bounded
+    objs = os.path.join(WORK, "objs.json")
+    with open(objs, "w") as f:
+        f.write("[" + ",".join(["{}"] * (16 * 1024 * 1024 // 3 - 1)) + "]")
+    pairs = os.path.join(WORK, "pairs.json")
+    with open(pairs, "w") as f:
+        f.write("[" + ",".join(["[0,0]"] * (16 * 1024 * 1024 // 6 - 1)) + "]")
+    fails(1, ["params", "validate", objs], "more arrays and objects than values")
+    if not is_sanitized():
+        rc, err = run_limited(["params", "validate", objs], 300_000 * 1024)
+        check(rc == 1 and "more arrays and objects" in err, f"params validate of 16 MiB of {{}} under 300 MB: {rc} {err!r}")
+        # an accepted shape whose tree needs a few hundred MB: refused or out of memory at every limit, never killed
+        for mb in (40, 160):
+            rc, err = run_limited(["params", "validate", pairs], mb * 1024 * 1024)
+            check(rc == 1 and err.startswith("rover-mdp: error: ") and ("out of memory" in err or "object" in err),
+                  f"params validate of 16 MiB of pairs under {mb} MB: exit {rc}, {err!r}")
+    # --- duplicate keys
+    dup = write("dup.json", '{"day_length": 12, "day_length": 13}')
+    fails(1, ["params", "validate", dup], 'duplicate key "day_length"')
+
+    # --- 2. a device or FIFO is never replaced; every --out checks it before the work
+    fifo = os.path.join(WORK, "fifo")
+    if os.path.exists(fifo):
+        os.unlink(fifo)
+    os.mkfifo(fifo)
+    fails(1, ["learn", "--out", fifo, "--episodes", "10"], "is a FIFO", "regular file")
+    fails(1, ["calibrate", "--out", fifo, "--episodes", "10", "--iterations", "1"], "is a FIFO")
+    check(os.path.exists(fifo) and not os.path.isfile(fifo), "the FIFO was replaced")
+    link = os.path.join(WORK, "null-link")
+    if os.path.lexists(link):
+        os.unlink(link)
+    os.symlink("/dev/null", link)
+    fails(1, ["learn", "--out", link, "--episodes", "10"], "symlink to a character device")
+    check(os.path.islink(link) and os.path.exists("/dev/null") and not os.path.isfile("/dev/null"), "/dev/null damaged")
+    fails(1, ["learn", "--out", WORK, "--episodes", "10"], "is a directory")
+
+    # --- 5. the destination is checked before the work (fast even for 10^10 episodes)
+    import time
+    for args in (["learn", "--out", "/nonexistent/x", "--episodes", "1e10"],
+                 ["calibrate", "--out", "/nonexistent/x", "--episodes", "1e9", "--iterations", "1000"]):
+        t0 = time.monotonic()
+        fails(1, args, "/nonexistent", "nothing was run")
+        check(time.monotonic() - t0 < 20, f"rover-mdp {' '.join(args)}: the check came after the work")
+
+    # --- 3. names are bytes: JSON output stays valid, messages escape them
+    bad = os.path.join(WORK, "bad\xff\x1b.json").encode("utf-8", "surrogateescape") if False else \
+        os.fsencode(WORK) + b"/bad\xff\x1b.json"
+    r = subprocess.run([BIN, "learn", "--out", bad, "--episodes", "50", "--format", "json"], capture_output=True, cwd=WORK)
+    check(r.returncode == 0, f"learn --out bad\\xff: exit {r.returncode} {r.stderr!r}")
+    try:
+        j = json.loads(r.stdout.decode("utf-8"))
+        check(j.get("out", "").endswith("/bad\\xff\\x1b.json"), f"learn json: out is {j.get('out')!r}")
+    except ValueError as e:
+        check(False, f"learn --out bad\\xff --format json: invalid JSON or UTF-8 ({e})")
+    for args in (["evaluate", "--policy", bad, "--episodes", "10"], ["policy", "show", bad],
+                 ["simulate", "--policy", bad], ["compare", "--a", bad, "--b", "threshold:3", "--episodes", "10"]):
+        for fmt in ("json", "table"):
+            r = subprocess.run([BIN, *args, "--format", fmt], capture_output=True, cwd=WORK)
+            name = " ".join(a if isinstance(a, str) else "BAD" for a in args) + " --format " + fmt
+            check(r.returncode == 0, f"{name}: exit {r.returncode} {r.stderr!r}")
+            try:
+                text = r.stdout.decode("utf-8")
+                no_raw_controls(text, name)
+                shown = "bad\\\\xff\\\\x1b.json" if fmt == "json" else "bad\\xff\\x1b.json"
+                check(shown in text, f"{name}: the name is not shown escaped")
+                if fmt == "json":
+                    json.loads(text)
+            except ValueError as e:
+                check(False, f"{name}: invalid JSON or UTF-8 ({e})")
+    badparams = os.fsencode(WORK) + b"/params\xff\x1b.json"
+    subprocess.run([BIN, "params", "show", "--format", "json"], stdout=open(badparams, "wb"), cwd=WORK)
+    for args in (["thresholds", "--params", badparams, "--episodes", "20"], ["params", "show", badparams],
+                 ["params", "validate", badparams]):
+        for fmt in (["--format", "json"], []):
+            if args[1] == "validate" and fmt:
+                continue
+            r = subprocess.run([BIN, *args, *fmt], capture_output=True, cwd=WORK)
+            name = f"{args[0]} {args[1]} PARAMS\\xff {fmt}"
+            check(r.returncode == 0, f"{name}: exit {r.returncode} {r.stderr!r}")
+            try:
+                text = r.stdout.decode("utf-8")
+                no_raw_controls(text, name)
+                if fmt:
+                    json.loads(text)
+            except ValueError as e:
+                check(False, f"{name}: invalid JSON or UTF-8 ({e})")
+    r = subprocess.run([BIN, "params", "validate", os.fsencode(WORK) + b"/missing\xff\x1b[31m.json"], capture_output=True)
+    err = r.stderr.decode("utf-8", "replace")
+    check(r.returncode == 1 and "missing\\xff\\x1b[31m.json" in err, f"missing file: {err!r}")
+    no_raw_controls(err, "missing file message")
+
+    # --- 4. long names: the temporary fits; no temporary left; "/tmp" is not a file
+    long_name = os.path.join(WORK, "a" * 250)
+    ok("learn", "--out", long_name, "--episodes", "10")
+    check(os.path.isfile(long_name), "learn --out <250-byte name>: no file")
+    left = [n for n in os.listdir(WORK) if n.startswith(".rover-tmp.")]
+    check(not left, f"temporaries left behind: {left}")
+
+    # --- 6. terminal escapes in input are escaped in every message
+    esc = write("esc.json", '{"\\u001b]0;PWNED\\u0007": 1}')
+    err = fails(1, ["params", "validate", esc], "\\x1b]0;PWNED\\x07")
+    no_raw_controls(err, "params key message")
+    pol = write("escpol.json", '{"format": "\\u001b[2J", "version": 1}')
+    err = fails(1, ["policy", "show", pol], "\\x1b[2J")
+    no_raw_controls(err, "policy format message")
+    for args in (["learn", "--out", "x.json", "--episodes", "\x1b[31m"], ["evaluate", "--threshold", "3", "--format", "\x1b]0;x\x07"],
+                 ["evaluate", "--threshold", "3", "--alpha\x1b[31m"], ["\x1b]0;x\x07"]):
+        r = run(*args)
+        check(r.returncode == 2, f"{args!r}: exit {r.returncode}")
+        no_raw_controls(r.stderr, f"usage message of {args!r}")
+
+    # --- 7. an extreme legal parameter set: simulate streams, memory stays small
+    extreme = write("extreme.json", json.dumps({
+        "day_length": 100, "picture_time_min": 0.001, "picture_time_max": 0.001, "spectrometer_time_min": 0.001,
+        "spectrometer_time_max": 0.001, "wait_time": 0.001, "traverse_time_min": 0.001, "traverse_time_max": 0.001,
+        "spectrometer_success_easy": 0, "spectrometer_success_medium": 0, "spectrometer_success_hard": 0}))
+    if not is_sanitized():
+        for fmt in ("json", "table"):
+            rc, err = run_limited(["simulate", "--params", extreme, "--threshold", "0", "--primitive", "--format", fmt],
+                                  120 * 1024 * 1024)
+            check(rc == 0, f"simulate --primitive of the extreme set under 120 MB ({fmt}): exit {rc} {err!r}")
+    out = os.path.join(WORK, "extreme-trace.json")
+    r = run("simulate", "--params", extreme, "--threshold", "0", "--primitive", "--format", "json", stdout_path=out)
+    check(r.returncode == 0, f"simulate extreme json: exit {r.returncode}")
+    with open(out) as f:
+        j = json.load(f)
+    listed = sum(len(d.get("steps", [])) for d in j["decisions"])
+    check(listed == j["steps"] and j["steps"] > 50000, f"simulate extreme: {listed} steps listed, {j['steps']} counted")
+    os.unlink(out)
+
+    # --- 8. threads that cannot be created: fewer threads, same result
+    if not is_sanitized():
+        ref = ok_json("evaluate", "--threshold", "3", "--episodes", "50000", "--threads", "1")
+        r = subprocess.run([BIN, "evaluate", "--threshold", "3", "--threads", "256", "--episodes", "50000", "--format", "json"],
+                           capture_output=True, text=True, cwd=WORK, preexec_fn=lambda: __import__("resource").setrlimit(
+                               __import__("resource").RLIMIT_AS, (100_000 * 1024, 100_000 * 1024)))
+        check(r.returncode == 0, f"evaluate --threads 256 under 100 MB: exit {r.returncode} {r.stderr!r}")
+        if r.returncode == 0:
+            check(json.loads(r.stdout).get("mean") == ref.get("mean"), "evaluate with fewer threads than asked: other result")
+
+    # --- 10. messages that mislead
+    ok("learn", "--out", os.path.join(WORK, "tiny-alpha.json"), "--episodes", "10", "--alpha", "1e-320")
+    fails(2, ["learn", "--out", "x.json", "--alpha", "1e-400"], "outside the allowed range")
+    fails(2, ["learn", "--out", "x.json", "--alpha", "1e400"], "not a finite number")
+    ok("learn", "--out", os.path.join(WORK, "tiny-q.json"), "--episodes", "10", "--initial-q", "-4e-320")
+    lf = learner_file("choices.json")
+    with open(lf) as f:
+        doc = json.load(f)
+    doc["choices"][0] = 1 - doc["choices"][0]
+    with open(lf, "w") as f:
+        json.dump(doc, f)
+    fails(1, ["policy", "show", lf], "disagrees with q")
+
+    # --- 11. a reward-free model: degenerate tests reported, everything printed
+    zero = write("zero.json", json.dumps({k: 0 for k in [
+        "reward_pictures1_spectrometer0", "reward_pictures2_spectrometer0", "reward_pictures0_spectrometer1",
+        "reward_pictures1_spectrometer1", "reward_pictures2_spectrometer1"]}))
+    for welch in ([], ["--welch"]):
+        j = ok_json("compare", "--params", zero, "--a", "threshold:3", "--b", "threshold:5", "--episodes", "100", *welch)
+        check(j.get("t") is None and j.get("p_value") == 1 and "zero variance" in j.get("note", ""),
+              f"compare {welch} on a reward-free model: {j}")
+        out_t = ok("compare", "--params", zero, "--a", "threshold:3", "--b", "threshold:5", "--episodes", "100", *welch)
+        check("zero variance" in out_t and "overflow" not in out_t, f"compare table {welch}: {out_t!r}")
+    out_r = ok("reproduce", "--params", zero)
+    check("Table 2" in out_r and "zero variance" in out_r and out_r.splitlines()[-1].startswith("verdict: "),
+          f"reproduce on a reward-free model: {out_r[-400:]!r}")
+
+
 GROUPS = {"help": group_help, "success": group_success, "json": group_json, "errors": group_errors,
-          "files": group_files, "simulate": group_simulate, "reproduce": group_reproduce}
+          "files": group_files, "simulate": group_simulate, "reproduce": group_reproduce,
+          "hardening": group_hardening}
 
 if __name__ == "__main__":
     GROUPS[GROUP]()

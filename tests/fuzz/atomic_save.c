@@ -166,14 +166,21 @@ static void case_fsize(const char *what, const char *path, save_fn save, void *c
     CHECK(same_content(path, good, n), "%s: the good file changed after a failed save (errno %d)", what, err);
 }
 
-/* Case 2: the temporary name is a symlink to /dev/full. */
+/* The library names its temporary "<dir>/.rover-tmp.<pid>.<n>.<name>"
+ * (<n> a per-process counter); the candidate n of path. */
+static void temp_name(char *buf, size_t cap, const char *path, long pid, int n) {
+    const char *slash = strrchr(path, '/');
+    int dlen = slash ? (int)(slash - path) : 1;
+    snprintf(buf, cap, "%.*s/.rover-tmp.%ld.%d.%s", dlen, slash ? path : ".", pid, n, slash ? slash + 1 : path);
+}
+
+enum { kPlanted = 400 }; /* more than the counter reaches in this program */
+
+/* Case 2: the temporary names are symlinks to /dev/full. */
 static void case_full_device(const char *what, const char *path, save_fn save, void *ctx, const char *good, size_t n) {
     char tmp[600];
-    /* The library names its temporary "<path>.tmp.<pid>[.<n>]"; plant the
-     * first candidates. */
-    const char *suffixes[] = {"", ".0", ".1"};
-    for (int i = 0; i < 3; ++i) {
-        snprintf(tmp, sizeof tmp, "%s.tmp.%ld%s", path, (long)getpid(), suffixes[i]);
+    for (int i = 0; i < kPlanted; ++i) {
+        temp_name(tmp, sizeof tmp, path, (long)getpid(), i);
         if (symlink("/dev/full", tmp) != 0) perror("symlink");
     }
     int rc = save(path, ctx);
@@ -195,19 +202,21 @@ static void case_full_device(const char *what, const char *path, save_fn save, v
         CHECK(rc == ROVER_E_IO, "%s: save through /dev/full returned %s", what, rover_status_name(rc));
         CHECK(same_content(path, good, n), "%s: the good file changed after a failed save", what);
     }
-    for (int i = 0; i < 3; ++i) {
-        snprintf(tmp, sizeof tmp, "%s.tmp.%ld%s", path, (long)getpid(), suffixes[i]);
+    for (int i = 0; i < kPlanted; ++i) {
+        temp_name(tmp, sizeof tmp, path, (long)getpid(), i);
         struct stat st;
         CHECK(lstat(tmp, &st) == 0 && S_ISLNK(st.st_mode), "%s: the planted symlink %s was followed or removed", what, tmp);
         unlink(tmp);
     }
 }
 
-/* Case 3: the temporary name is a directory (every candidate). */
+/* Case 3: the temporary names are directories (every candidate). */
 static void case_tmp_is_dir(const char *what, const char *path, save_fn save, void *ctx, const char *good, size_t n) {
     char tmp[600];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    mkdir(tmp, 0700);
+    for (int i = 0; i < kPlanted; ++i) {
+        temp_name(tmp, sizeof tmp, path, (long)getpid(), i);
+        mkdir(tmp, 0700);
+    }
     int rc = save(path, ctx);
     if (rc != ROVER_OK) {
         CHECK(rc == ROVER_E_IO, "%s: save with a blocked temporary returned %s", what, rover_status_name(rc));
@@ -217,9 +226,12 @@ static void case_tmp_is_dir(const char *what, const char *path, save_fn save, vo
         fwrite(good, 1, n, f);
         fclose(f);
     }
-    struct stat st;
-    CHECK(stat(tmp, &st) == 0 && S_ISDIR(st.st_mode), "%s: the directory in the way was removed", what);
-    rmdir(tmp);
+    for (int i = 0; i < kPlanted; ++i) {
+        temp_name(tmp, sizeof tmp, path, (long)getpid(), i);
+        struct stat st;
+        CHECK(stat(tmp, &st) == 0 && S_ISDIR(st.st_mode), "%s: the directory in the way was removed", what);
+        rmdir(tmp);
+    }
 }
 
 static void run_cases(const char *what, const char *name, save_fn good_save, void *good_ctx, save_fn bad_save,
@@ -268,10 +280,10 @@ static void run_cases(const char *what, const char *name, save_fn good_save, voi
     CHECK(WIFSIGNALED(status) && WTERMSIG(status) == SIGXFSZ, "%s: the child was not killed mid-write (status %d)",
           what, status);
     CHECK(same_content(path, good, n), "%s: the good file changed after an interrupted save", what);
-    /* The dead child's temporary file may remain ("<name>.tmp.<pid>..."): it
-     * is never the destination. Remove it. */
+    /* The dead child's temporary file may remain (".rover-tmp.<pid>..."):
+     * it is never the destination. Remove it. */
     char prefix[600];
-    snprintf(prefix, sizeof prefix, "%s.tmp.%ld", name, (long)child);
+    snprintf(prefix, sizeof prefix, ".rover-tmp.%ld.", (long)child);
     remove_prefixed(prefix);
 
     CHECK(load_ok(path), "%s: the good file no longer loads", what);
