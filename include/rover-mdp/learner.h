@@ -187,6 +187,11 @@ ROVER_API int rover_learner_policy(const rover_learner *learner, rover_policy **
  *
  * The file can also be loaded as a policy by rover_policy_load(), which
  * takes its greedy policy.
+ * A destination that exists and is not a regular file (a device, FIFO,
+ * socket or directory, or a symlink to one) is refused with ROVER_E_IO and
+ * left alone; an empty path is ROVER_E_INVALID_ARGUMENT. The temporary file
+ * is ".rover-tmp.PID.N.NAME" in the destination's directory (see
+ * docs/hardening.md: a process killed during the save leaves it there).
  * @param learner The learner.
  * @param path Destination path.
  * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT (a learner too

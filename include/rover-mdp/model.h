@@ -142,6 +142,11 @@ ROVER_API int rover_model_to_json(const rover_model *model, char *buf, size_t ca
  *
  * The text is written to a temporary file beside @p path, then renamed over
  * it, so a failure never leaves a half-written file in its place.
+ * A destination that exists and is not a regular file (a device, FIFO,
+ * socket or directory, or a symlink to one) is refused with ROVER_E_IO and
+ * left alone; an empty path is ROVER_E_INVALID_ARGUMENT. The temporary file
+ * is ".rover-tmp.PID.N.NAME" in the destination's directory (see
+ * docs/hardening.md: a process killed during the save leaves it there).
  * @param model The model.
  * @param path Destination path.
  * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT (the text would

@@ -239,6 +239,11 @@ ROVER_API int rover_policy_abstraction(const rover_policy *policy, rover_abstrac
  *
  * The file records the format version, the abstraction and the fingerprint
  * of @p model (see docs/formats.md).
+ * A destination that exists and is not a regular file (a device, FIFO,
+ * socket or directory, or a symlink to one) is refused with ROVER_E_IO and
+ * left alone; an empty path is ROVER_E_INVALID_ARGUMENT. The temporary file
+ * is ".rover-tmp.PID.N.NAME" in the destination's directory (see
+ * docs/hardening.md: a process killed during the save leaves it there).
  * @param policy The policy.
  * @param model The model the policy is meant for.
  * @param path Destination path.
