@@ -28,7 +28,9 @@ struct ProgressSlot {
     std::size_t index;
 };
 
-int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) {
+// Called through the C API: no exception may leave it. A progress line that
+// cannot be formatted (out of memory) is skipped, the learning goes on.
+int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) noexcept try {
     auto *slot = static_cast<ProgressSlot *>(user_data);
     LearnProgress &p = *slot->shared;
     std::string text;
@@ -44,6 +46,8 @@ int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, vo
         if (p.done.size() == 1) text += strf(", recent mean return %.1f", mean_return);
     }
     progress_line(text);
+    return 0;
+} catch (...) {
     return 0;
 }
 
