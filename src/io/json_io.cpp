@@ -64,18 +64,6 @@ void check_depth(std::string_view text, const std::string &origin) {
 
 }  // namespace
 
-void teardown(nlohmann::json &j) noexcept {
-    if (j.is_array()) {
-        auto &a = j.get_ref<nlohmann::json::array_t &>();
-        for (auto &c : a) teardown(c);
-        a.clear();  // every element is now a scalar or an empty container
-    } else if (j.is_object()) {
-        auto &o = j.get_ref<nlohmann::json::object_t &>();
-        for (auto &kv : o) teardown(kv.second);
-        o.clear();
-    }
-}
-
 Document::~Document() { teardown(root_); }
 
 namespace {

@@ -10,6 +10,37 @@ namespace rover::io {
 // Whole file, refusing files over kMaxFileBytes; throws Error(ROVER_E_IO / ROVER_E_LIMIT).
 std::string read_file(const std::string &path);
 
+// Frees a tree without allocating (children first, then the emptied
+// containers); depth is bounded by kMaxJsonDepth (or by the writer's
+// formats). For nlohmann::json and nlohmann::ordered_json.
+template <class Json>
+void teardown(Json &j) noexcept {
+    if (j.is_array()) {
+        auto &a = j.template get_ref<typename Json::array_t &>();
+        for (auto &c : a) teardown(c);
+        a.clear();  // every element is now a scalar or an empty container
+    } else if (j.is_object()) {
+        auto &o = j.template get_ref<typename Json::object_t &>();
+        for (auto &kv : o) teardown(kv.second);
+        o.clear();
+    }
+}
+
+// Takes a tree the code builds (a file being saved) apart when it goes out
+// of scope, so that an exception (bad_alloc) never reaches nlohmann's
+// allocating destructor with a large tree.
+template <class Json>
+class TeardownGuard {
+public:
+    explicit TeardownGuard(Json &j) : j_(j) {}
+    TeardownGuard(const TeardownGuard &) = delete;
+    TeardownGuard &operator=(const TeardownGuard &) = delete;
+    ~TeardownGuard() { teardown(j_); }
+
+private:
+    Json &j_;
+};
+
 // A parsed document. Its destructor takes the tree apart from the leaves up
 // first: nlohmann::json's own destructor moves a container's children into
 // a std::vector it allocates, inside a noexcept path, so destroying a large
@@ -24,14 +55,15 @@ public:
     ~Document();
     const nlohmann::json &root() const { return root_; }
     nlohmann::json &root() { return root_; }
+    // Frees the tree now (before a second parse of the same file, say).
+    void clear() noexcept {
+        teardown(root_);
+        root_ = nullptr;
+    }
 
 private:
     nlohmann::json root_;
 };
-
-// Frees a tree without allocating (children first, then the emptied
-// containers); depth is bounded by kMaxJsonDepth.
-void teardown(nlohmann::json &j) noexcept;
 
 // Parse with the position of the first problem in the message; refuses
 // nesting deeper than kMaxJsonDepth before building anything, a key that

@@ -127,8 +127,22 @@ std::string fingerprint_hex(std::uint64_t fp) {
     return buf;
 }
 
+namespace {
+
+// An ordered_json object is a std::vector of (const key, value) pairs: when
+// it grows it copies its members (the pair's move may throw), a deep copy
+// of a table already inserted. Reserved once, it never grows.
+ojson file_object() {
+    ojson doc = ojson::object();
+    doc.get_ref<ojson::object_t &>().reserve(16);
+    return doc;
+}
+
+}  // namespace
+
 void save_policy(const Policy &p, const Model &m, const std::string &path) {
-    ojson doc;
+    ojson doc = file_object();
+    TeardownGuard<ojson> free_doc(doc);
     doc["format"] = kPolicyFormat;
     doc["version"] = kVersion;
     doc["model_fingerprint"] = fingerprint_hex(m.params.fingerprint());
@@ -151,7 +165,9 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
     Document parsed = parse(read_file(path), origin);
     const json &doc = parsed.root();
     if (doc.is_object() && doc.contains("format") && doc["format"] == kLearnerFormat) {
-        // A learner file serves as its greedy policy.
+        // A learner file serves as its greedy policy. Its tree is freed
+        // first: load_learner() parses the file again.
+        parsed.clear();
         auto l = load_learner(std::make_shared<const Model>(m), path, opt, report);
         return l->greedy();
     }
@@ -171,7 +187,8 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
 }
 
 void save_learner(const McLearner &l, const std::string &path) {
-    ojson doc;
+    ojson doc = file_object();
+    TeardownGuard<ojson> free_doc(doc);
     doc["format"] = kLearnerFormat;
     doc["version"] = kVersion;
     doc["model_fingerprint"] = fingerprint_hex(l.model()->params.fingerprint());
@@ -180,6 +197,7 @@ void save_learner(const McLearner &l, const std::string &path) {
     doc["seed"] = l.seed();
     doc["episodes"] = l.episodes();
     ojson q = ojson::array(), visits = ojson::array();
+    TeardownGuard<ojson> free_q(q), free_visits(visits);
     for (Eigen::Index s = 0; s < l.q.rows(); ++s) {
         q.push_back({l.q(s, 0), l.q(s, 1)});
         visits.push_back({l.visits(s, 0), l.visits(s, 1)});

@@ -215,6 +215,47 @@ static void oom_learner_load_any_limit(void **state) {
     test_rmdir(dir);
 }
 
+static int save_learner_case(void *arg) {
+    struct learner_case *c = arg;
+    rover_abstraction *a = NULL;
+    rover_learner *l = NULL;
+    int rc = rover_abstraction_create(&a, c->model, 1024, 4, 1, 1);
+    if (rc == ROVER_OK) rc = rover_learner_create(&l, c->model, a, 1);
+    if (rc == ROVER_OK) rc = rover_learner_save(l, c->path);
+    rover_learner_destroy(l);
+    rover_abstraction_destroy(a);
+    if (rc == ROVER_OK) return 0;
+    if (rc == ROVER_E_NO_MEMORY) return 2;
+    return 3;
+}
+
+/* The save builds a tree of the whole file too. */
+static void oom_learner_save_any_limit(void **state) {
+    (void)state;
+    if (TEST_SANITIZED) skip();
+    char dir[512];
+    test_mkdtemp(dir, sizeof dir);
+    char *path = join(dir, "saved.json");
+    struct learner_case c = {path, NULL};
+    CHECK_OK(rover_model_create(&c.model));
+    int saw_oom = 0, saw_ok = 0;
+    for (size_t mib = 1; mib <= 61; mib += 6) {
+        int rc = run_with_memory_limit(mib << 20, save_learner_case, &c);
+        if (rc >= 1000 || (rc != 0 && rc != 2)) {
+            print_error("learner save under +%zu MiB: result %d (>= 1000: killed by a signal)\n", mib, rc);
+            fail();
+        }
+        saw_oom |= rc == 2;
+        saw_ok |= rc == 0;
+    }
+    assert_true(saw_oom);
+    assert_true(saw_ok);
+    assert_int_equal(temporaries_in(dir), 0);
+    rover_model_destroy(c.model);
+    free(path);
+    test_rmdir(dir);
+}
+
 /* 8. Threads the system cannot create: the evaluation runs on fewer. */
 struct eval_case {
     rover_model *model;
@@ -655,6 +696,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(oom_parse_any_limit),
         cmocka_unit_test(oom_learner_load_any_limit),
+        cmocka_unit_test(oom_learner_save_any_limit),
         cmocka_unit_test(threads_fall_back_under_limit),
         cmocka_unit_test(refuses_container_heavy_documents),
         cmocka_unit_test(refuses_too_many_members),

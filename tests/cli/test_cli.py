@@ -511,7 +511,8 @@ def group_hardening():
         os.unlink(link)
     os.symlink("/dev/null", link)
     fails(1, ["learn", "--out", link, "--episodes", "10"], "symlink to a character device")
-    check(os.path.islink(link) and os.path.exists("/dev/null") and not os.path.isfile("/dev/null"), "/dev/null damaged")
+    check(os.path.islink(link), "the symlink to /dev/null was replaced")
+    check(os.path.exists("/dev/null") and not os.path.isfile("/dev/null"), "/dev/null damaged")
     fails(1, ["learn", "--out", WORK, "--episodes", "10"], "is a directory")
 
     # --- 5. the destination is checked before the work (fast even for 10^10 episodes)
@@ -519,7 +520,12 @@ def group_hardening():
     for args in (["learn", "--out", "/nonexistent/x", "--episodes", "1e10"],
                  ["calibrate", "--out", "/nonexistent/x", "--episodes", "1e9", "--iterations", "1000"]):
         t0 = time.monotonic()
-        fails(1, args, "/nonexistent", "nothing was run")
+        try:
+            r = subprocess.run([BIN, *args], capture_output=True, text=True, cwd=WORK, timeout=60)
+            check(r.returncode == 1 and "/nonexistent" in r.stderr and "nothing was run" in r.stderr,
+                  f"rover-mdp {' '.join(args)}: exit {r.returncode}, {r.stderr!r}")
+        except subprocess.TimeoutExpired:
+            check(False, f"rover-mdp {' '.join(args)}: still working after 60 s: the check comes after the work")
         check(time.monotonic() - t0 < 20, f"rover-mdp {' '.join(args)}: the check came after the work")
 
     # --- 3. names are bytes: JSON output stays valid, messages escape them
