@@ -1,4 +1,5 @@
 // thresholds, evaluate, compare: Monte Carlo evaluation of policies.
+#include <cmath>
 #include <memory>
 
 #include "commands.hpp"
@@ -17,7 +18,7 @@ std::string csv_field(const std::string &s) {
     return q + "\"";
 }
 
-std::string params_label(const std::string &params) { return params.empty() ? "built-in defaults" : "'" + params + "'"; }
+std::string params_label(const std::string &params) { return params.empty() ? "built-in defaults" : quoted(params); }
 
 // --- thresholds -------------------------------------------------------------
 
@@ -50,7 +51,7 @@ int run_thresholds(const ThresholdsOptions &o) {
         ojson j;
         j["episodes"] = episodes;
         j["seed"] = seed;
-        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
+        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(name(o.params));
         j["model_fingerprint"] = model_fingerprint_hex(model.get());
         ojson arr = ojson::array();
         for (int k = 0; k <= 9; ++k) {
@@ -111,7 +112,7 @@ int run_evaluate(const EvaluateOptions &o) {
         spec.text = "threshold:" + std::to_string(spec.threshold);
     } else {
         spec.path = o.policy;
-        spec.text = o.policy;
+        spec.text = name(o.policy);
     }
     Model model = load_model(o.params);
     Policy policy = make_policy(model.get(), spec, o.allow_mismatch);
@@ -188,8 +189,32 @@ int run_compare(const CompareOptions &o) {
     // Paired: both policies on the same episodes (common random numbers).
     const std::uint64_t seed_b = o.paired ? seed : seed + 1;
     progress_line(strf("comparing (%llu episodes each)", static_cast<unsigned long long>(episodes)));
+    // Student and Welch: A on seed, B on seed + 1, evaluated and tested in
+    // steps so that a degenerate test still prints the summaries. Paired:
+    // rover_compare_ext on common random numbers; if every difference is the
+    // same, the summaries of those episodes are reported as degenerate.
+    bool degenerate = false;
     rover_ttest_result r{};
-    check(rover_compare_ext(model.get(), pa.get(), pb.get(), episodes, &copts, &r), "comparison failed");
+    if (o.paired && rover_compare_ext(model.get(), pa.get(), pb.get(), episodes, &copts, &r) != ROVER_OK) {
+        const std::string why = rover_last_error();
+        if (why.find("every paired difference is the same") == std::string::npos) {
+            throw RuntimeError("comparison failed: " + why);
+        }
+        degenerate = true;
+        r = rover_ttest_result{};
+        r.a = evaluate(model.get(), pa.get(), episodes, seed, threads);
+        r.b = evaluate(model.get(), pb.get(), episodes, seed_b, threads);
+        r.difference = r.a.mean - r.b.mean;
+        r.t = std::nan("");
+        r.df = static_cast<double>(episodes) - 1.0;
+        r.p_value = r.difference == 0.0 ? 1.0 : 0.0;
+        r.ci_low = r.ci_high = r.difference;
+        r.confidence = copts.confidence;
+    } else if (!o.paired) {
+        const rover_summary ea = evaluate(model.get(), pa.get(), episodes, seed, threads);
+        const rover_summary eb = evaluate(model.get(), pb.get(), episodes, seed_b, threads);
+        r = ttest(ea, eb, copts.kind, copts.confidence, degenerate);
+    }
     progress_done();
 
     if (format == "json") {
@@ -207,6 +232,7 @@ int run_compare(const CompareOptions &o) {
         j["df"] = r.df;
         j["p_value"] = r.p_value;
         j["ci"] = {{"confidence", r.confidence}, {"low", r.ci_low}, {"high", r.ci_high}};
+        if (degenerate) j["note"] = kDegenerateNote;
         out_json(j);
     } else if (format == "csv") {
         out("a,b,test,n_a,mean_a,sd_a,n_b,mean_b,sd_b,difference,t,df,p_value,ci_low,ci_high\n");
@@ -222,6 +248,7 @@ int run_compare(const CompareOptions &o) {
         outf("difference A - B: %+.3f, %.0f%% CI [%+.3f, %+.3f]\n", r.difference, r.confidence * 100.0, r.ci_low,
              r.ci_high);
         outf("%s t = %.4f, df = %.1f, two-sided p = %.4g\n", test_name, r.t, r.df, r.p_value);
+        if (degenerate) outf("note: %s\n", kDegenerateNote);
     }
     return kExitOk;
 }

@@ -5,6 +5,8 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <new>
+#include <system_error>
 #include <thread>
 
 #include "commands.hpp"
@@ -26,7 +28,9 @@ struct ProgressSlot {
     std::size_t index;
 };
 
-int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) {
+// Called through the C API: no exception may leave it. A progress line that
+// cannot be formatted (out of memory) is skipped, the learning goes on.
+int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) noexcept try {
     auto *slot = static_cast<ProgressSlot *>(user_data);
     LearnProgress &p = *slot->shared;
     std::string text;
@@ -42,6 +46,8 @@ int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, vo
         if (p.done.size() == 1) text += strf(", recent mean return %.1f", mean_return);
     }
     progress_line(text);
+    return 0;
+} catch (...) {
     return 0;
 }
 
@@ -97,13 +103,17 @@ std::vector<Learner> learn_seeds(const rover_model *model, const LearnSettings &
         }
     };
     workers = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(seeds.size())));
-    if (workers == 1) {
-        work();
-    } else {
-        std::vector<std::thread> pool;
-        for (unsigned w = 0; w < workers; ++w) pool.emplace_back(work);
-        for (auto &t : pool) t.join();
+    // The calling thread is one of the workers. A thread the system cannot
+    // start (EAGAIN under a thread or memory limit) leaves its seeds to the
+    // others: each seed's result does not depend on which thread learns it.
+    std::vector<std::thread> pool;
+    try {
+        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+    } catch (const std::system_error &) {
+    } catch (const std::bad_alloc &) {
     }
+    work();
+    for (auto &t : pool) t.join();
     progress_done();
     for (auto &e : errors) {
         if (e) std::rethrow_exception(e);
@@ -179,6 +189,7 @@ int run_learn(const LearnOptions &o) {
     if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
     Model model = load_model(o.params);
     if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
+    check_writable("--out", o.out);
 
     LearnProgress progress;
     progress.label = "learning";
@@ -186,7 +197,7 @@ int run_learn(const LearnOptions &o) {
     progress.total = s.episodes;
     Learner learner = learn(model.get(), s, &progress, 0);
     progress_done();
-    check(rover_learner_save(learner.get(), o.out.c_str()), "cannot save the learner to '" + o.out + "'");
+    check(rover_learner_save(learner.get(), o.out.c_str()), "cannot save the learner to " + quoted(o.out));
 
     rover_policy *p = nullptr;
     check(rover_learner_policy(learner.get(), &p), "cannot extract the learned policy");
@@ -197,7 +208,7 @@ int run_learn(const LearnOptions &o) {
 
     if (format == "json") {
         ojson j;
-        j["out"] = o.out;
+        j["out"] = name(o.out);
         j["episodes"] = s.episodes;
         j["seed"] = s.seed;
         j["alpha"] = s.alpha;
@@ -224,7 +235,7 @@ int run_learn(const LearnOptions &o) {
                  s.time_bins, s.battery_bins, s.storage_bins, s.difficulty_bins, ROVER_IMPORTANCE_LEVELS, states);
         }
         outf("thresholds per time bin (bin 0 = start of the day): %s\n", join(th).c_str());
-        outf("saved to %s\n", o.out.c_str());
+        outf("saved to %s\n", name(o.out).c_str());
     }
     return kExitOk;
 }

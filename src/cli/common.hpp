@@ -38,6 +38,19 @@ struct RuntimeError : std::runtime_error {
 void print_error(const std::string &message);
 void print_warning(const std::string &message);
 
+// Names are bytes (src/util/escape.hpp): name() is the escaped form to put
+// in JSON output or a table, quoted() the 'escaped' form messages use.
+std::string name(const std::string &s);
+std::string quoted(const std::string &s);
+// Text that may already hold escapes: control and non-UTF-8 bytes escaped.
+std::string sanitized(const std::string &s);
+
+// Before long work: refuses a destination a save could not write now (an
+// empty path: UsageError; a device, FIFO or directory in its place, a
+// missing or unwritable directory: RuntimeError), so that an hour of
+// learning is not lost to a typo. The save itself stays atomic at the end.
+void check_writable(const std::string &option, const std::string &path);
+
 // Throws RuntimeError("<what>: <rover_last_error()>") when rc is not ROVER_OK.
 void check(int rc, const std::string &what);
 
@@ -106,6 +119,16 @@ std::string model_fingerprint_hex(const rover_model *model);
 
 rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
                        std::uint64_t seed, std::uint32_t threads);
+
+// rover_ttest_summary(), except that two samples without variance (a
+// reward-free model: every episode returns the same value) give a result
+// instead of an error: t undefined (NaN, null in JSON), df as usual
+// (Welch: NaN), p = 1 when the means are equal and 0 when they differ (the
+// difference is then exact), the interval [difference, difference]; and
+// degenerate is set so that the output can say so.
+rover_ttest_result ttest(const rover_summary &a, const rover_summary &b, int kind, double confidence,
+                         bool &degenerate);
+extern const char *const kDegenerateNote;
 
 // The per-time-bin thresholds of a threshold or tabular policy.
 std::vector<int> policy_thresholds(const rover_policy *policy);

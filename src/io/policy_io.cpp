@@ -11,6 +11,7 @@
 #include "io/json_io.hpp"
 #include "io/solver_io.hpp"
 #include "model/error.hpp"
+#include "util/escape.hpp"
 
 namespace rover::io {
 
@@ -82,7 +83,7 @@ void check_header(const json &doc, const char *format, const std::string &origin
     if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the document must be a JSON object");
     const json &f = get_member(doc, "format", json::value_t::string, origin);
     if (f.get<std::string>() != format) {
-        fail(ROVER_E_PARSE, origin + ": field \"format\" is \"" + f.get<std::string>() + "\", expected \"" + format + "\"");
+        fail(ROVER_E_PARSE, origin + ": field \"format\" is \"" + util::escape(f.get<std::string>()) + "\", expected \"" + format + "\"");
     }
     std::uint64_t v = get_uint(doc, "version", origin);
     if (v != kVersion) {
@@ -110,7 +111,7 @@ void check_fingerprint(const json &doc, const Model &m, const std::string &origi
     report.file_fingerprint = parse_fingerprint(fp);
     if (fp == mine) return;
     report.model_mismatch = true;
-    std::string msg = origin + ": made for the model with fingerprint " + fp + ", but this model's is " + mine;
+    std::string msg = origin + ": made for the model with fingerprint " + util::escape(fp) + ", but this model's is " + mine;
     if (!opt.allow_model_mismatch) fail(ROVER_E_MISMATCH, msg + " (allow it explicitly to load anyway)");
     report.warning = "warning: " + msg;
 }
@@ -149,7 +150,7 @@ void read_pairs(const json &doc, const char *key, std::size_t states, const std:
     }
 }
 
-std::string origin_of(const std::string &path) { return "'" + path + "'"; }
+std::string origin_of(const std::string &path) { return util::quote(path); }
 
 // --- version 2: binary payload ------------------------------------------------
 
@@ -192,7 +193,9 @@ void put_u32(std::string &out, std::uint32_t v) {
 }
 
 ojson learner_header(const McLearner &l, std::uint64_t version) {
-    ojson doc;
+    // Reserved so that it never grows (see file_object()).
+    ojson doc = ojson::object();
+    doc.get_ref<ojson::object_t &>().reserve(16);
     doc["format"] = kLearnerFormat;
     doc["version"] = version;
     doc["model_fingerprint"] = fingerprint_hex(l.model()->params.fingerprint());
@@ -212,6 +215,7 @@ void save_learner_binary(const McLearner &l, const std::string &path) {
     for (std::size_t i = 0; i < n; ++i) hash.add(word_of(q[i]));
     for (std::size_t i = 0; i < n; ++i) hash.add(v[i]);
     ojson doc = learner_header(l, kBinaryVersion);
+    TeardownGuard<ojson> free_doc(doc);
     doc["payload"] = {{"layout", "q float64 [states][2], then visits uint64 [states][2], little-endian"},
                       {"bytes", payload},
                       {"checksum", kChecksumName},
@@ -277,7 +281,8 @@ std::unique_ptr<McLearner> load_learner_binary(const ModelPtr &m, const std::str
     }
     std::string header(hlen, '\0');
     read_exact(file.f, header.data(), hlen, origin);
-    json doc = parse(header, origin + " (header)");
+    Document parsed = parse(header, origin + " (header)");
+    const json &doc = parsed.root();
     if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the header must be a JSON object");
     const json &f = get_member(doc, "format", json::value_t::string, origin);
     if (f.get<std::string>() != kLearnerFormat) {
@@ -355,8 +360,22 @@ std::string fingerprint_hex(std::uint64_t fp) {
     return buf;
 }
 
+namespace {
+
+// An ordered_json object is a std::vector of (const key, value) pairs: when
+// it grows it copies its members (the pair's move may throw), a deep copy
+// of a table already inserted. Reserved once, it never grows.
+ojson file_object() {
+    ojson doc = ojson::object();
+    doc.get_ref<ojson::object_t &>().reserve(16);
+    return doc;
+}
+
+}  // namespace
+
 void save_policy(const Policy &p, const Model &m, const std::string &path) {
-    ojson doc;
+    ojson doc = file_object();
+    TeardownGuard<ojson> free_doc(doc);
     doc["format"] = kPolicyFormat;
     doc["version"] = kVersion;
     doc["model_fingerprint"] = fingerprint_hex(m.params.fingerprint());
@@ -384,9 +403,12 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
         auto l = load_learner_binary(std::make_shared<const Model>(m), path, opt, report);
         return l->greedy();
     }
-    json doc = parse(read_file(path), origin);
+    Document parsed = parse(read_file(path), origin);
+    const json &doc = parsed.root();
     if (doc.is_object() && doc.contains("format") && doc["format"] == kLearnerFormat) {
-        // A learner file serves as its greedy policy.
+        // A learner file serves as its greedy policy. Its tree is freed
+        // first: load_learner() parses the file again.
+        parsed.clear();
         auto l = load_learner(std::make_shared<const Model>(m), path, opt, report);
         return l->greedy();
     }
@@ -398,7 +420,7 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
         check_fingerprint(doc, m, origin, opt, report);
         return ThresholdPolicy{static_cast<int>(k)};
     }
-    if (kind != "tabular") fail(ROVER_E_PARSE, origin + ": \"kind\" must be \"threshold\" or \"tabular\", not \"" + kind + "\"");
+    if (kind != "tabular") fail(ROVER_E_PARSE, origin + ": \"kind\" must be \"threshold\" or \"tabular\", not \"" + util::escape(kind) + "\"");
     Abstraction a = read_abstraction(doc, m, origin);
     std::vector<std::uint8_t> table = read_choices(doc, a.states, origin);
     check_fingerprint(doc, m, origin, opt, report);
@@ -411,7 +433,9 @@ void save_learner(const McLearner &l, const std::string &path) {
         return;
     }
     ojson doc = learner_header(l, kVersion);
+    TeardownGuard<ojson> free_doc(doc);
     ojson q = ojson::array(), visits = ojson::array();
+    TeardownGuard<ojson> free_q(q), free_visits(visits);
     for (Eigen::Index s = 0; s < l.q.rows(); ++s) {
         q.push_back({l.q(s, 0), l.q(s, 1)});
         visits.push_back({l.visits(s, 0), l.visits(s, 1)});
@@ -426,7 +450,8 @@ std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &pa
                                         LoadReport &report) {
     const std::string origin = origin_of(path);
     if (has_magic(path)) return load_learner_binary(m, path, opt, report);
-    json doc = parse(read_file(path), origin);
+    Document parsed = parse(read_file(path), origin);
+    const json &doc = parsed.root();
     check_header(doc, kLearnerFormat, origin);
     Abstraction a = read_abstraction(doc, *m, origin);
     const json &set = get_member(doc, "settings", json::value_t::object, origin);
@@ -456,6 +481,18 @@ std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &pa
         l->visits.data()[i] = visits[i];
     }
     l->set_episodes(episodes);
+    // "choices" is written for readers of the file (the greedy policy of q);
+    // a file whose choices disagree with its q was edited or damaged.
+    if (doc.contains("choices")) {
+        std::vector<std::uint8_t> choices = read_choices(doc, a.states, origin);
+        std::vector<std::uint8_t> greedy = l->greedy().table;
+        for (std::size_t s = 0; s < a.states; ++s) {
+            if (choices[s] != greedy[s]) {
+                fail(ROVER_E_PARSE, origin + ": choices[" + std::to_string(s) + "] = " + std::to_string(choices[s]) +
+                                        " disagrees with q, whose greedy choice is " + std::to_string(greedy[s]));
+            }
+        }
+    }
     return l;
 }
 

@@ -113,7 +113,8 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
     const std::string text = read_file(path);
     const std::size_t nl = text.find('\n');
     if (nl == std::string::npos) fail(ROVER_E_PARSE, origin + ": no header line");
-    json doc = parse(std::string_view(text).substr(0, nl), origin);
+    Document parsed = parse(std::string_view(text).substr(0, nl), origin);
+    const json &doc = parsed.root();
     if (!doc.is_object()) fail(ROVER_E_PARSE, origin + ": the header must be a JSON object");
     if (get_member(doc, "format", json::value_t::string, origin).get<std::string>() != kSolverPolicyFormat) {
         fail(ROVER_E_PARSE, origin + ": field \"format\" is not \"" + kSolverPolicyFormat + "\"");
