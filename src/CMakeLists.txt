@@ -4,7 +4,9 @@ configure_file(${PROJECT_SOURCE_DIR}/include/rover-mdp/version.h.in
 set(ROVER_CORE_SOURCES
   model/params.cpp
   model/params_json.cpp
-  io/json_io.cpp
+  util/error.cpp
+  util/json.cpp
+  util/parallel.cpp
   io/policy_io.cpp
   io/solver_io.cpp
   sim/model.cpp

@@ -11,7 +11,7 @@
 #include "eval/evaluate.hpp"
 #include "io/policy_io.hpp"
 #include "learn/mc_learner.hpp"
-#include "model/error.hpp"
+#include "util/error.hpp"
 #include "policy/abstraction.hpp"
 #include "policy/policy.hpp"
 #include "rover-mdp/rover.h"

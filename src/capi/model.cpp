@@ -2,7 +2,7 @@
 #include <cstring>
 
 #include "capi/capi.hpp"
-#include "io/json_io.hpp"
+#include "util/json.hpp"
 
 using namespace rover;
 using namespace rover::capi;

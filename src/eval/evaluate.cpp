@@ -4,16 +4,10 @@
 #include <thread>
 #include <vector>
 
-#include "eval/parallel.hpp"
-#include "model/error.hpp"
+#include "util/parallel.hpp"
+#include "util/error.hpp"
 
 namespace rover {
-
-unsigned resolve_threads(unsigned requested) {
-    if (requested != 0) return requested;
-    unsigned hw = std::thread::hardware_concurrency();
-    return hw == 0 ? 1 : hw;
-}
 
 void Moments::merge(const Moments &o) {
     if (o.n == 0) return;

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <cstring>
 
-#include "io/json_io.hpp"
+#include "util/json.hpp"
 #include "io/solver_io.hpp"
-#include "model/error.hpp"
+#include "util/error.hpp"
 #include "util/escape.hpp"
 
 namespace rover::io {

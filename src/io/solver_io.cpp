@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "io/json_io.hpp"
-#include "model/error.hpp"
+#include "util/json.hpp"
+#include "util/error.hpp"
 #include "model/params.hpp"
 
 namespace rover::io {
@@ -147,14 +147,11 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
         fail(ROVER_E_PARSE, origin + ": the grid steps must be positive and finite");
     }
     // The grid must be the one these steps give for this model.
-    SolverOptions o;
-    o.actions = s.actions;
-    o.time_step = s.grid.time_step;
-    o.battery_step = s.grid.battery_step;
-    const int nT = std::max(1, static_cast<int>(std::ceil(m.day_length / o.time_step)));
-    const int nB = std::max(1, static_cast<int>(std::ceil(m.battery_capacity / o.battery_step)));
-    const int tc = (nT - 1) * o.time_step >= m.day_length ? nT - 1 : nT;
-    const int bc = (nB - 1) * o.battery_step >= m.battery_capacity ? nB - 1 : nB;
+    const double h = s.grid.time_step, a = s.grid.battery_step;
+    const int nT = std::max(1, static_cast<int>(std::ceil(m.day_length / h)));
+    const int nB = std::max(1, static_cast<int>(std::ceil(m.battery_capacity / a)));
+    const int tc = (nT - 1) * h >= m.day_length ? nT - 1 : nT;
+    const int bc = (nB - 1) * a >= m.battery_capacity ? nB - 1 : nB;
     if (s.grid.time_cells != tc || s.grid.battery_cells != bc || s.grid.storage_levels != m.storage_capacity + 1) {
         fail(ROVER_E_MISMATCH, origin + ": the file's grid (" + std::to_string(s.grid.time_cells) + " x " +
                                    std::to_string(s.grid.battery_cells) + " x " + std::to_string(s.grid.storage_levels) +

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "io/policy_io.hpp"
-#include "solver/solver.hpp"
+#include "policy/solution.hpp"
 
 namespace rover::io {
 

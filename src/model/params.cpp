@@ -8,7 +8,7 @@
 #include <sstream>
 #include <type_traits>
 
-#include "model/error.hpp"
+#include "util/error.hpp"
 
 namespace rover {
 
@@ -54,14 +54,6 @@ std::size_t param_index(std::string_view name) {
         if (name == kTable[i].name) return i;
     }
     return kParamCount;
-}
-
-std::string format_double(double v) {
-    // Shortest text that reads back exactly, without a needless exponent
-    // ("10", not "1e+01"): people read these in error messages.
-    char buf[64];
-    auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
 }
 
 Params::Params() {

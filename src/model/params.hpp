@@ -86,7 +86,4 @@ Params params_from_json(std::string_view text, const std::string &origin);
 Params params_from_file(const std::string &path);
 std::string params_to_json(const Params &p);
 
-// Limit on parameter and policy files, protecting memory.
-inline constexpr std::size_t kMaxFileBytes = 16u * 1024u * 1024u;
-
 }  // namespace rover

@@ -1,8 +1,8 @@
 // JSON form of a parameter set: {"format": "rover-mdp/params", "version": 1, <name>: <number>, ...}.
 #include <nlohmann/json.hpp>
 
-#include "io/json_io.hpp"
-#include "model/error.hpp"
+#include "util/json.hpp"
+#include "util/error.hpp"
 #include "model/params.hpp"
 #include "util/escape.hpp"
 

@@ -13,7 +13,7 @@
 #include "policy/abstraction.hpp"
 #include "rover-mdp/policy.h"
 #include "sim/simulator.hpp"
-#include "solver/solver.hpp"
+#include "policy/solution.hpp"
 
 namespace rover {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <thread>
 
-#include "eval/parallel.hpp"
-#include "model/error.hpp"
+#include "util/parallel.hpp"
+#include "util/error.hpp"
 
 namespace rover {
 
@@ -203,16 +203,6 @@ int ring_slots(const Model &m, const Geometry &g) {
 }
 
 }  // namespace
-
-int SolverGrid::time_cell(double t) const {
-    int k = static_cast<int>(std::ceil(t / time_step)) - 1;
-    return std::clamp(k, 0, time_cells - 1);
-}
-
-int SolverGrid::battery_cell(double b) const {
-    int j = static_cast<int>(std::floor(b / battery_step));
-    return std::clamp(j, 0, battery_cells - 1);
-}
 
 std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o) {
     check_options(m, o);

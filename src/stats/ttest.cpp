@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "model/error.hpp"
+#include "util/error.hpp"
 
 namespace rover {
 

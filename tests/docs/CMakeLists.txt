@@ -22,3 +22,11 @@ set_tests_properties(docs.links PROPERTIES LABELS "docs")
 add_test(NAME docs.links_refuses_broken
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py --self-test ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.links_refuses_broken PROPERTIES LABELS "docs")
+
+# The include rules of docs/architecture.md hold for every file of src/, and
+# the checker catches edits of its table.
+add_test(NAME docs.layers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.layers_refuses_edits
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py --self-test ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.layers docs.layers_refuses_edits PROPERTIES LABELS "docs")

@@ -1,7 +1,7 @@
 /* A failed or interrupted save never replaces a good file.
  *
  * Every save (rover_model_save, rover_policy_save, rover_learner_save) goes
- * through write_atomic() in src/io/json_io.cpp: the text is written to a
+ * through write_atomic() in src/util/json.cpp: the text is written to a
  * temporary file beside the destination, flushed and fsync'ed, then renamed
  * over it. This test saves a good file, then makes later saves of other
  * content fail in several ways and checks each time that the call reports

@@ -1,4 +1,4 @@
-#include "io/json_io.hpp"
+#include "util/json.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,8 +11,8 @@
 #include <fstream>
 #include <vector>
 
-#include "model/error.hpp"
-#include "model/params.hpp"
+#include "util/error.hpp"
+#include "util/error.hpp"
 #include "util/escape.hpp"
 #include "util/save_path.hpp"
 

@@ -5,7 +5,12 @@
 #include <string>
 #include <string_view>
 
-#include "model/params.hpp"
+#include "util/error.hpp"
+
+namespace rover {
+// Limit on parameter and policy files, protecting memory.
+inline constexpr std::size_t kMaxFileBytes = 16u * 1024u * 1024u;
+}  // namespace rover
 
 namespace rover::io {
 
