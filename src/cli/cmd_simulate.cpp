@@ -193,7 +193,15 @@ int run_simulate(const SimulateOptions &o) {
             outf("%5s  %-12s  %9s  %7s  %7s  %10s  %-6s  %4s  %4s  %8s  %8s\n", "step", "action", "time left", "battery",
                  "storage", "importance", "diff.", "pics", "spec", "reward", "total");
         }
-        ojson steps = ojson::array();
+        // Streamed as the episode runs, like the decisions below: a trace's
+        // memory does not grow with the episode.
+        std::optional<ArrayStream> trace;
+        if (!table) {
+            out("{\n" + json_field(2, "seed", seed) + ",\n" + json_field(2, "episode", episode) + ",\n" +
+                json_field(2, "policy", spec.text) + ",\n" + json_field(2, "primitive", true) + ",\n" +
+                json_field(2, "action_set", "primitive") + ",\n" + "  \"steps_trace\": ");
+            trace.emplace(2);
+        }
         while (!is_done(sim.get())) {
             const Obs before = observe(sim.get());
             int action = 0;
@@ -207,24 +215,18 @@ int run_simulate(const SimulateOptions &o) {
                 outf("%5llu  %-12s  %9.3f  %7.3f  %7d  %10d  %-6s  %4d  %4d  %8.3f  %8.3f\n", ull(k), action_name(action),
                      before.time(), before.battery(), before.storage(), before.importance(),
                      difficulty_name(before.difficulty()), before.pictures(), before.spectrometer(), r, total);
+            } else {
+                trace->add({{"step", k}, {"state", obs_json(before)}, {"action", action_name(action)}, {"reward", r},
+                            {"total", total}});
             }
-            steps.push_back({{"step", k}, {"state", obs_json(before)}, {"action", action_name(action)}, {"reward", r},
-                             {"total", total}});
         }
         const double total = total_reward(sim.get());
         if (table) {
             outf("\nday over after %llu primitive steps: total reward %.3f\n", ull(step_count(sim.get())), total);
         } else {
-            ojson j;
-            j["seed"] = seed;
-            j["episode"] = episode;
-            j["policy"] = spec.text;
-            j["primitive"] = true;
-            j["action_set"] = "primitive";
-            j["steps_trace"] = steps;
-            j["steps"] = step_count(sim.get());
-            j["total_reward"] = total;
-            out_json(j);
+            trace->close();
+            out(",\n" + json_field(2, "steps", step_count(sim.get())) + ",\n" + json_field(2, "total_reward", total) +
+                "\n}\n");
         }
         return kExitOk;
     }

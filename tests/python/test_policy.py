@@ -150,6 +150,12 @@ def test_callback_invalid_values(model, abstraction, value):
         rm.evaluate(model, p, 5, seed=1)
 
 
+def test_callback_out_of_int_range_is_reported_as_returned(model, abstraction):
+    p = rm.CallbackPolicy(abstraction, lambda obs, state: 2**40)
+    with pytest.raises(rm.CallbackError, match="returned 1099511627776"):
+        rm.evaluate(model, p, 5, seed=1)
+
+
 def test_callback_policy_forces_one_thread(model, abstraction):
     import threading
 

@@ -13,7 +13,7 @@ import numpy as np
 from . import _lib
 from ._common import _doubles_in, _Handle, _Hold, _new_handle, _typed_array, _u32
 from ._lib import check, fail, lib
-from .errors import ModelMismatchWarning
+from .errors import CallbackError, ModelMismatchWarning
 from .model import Model, PathLike, _model_or_default
 from .simulator import OBS_NAMES, Choice, Observation, Simulator
 
@@ -317,6 +317,11 @@ def _make_trampoline(state: _CallbackState) -> Callable[..., int]:
             return -1
         if -(1 << 31) <= r < (1 << 31):
             return r
+        # A value the C int cannot carry would reach the library as another
+        # number; report the real one from here instead.
+        state.error = CallbackError(
+            None, f"the callback policy's function returned {r}, not a Choice (0 or 1)"
+        )
         return -1
 
     return trampoline
