@@ -125,6 +125,7 @@ std::uint64_t Params::fingerprint() const {
         h *= 1099511628211ull;
     };
     for (std::size_t i = 0; i < kParamCount; ++i) {
+        if (i >= kFingerprintCore && v_[i] == kTable[i].default_value) continue;
         for (const char *s = kTable[i].name; *s; ++s) mix(static_cast<unsigned char>(*s));
         mix(0);
         std::uint64_t bits;

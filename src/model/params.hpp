@@ -21,6 +21,13 @@ enum class P : std::size_t {
 };
 
 inline constexpr std::size_t kParamCount = static_cast<std::size_t>(P::count_);
+// The parameters of release 1.1, the first kFingerprintCore of the list,
+// always enter the fingerprint; one added later enters it only when it
+// differs from its default, so that a new parameter (a variant of the model
+// whose default is today's behaviour) leaves every existing model's
+// fingerprint, and so every file made for it, as it was (docs/formats.md).
+inline constexpr std::size_t kFingerprintCore = 28;
+static_assert(kParamCount >= kFingerprintCore, "the parameters of release 1.1 stay in the list, first");
 
 struct ParamInfo {
     const char *name;
