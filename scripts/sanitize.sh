@@ -96,8 +96,8 @@ for r in "${runs[@]}"; do
   if [ "$r" = asan ]; then
     dir=$root/build-asan
     labels='^(c|fuzz-replay|hardening|cli|reference)$'
-    exclude='^(python|lua|bench|statistical)$'
-    [ $full = 1 ] && exclude='^(python|lua|bench)$'
+    exclude='^(python|lua|bench|statistical|generated)$'
+    [ $full = 1 ] && exclude='^(python|lua|bench|generated)$'
     configure "$dir" address,undefined
   else
     dir=$root/build-tsan

@@ -25,5 +25,7 @@ if(TARGET rover-mdp-completion AND TARGET rover-mdp-man)
   add_test(NAME cli.generated
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.sh
                    $<TARGET_FILE:rover-mdp-cli> ${ROVER_COMPLETION_FILE} ${ROVER_MAN_DIR})
-  set_tests_properties(cli.generated PROPERTIES LABELS cli TIMEOUT 120)
+  # "generated": files made from --help, nothing for the sanitizers
+  # (scripts/sanitize.sh leaves the label out).
+  set_tests_properties(cli.generated PROPERTIES LABELS "cli;generated" TIMEOUT 120)
 endif()
