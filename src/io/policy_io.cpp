@@ -179,6 +179,18 @@ std::uint64_t word_of(T v) {
     return w;
 }
 
+// The "settings" object of a learner file (both versions), checked.
+LearnerSettings read_settings(const json &doc, const std::string &origin) {
+    const json &set = get_member(doc, "settings", json::value_t::object, origin);
+    LearnerSettings st;
+    st.alpha = get_number(set, "alpha", origin);
+    st.epsilon = get_number(set, "epsilon", origin);
+    st.initial_q = get_number(set, "initial_q", origin);
+    if (!(st.alpha > 0.0 && st.alpha <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.alpha must lie in (0, 1]");
+    if (!(st.epsilon >= 0.0 && st.epsilon <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.epsilon must lie in [0, 1]");
+    return st;
+}
+
 bool has_magic(const std::string &path) {
     std::FILE *f = std::fopen(path.c_str(), "rb");
     if (!f) return false;  // the reader that follows reports the error
@@ -295,13 +307,7 @@ std::unique_ptr<McLearner> load_learner_binary(const ModelPtr &m, const std::str
                                 " is not supported (this library reads version " + std::to_string(kBinaryVersion) + ")");
     }
     Abstraction a = read_abstraction(doc, *m, origin);
-    const json &set = get_member(doc, "settings", json::value_t::object, origin);
-    LearnerSettings ls;
-    ls.alpha = get_number(set, "alpha", origin);
-    ls.epsilon = get_number(set, "epsilon", origin);
-    ls.initial_q = get_number(set, "initial_q", origin);
-    if (!(ls.alpha > 0.0 && ls.alpha <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.alpha must lie in (0, 1]");
-    if (!(ls.epsilon >= 0.0 && ls.epsilon <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.epsilon must lie in [0, 1]");
+    const LearnerSettings ls = read_settings(doc, origin);
     const std::uint64_t seed = get_uint(doc, "seed", origin);
     const std::uint64_t episodes = get_uint(doc, "episodes", origin);
     const json &pl = get_member(doc, "payload", json::value_t::object, origin);
@@ -454,13 +460,7 @@ std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &pa
     const json &doc = parsed.root();
     check_header(doc, kLearnerFormat, origin);
     Abstraction a = read_abstraction(doc, *m, origin);
-    const json &set = get_member(doc, "settings", json::value_t::object, origin);
-    LearnerSettings st;
-    st.alpha = get_number(set, "alpha", origin);
-    st.epsilon = get_number(set, "epsilon", origin);
-    st.initial_q = get_number(set, "initial_q", origin);
-    if (!(st.alpha > 0.0 && st.alpha <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.alpha must lie in (0, 1]");
-    if (!(st.epsilon >= 0.0 && st.epsilon <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.epsilon must lie in [0, 1]");
+    const LearnerSettings st = read_settings(doc, origin);
     std::uint64_t seed = get_uint(doc, "seed", origin);
     std::uint64_t episodes = get_uint(doc, "episodes", origin);
     std::vector<double> q(a.states * 2);

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <limits>
 #include <string>
-#include <thread>
 
 #include "util/parallel.hpp"
 #include "util/error.hpp"
@@ -31,6 +30,17 @@ struct ActionSpec {
     double recharge;     // recharge rate outside the window (wait)
     double afford;       // the battery it needs outside the window; < 0: always affordable
 };
+
+// The four primitive actions of the model, in rover::Action order.
+std::array<ActionSpec, 4> action_specs(const Model &m) {
+    return {ActionSpec{m.traverse_time_min, m.traverse_time_min + m.traverse_time_span, 0.0, m.traverse_energy_rate,
+                       0.0, m.traverse_energy_max},
+            ActionSpec{m.picture_time_min, m.picture_time_min + m.picture_time_span, m.picture_energy, 0.0, 0.0,
+                       m.picture_energy},
+            ActionSpec{m.spectrometer_time_min, m.spectrometer_time_min + m.spectrometer_time_span,
+                       m.spectrometer_energy, 0.0, 0.0, m.spectrometer_energy},
+            ActionSpec{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0}};
+}
 
 // A piece of the duration's range, with the block of successor cells that
 // the (time, battery) cell reaches for every duration in the piece.
@@ -249,18 +259,10 @@ Solution solve(const Model &m, const SolverOptions &o) {
     auto U = [&](int mcell) { return ring.data() + static_cast<std::size_t>(mcell % R) * slot; };
     double *const W = sol.arrival_value.data();
 
-    const ActionSpec leave{m.traverse_time_min, m.traverse_time_min + m.traverse_time_span, 0.0,
-                           m.traverse_energy_rate, 0.0, m.traverse_energy_max};
-    const ActionSpec picture{m.picture_time_min, m.picture_time_min + m.picture_time_span, m.picture_energy, 0.0, 0.0,
-                             m.picture_energy};
-    const ActionSpec spectro{m.spectrometer_time_min, m.spectrometer_time_min + m.spectrometer_time_span,
-                             m.spectrometer_energy, 0.0, 0.0, m.spectrometer_energy};
-    const ActionSpec wait{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0};
+    const auto [leave, picture, spectro, wait] = action_specs(m);
     const double q = m.picture_storage_probability;
 
-    // Not eval's resolve_threads(): the solver sits below the evaluation layer.
-    const unsigned hw = std::thread::hardware_concurrency();
-    const unsigned threads = o.threads != 0 ? o.threads : (hw == 0 ? 1u : hw);
+    const unsigned threads = resolve_threads(o.threads);
     std::vector<std::array<Kernel, 4>> kernels(g.nB);
 
     for (int k = 0; k < g.nT; ++k) {
@@ -527,13 +529,7 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
                                 std::to_string(max_states) + ": export a coarser grid");
     }
     const int R = ring_slots(m, g);
-    const ActionSpec leave{m.traverse_time_min, m.traverse_time_min + m.traverse_time_span, 0.0,
-                           m.traverse_energy_rate, 0.0, m.traverse_energy_max};
-    const ActionSpec picture{m.picture_time_min, m.picture_time_min + m.picture_time_span, m.picture_energy, 0.0, 0.0,
-                             m.picture_energy};
-    const ActionSpec spectro{m.spectrometer_time_min, m.spectrometer_time_min + m.spectrometer_time_span,
-                             m.spectrometer_energy, 0.0, 0.0, m.spectrometer_energy};
-    const ActionSpec wait{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0};
+    const auto [leave, picture, spectro, wait] = action_specs(m);
     const double q = m.picture_storage_probability;
     auto X = [&](int k, int j, int s, int l) {
         return 1 + ((static_cast<std::uint64_t>(k) * g.nB + j) * NS + s) * NL + static_cast<std::uint64_t>(l);
