@@ -6,7 +6,9 @@
 # asan  configures build-asan with -DROVER_SANITIZE=address,undefined
 #       (RelWithDebInfo, tests on, gcc) and runs every test that executes the
 #       library's code in a sanitized process: labels c, fuzz-replay,
-#       hardening, cli and reference. The "statistical" reproduction runs of
+#       hardening, cli, reference and sweep (build-asan is configured
+#       without rover-mdp-sweep-mpi: Open MPI's own allocations would be
+#       reported as leaks, so the sweep tests run without their MPI parts). The "statistical" reproduction runs of
 #       the paper's tables are left out unless --full is given (long Monte
 #       Carlo runs over the code paths the unit tests already cover).
 #       python and lua tests load the library into a non-sanitized
@@ -48,7 +50,7 @@ export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
 configure() { # dir sanitizers
   cmake -S "$root" -B "$1" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
     -DROVER_SANITIZE="$2" -DROVER_BUILD_STATIC=OFF -DROVER_BUILD_BENCHMARKS=OFF \
-    -DROVER_BUILD_FUZZERS=OFF >/dev/null
+    -DROVER_BUILD_FUZZERS=OFF -DROVER_BUILD_SWEEP_MPI=OFF >/dev/null
 }
 
 # Build only what the selected tests run: the targets named by their commands
@@ -95,7 +97,7 @@ for r in "${runs[@]}"; do
   start=$(date +%s)
   if [ "$r" = asan ]; then
     dir=$root/build-asan
-    labels='^(c|fuzz-replay|hardening|cli|reference)$'
+    labels='^(c|fuzz-replay|hardening|cli|reference|sweep)$'
     exclude='^(python|lua|bench|statistical|generated)$'
     [ $full = 1 ] && exclude='^(python|lua|bench|generated)$'
     configure "$dir" address,undefined
