@@ -259,7 +259,9 @@ Solution solve(const Model &m, const SolverOptions &o) {
     auto U = [&](int mcell) { return ring.data() + static_cast<std::size_t>(mcell % R) * slot; };
     double *const W = sol.arrival_value.data();
 
-    const auto [leave, picture, spectro, wait] = action_specs(m);
+    // References, not structured bindings: C++17 lambdas cannot capture those.
+    const std::array<ActionSpec, 4> specs = action_specs(m);
+    const ActionSpec &leave = specs[0], &picture = specs[1], &spectro = specs[2], &wait = specs[3];
     const double q = m.picture_storage_probability;
 
     const unsigned threads = resolve_threads(o.threads);
@@ -529,7 +531,8 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
                                 std::to_string(max_states) + ": export a coarser grid");
     }
     const int R = ring_slots(m, g);
-    const auto [leave, picture, spectro, wait] = action_specs(m);
+    const std::array<ActionSpec, 4> specs = action_specs(m);
+    const ActionSpec &leave = specs[0], &picture = specs[1], &spectro = specs[2], &wait = specs[3];
     const double q = m.picture_storage_probability;
     auto X = [&](int k, int j, int s, int l) {
         return 1 + ((static_cast<std::uint64_t>(k) * g.nB + j) * NS + s) * NL + static_cast<std::uint64_t>(l);
