@@ -14,6 +14,9 @@ set(ROVER_CORE_SOURCES
   policy/policy.cpp
   eval/evaluate.cpp
   learn/mc_learner.cpp
+  learn/learner.cpp
+  learn/q_learner.cpp
+  learn/sarsa_learner.cpp
   solver/solver.cpp
   stats/ttest.cpp
   capi/common.cpp

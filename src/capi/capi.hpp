@@ -10,7 +10,7 @@
 
 #include "eval/evaluate.hpp"
 #include "io/policy_io.hpp"
-#include "learn/mc_learner.hpp"
+#include "learn/learner.hpp"
 #include "util/error.hpp"
 #include "policy/abstraction.hpp"
 #include "policy/policy.hpp"
@@ -35,7 +35,7 @@ struct rover_policy {
 };
 
 struct rover_learner {
-    std::unique_ptr<rover::McLearner> learner;
+    std::unique_ptr<rover::Learner> learner;
     rover_progress_fn progress = nullptr;
     std::uint64_t every = 0;
     std::uint64_t eval_episodes = 0;

@@ -1,4 +1,7 @@
-// C API: rover_learner_*.
+// C API: rover_learner_* (stable, and the experimental additions of learners.h).
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/learners.h"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,15 +15,15 @@ using namespace rover::capi;
 
 namespace {
 
-McLearner &learner_of(rover_learner *l) { return *require(l, "learner").learner; }
-const McLearner &learner_of(const rover_learner *l) { return *require(l, "learner").learner; }
+Learner &learner_of(rover_learner *l) { return *require(l, "learner").learner; }
+const Learner &learner_of(const rover_learner *l) { return *require(l, "learner").learner; }
 
-std::size_t q_size(const McLearner &l) { return l.abstraction().states * 2; }
+std::size_t q_size(const Learner &l) { return l.value_count(); }
 
 void check_len(std::size_t len, std::size_t need, bool exact) {
     if (exact ? len != need : len < need) {
         fail(ROVER_E_INVALID_ARGUMENT, "len = " + std::to_string(len) + (exact ? " differs from " : " is smaller than ") +
-                                           std::to_string(need) + " (twice the number of abstract states)");
+                                           std::to_string(need) + " (the learner's states times its actions)");
     }
 }
 
@@ -44,7 +47,7 @@ int rover_learner_create(rover_learner **out, const rover_model *model, const ro
         const Abstraction &a = require(abstraction, "abstraction").abstraction;
         if (!a.fits(*m.model)) fail(ROVER_E_MISMATCH, "the abstraction was made for a model with other ranges");
         auto l = std::make_unique<rover_learner>();
-        l->learner = std::make_unique<McLearner>(m.model, a, seed);
+        l->learner = std::make_unique<Learner>(m.model, a, seed);
         *out = l.release();
     });
 }
@@ -53,7 +56,7 @@ void rover_learner_destroy(rover_learner *learner) { delete learner; }
 
 int rover_learner_set(rover_learner *learner, const char *name, double value) {
     return guard(__func__, [&] {
-        McLearner &l = learner_of(learner);
+        Learner &l = learner_of(learner);
         require(name, "name");
         std::string n = name;
         auto bad = [&](const char *range) {
@@ -68,22 +71,26 @@ int rover_learner_set(rover_learner *learner, const char *name, double value) {
         } else if (n == "initial_q") {
             if (!std::isfinite(value)) bad("the finite numbers");
             l.reset_q(value);
+        } else if (n == "lambda") {
+            if (!(value >= 0.0 && value <= 1.0)) bad("[0, 1]");
+            l.settings.lambda = value;
         } else {
-            fail(ROVER_E_INVALID_ARGUMENT, "unknown learner setting '" + n + "' (alpha, epsilon, initial_q)");
+            fail(ROVER_E_INVALID_ARGUMENT, "unknown learner setting '" + n + "' (alpha, epsilon, initial_q, lambda)");
         }
     });
 }
 
 int rover_learner_get(const rover_learner *learner, const char *name, double *out) {
     return guard(__func__, [&] {
-        const McLearner &l = learner_of(learner);
+        const Learner &l = learner_of(learner);
         require(name, "name");
         require(out, "out");
         std::string n = name;
         if (n == "alpha") *out = l.settings.alpha;
         else if (n == "epsilon") *out = l.settings.epsilon;
         else if (n == "initial_q") *out = l.settings.initial_q;
-        else fail(ROVER_E_INVALID_ARGUMENT, "unknown learner setting '" + n + "' (alpha, epsilon, initial_q)");
+        else if (n == "lambda") *out = l.settings.lambda;
+        else fail(ROVER_E_INVALID_ARGUMENT, "unknown learner setting '" + n + "' (alpha, epsilon, initial_q, lambda)");
     });
 }
 
@@ -103,7 +110,7 @@ int rover_learner_set_progress(rover_learner *learner, rover_progress_fn fn, uin
 int rover_learner_run(rover_learner *learner, uint64_t episodes) {
     return guard(__func__, [&] {
         rover_learner &h = require(learner, "learner");
-        McLearner &l = *h.learner;
+        Learner &l = *h.learner;
         check_episodes(episodes);
         // A loaded learner may carry any count: never let the target wrap.
         if (l.episodes() > std::numeric_limits<std::uint64_t>::max() - episodes) {
@@ -138,12 +145,12 @@ int rover_learner_episodes(const rover_learner *learner, uint64_t *out) {
 }
 
 int rover_learner_state_count(const rover_learner *learner, size_t *out) {
-    return guard(__func__, [&] { require(out, "out") = learner_of(learner).abstraction().states; });
+    return guard(__func__, [&] { require(out, "out") = learner_of(learner).state_count(); });
 }
 
 int rover_learner_abstraction(const rover_learner *learner, rover_abstraction **out) {
     return guard(__func__, [&] {
-        const McLearner &l = learner_of(learner);
+        const Learner &l = learner_of(learner);
         require(out, "out");
         *out = new rover_abstraction{l.abstraction()};
     });
@@ -155,7 +162,7 @@ int rover_learner_seed(const rover_learner *learner, uint64_t *out) {
 
 int rover_learner_q(const rover_learner *learner, double *out, size_t len) {
     return guard(__func__, [&] {
-        const McLearner &l = learner_of(learner);
+        const Learner &l = learner_of(learner);
         require(out, "out");
         check_len(len, q_size(l), false);
         std::memcpy(out, l.q.data(), q_size(l) * sizeof(double));
@@ -164,7 +171,7 @@ int rover_learner_q(const rover_learner *learner, double *out, size_t len) {
 
 int rover_learner_set_q(rover_learner *learner, const double *q, size_t len) {
     return guard(__func__, [&] {
-        McLearner &l = learner_of(learner);
+        Learner &l = learner_of(learner);
         require(q, "q");
         check_len(len, q_size(l), true);
         for (std::size_t i = 0; i < len; ++i) {
@@ -178,7 +185,7 @@ int rover_learner_set_q(rover_learner *learner, const double *q, size_t len) {
 
 int rover_learner_visits(const rover_learner *learner, uint64_t *out, size_t len) {
     return guard(__func__, [&] {
-        const McLearner &l = learner_of(learner);
+        const Learner &l = learner_of(learner);
         require(out, "out");
         check_len(len, q_size(l), false);
         std::memcpy(out, l.visits.data(), q_size(l) * sizeof(std::uint64_t));
@@ -187,7 +194,7 @@ int rover_learner_visits(const rover_learner *learner, uint64_t *out, size_t len
 
 int rover_learner_policy(const rover_learner *learner, rover_policy **out) {
     return guard(__func__, [&] {
-        const McLearner &l = learner_of(learner);
+        const Learner &l = learner_of(learner);
         require(out, "out");
         *out = new rover_policy{l.greedy()};
     });
@@ -195,7 +202,7 @@ int rover_learner_policy(const rover_learner *learner, rover_policy **out) {
 
 int rover_learner_save(const rover_learner *learner, const char *path) {
     return guard(__func__, [&] {
-        const McLearner &l = learner_of(learner);
+        const Learner &l = learner_of(learner);
         require(path, "path");
         io::save_learner(l, path);
     });
@@ -239,16 +246,12 @@ int rover_learner_create_ext(rover_learner **out, const rover_model *model, cons
             check_struct_version(opts->version, ROVER_LEARNER_OPTIONS_VERSION, "rover_learner_options");
             o = *opts;
         }
-        if (o.algorithm != ROVER_LEARNER_MC) {
+        if (!algorithm_name(static_cast<Algorithm>(o.algorithm))) {
             fail(ROVER_E_INVALID_ARGUMENT, "algorithm = " + std::to_string(o.algorithm) +
-                                               " is not a rover_learner_algorithm of this release (0 first-visit Monte Carlo)");
+                                               " is not a rover_learner_algorithm of this release (0 mc, 1 mc-every, "
+                                               "2 q, 3 sarsa; see rover-mdp/learners.h)");
         }
-        if (o.actions == ROVER_ACTIONS_PRIMITIVE) {
-            fail(ROVER_E_INVALID_ARGUMENT,
-                 "actions = ROVER_ACTIONS_PRIMITIVE: first-visit Monte Carlo (ROVER_LEARNER_MC) learns over the "
-                 "investigate/leave view only (ROVER_ACTIONS_MACRO)");
-        }
-        if (o.actions != ROVER_ACTIONS_MACRO) {
+        if (o.actions != ROVER_ACTIONS_MACRO && o.actions != ROVER_ACTIONS_PRIMITIVE) {
             fail(ROVER_E_INVALID_ARGUMENT,
                  "actions = " + std::to_string(o.actions) + " is not a rover_action_set (0 macro, 1 primitive)");
         }
@@ -263,7 +266,8 @@ int rover_learner_create_ext(rover_learner **out, const rover_model *model, cons
             a = &*paper;
         }
         auto l = std::make_unique<rover_learner>();
-        l->learner = std::make_unique<McLearner>(m.model, *a, o.seed);
+        l->learner = std::make_unique<Learner>(m.model, *a, o.seed, static_cast<Algorithm>(o.algorithm),
+                                               static_cast<ActionSet>(o.actions));
         l->learner->settings.alpha = o.alpha;
         l->learner->settings.epsilon = o.epsilon;
         if (o.initial_q != 0.0) l->learner->reset_q(o.initial_q);
@@ -273,12 +277,14 @@ int rover_learner_create_ext(rover_learner **out, const rover_model *model, cons
 
 int rover_learner_options_get(const rover_learner *learner, rover_learner_options *opts) {
     return guard(__func__, [&] {
-        const McLearner &l = learner_of(learner);
+        const Learner &l = learner_of(learner);
         require(opts, "opts");
         check_struct_version(opts->version, ROVER_LEARNER_OPTIONS_VERSION, "rover_learner_options");
         rover_learner_options o = ROVER_LEARNER_OPTIONS_INIT;
         o.version = opts->version;
         o.seed = l.seed();
+        o.algorithm = static_cast<int>(l.algorithm());
+        o.actions = static_cast<int>(l.action_set());
         o.alpha = l.settings.alpha;
         o.epsilon = l.settings.epsilon;
         o.initial_q = l.settings.initial_q;
@@ -301,6 +307,35 @@ int rover_learner_load_ext(rover_learner **out, const rover_model *model, const 
         h->learner = io::load_learner(m.model, path, opt, r);
         if (report) fill_report(r, *report);
         *out = h.release();
+    });
+}
+
+}  // extern "C"
+
+extern "C" {
+
+int rover_learner_action_count(const rover_learner *learner, size_t *out) {
+    return guard(__func__, [&] { require(out, "out") = learner_of(learner).action_count(); });
+}
+
+int rover_learner_algorithm_name(int algorithm, const char **out) {
+    return guard(__func__, [&] {
+        require(out, "out");
+        const char *n = algorithm_name(static_cast<Algorithm>(algorithm));
+        if (!n) fail(ROVER_E_INVALID_ARGUMENT, "algorithm = " + std::to_string(algorithm) + " is not a rover_learner_algorithm");
+        *out = n;
+    });
+}
+
+int rover_learner_algorithm_parse(const char *name, int *out) {
+    return guard(__func__, [&] {
+        require(name, "name");
+        require(out, "out");
+        const int a = algorithm_from_name(name);
+        if (a < 0) {
+            fail(ROVER_E_INVALID_ARGUMENT, std::string("'") + name + "' is not a learner algorithm (mc, mc-every, q, sarsa)");
+        }
+        *out = a;
     });
 }
 

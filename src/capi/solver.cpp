@@ -201,6 +201,10 @@ int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out)
             *out = static_cast<int>(sp->act(st));
             return;
         }
+        if (const auto *pt = std::get_if<PrimitiveTabularPolicy>(&p)) {
+            *out = static_cast<int>(pt->act(st));
+            return;
+        }
         Choice c = std::visit([&](const auto &pol) { return pol.choose(st); }, p);
         Action a = Action::leave;
         if (c == Choice::investigate) {
@@ -228,7 +232,9 @@ int rover_policy_action_set(const rover_policy *policy, int *out) {
     return guard(__func__, [&] {
         const Policy &p = require(policy, "policy").policy;
         const auto *sp = std::get_if<SolverPolicy>(&p);
-        require(out, "out") = sp && sp->primitive() ? ROVER_SOLVER_PRIMITIVE : ROVER_SOLVER_MACRO;
+        require(out, "out") = (sp && sp->primitive()) || std::holds_alternative<PrimitiveTabularPolicy>(p)
+                                  ? ROVER_SOLVER_PRIMITIVE
+                                  : ROVER_SOLVER_MACRO;
     });
 }
 

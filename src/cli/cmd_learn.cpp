@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "commands.hpp"
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/learners.h"
 
 namespace rover_cli {
 
@@ -65,8 +67,18 @@ Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *p
           "cannot create the abstraction");
     Abstraction abstraction(a);
     rover_learner *l = nullptr;
-    check(rover_learner_create(&l, model, abstraction.get(), s.seed), "cannot create the learner");
+    if (s.algorithm == 0 && s.actions == 0) {
+        check(rover_learner_create(&l, model, abstraction.get(), s.seed), "cannot create the learner");
+    } else {
+        rover_learner_options lo = ROVER_LEARNER_OPTIONS_INIT;
+        lo.algorithm = s.algorithm;
+        lo.actions = s.actions;
+        lo.abstraction = abstraction.get();
+        lo.seed = s.seed;
+        check(rover_learner_create_ext(&l, model, &lo), "cannot create the learner");
+    }
     Learner learner(l);
+    if (s.algorithm == ROVER_LEARNER_SARSA) check(rover_learner_set(learner.get(), "lambda", s.lambda), "cannot set lambda");
     check(rover_learner_set(learner.get(), "alpha", s.alpha), "cannot set alpha");
     check(rover_learner_set(learner.get(), "epsilon", s.epsilon), "cannot set epsilon");
     check(rover_learner_set(learner.get(), "initial_q", s.initial_q), "cannot set initial_q");
@@ -136,6 +148,9 @@ struct LearnOptions {
     std::string initial_q = "0";
     std::string seed = "1";
     std::string format = "table";
+    std::string algorithm = "mc";
+    std::string actions = "macro";
+    std::string lambda = "0.8";
 };
 
 // --abstraction time=T,battery=B,storage=S,difficulty=D: any subset, each
@@ -186,6 +201,14 @@ int run_learn(const LearnOptions &o) {
     s.initial_q = parse_real("--initial-q", o.initial_q, -HUGE_VAL, HUGE_VAL);
     s.seed = parse_seed(o.seed);
     const std::string format = parse_format(o.format, {"table", "json"});
+    if (rover_learner_algorithm_parse(o.algorithm.c_str(), &s.algorithm) != ROVER_OK) {
+        throw UsageError("--algorithm: '" + o.algorithm + "' is not one of mc, mc-every, q, sarsa");
+    }
+    if (o.actions != "macro" && o.actions != "primitive") {
+        throw UsageError("--actions: '" + o.actions + "' is not one of macro, primitive");
+    }
+    s.actions = o.actions == "primitive" ? ROVER_ACTIONS_PRIMITIVE : ROVER_ACTIONS_MACRO;
+    s.lambda = parse_real("--lambda", o.lambda, 0.0, 1.0);
     if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
     Model model = load_model(o.params);
     if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
@@ -202,7 +225,9 @@ int run_learn(const LearnOptions &o) {
     rover_policy *p = nullptr;
     check(rover_learner_policy(learner.get(), &p), "cannot extract the learned policy");
     Policy policy(p);
-    std::vector<int> th = policy_thresholds(policy.get());
+    // A primitive-action policy has no investigate thresholds.
+    std::vector<int> th;
+    if (s.actions == ROVER_ACTIONS_MACRO) th = policy_thresholds(policy.get());
     std::size_t states = 0;
     check(rover_learner_state_count(learner.get(), &states), "cannot read the learner");
 
@@ -214,13 +239,18 @@ int run_learn(const LearnOptions &o) {
         j["alpha"] = s.alpha;
         j["epsilon"] = s.epsilon;
         j["initial_q"] = s.initial_q;
+        if (s.algorithm != 0 || s.actions != 0) {
+            j["algorithm"] = o.algorithm;
+            j["actions"] = o.actions;
+            if (s.algorithm == ROVER_LEARNER_SARSA) j["lambda"] = s.lambda;
+        }
         j["time_bins"] = s.time_bins;
         j["battery_bins"] = s.battery_bins;
         j["storage_bins"] = s.storage_bins;
         j["difficulty_bins"] = s.difficulty_bins;
         j["states"] = states;
         j["model_fingerprint"] = model_fingerprint_hex(model.get());
-        j["thresholds_per_time_bin"] = th;
+        if (s.actions == ROVER_ACTIONS_MACRO) j["thresholds_per_time_bin"] = th;
         out_json(j);
     } else {
         outf("learned %llu episodes (seed %llu, alpha %g, epsilon %g, initial Q %g)\n",
@@ -234,7 +264,8 @@ int run_learn(const LearnOptions &o) {
                  "states\n",
                  s.time_bins, s.battery_bins, s.storage_bins, s.difficulty_bins, ROVER_IMPORTANCE_LEVELS, states);
         }
-        outf("thresholds per time bin (bin 0 = start of the day): %s\n", join(th).c_str());
+        if (s.algorithm != 0 || s.actions != 0) outf("algorithm %s over the %s actions\n", o.algorithm.c_str(), o.actions.c_str());
+        if (s.actions == ROVER_ACTIONS_MACRO) outf("thresholds per time bin (bin 0 = start of the day): %s\n", join(th).c_str());
         outf("saved to %s\n", name(o.out).c_str());
     }
     return kExitOk;
@@ -267,6 +298,11 @@ void register_learn(CLI::App &app, Action &action) {
         ->type_name("X");
     add_seed_option(sub, o->seed, "; learning episode k uses the stream (seed, k)");
     add_format_option(sub, o->format, {"table", "json"});
+    sub->add_option("--algorithm", o->algorithm, "Learning algorithm: mc (the paper's first-visit Monte Carlo), mc-every, q, sarsa (default: mc; docs/learners.md)")
+        ->type_name("NAME");
+    sub->add_option("--actions", o->actions, "Action set: macro (leave/investigate on arrival) or primitive (the four actions at every step; default: macro)")
+        ->type_name("SET");
+    sub->add_option("--lambda", o->lambda, "Trace decay of sarsa, in [0, 1] (default: " + o->lambda + ")")->type_name("X");
     sub->callback([o, time_bins, abstraction, &action] {
         o->time_bins_given = time_bins->count() > 0;
         o->abstraction_given = abstraction->count() > 0;

@@ -56,6 +56,9 @@ struct LearnSettings {
     std::uint64_t seed = 1;
     // The other factors of the abstraction (rover_abstraction_create); 1: not binned.
     std::uint32_t battery_bins = 1, storage_bins = 1, difficulty_bins = 1;
+    // The learner (rover-mdp/learners.h): a rover_learner_algorithm, a rover_action_set, SARSA's trace decay.
+    int algorithm = 0, actions = 0;
+    double lambda = 0.8;
 };
 
 // Shared progress of one or several learners running at once (shown on a

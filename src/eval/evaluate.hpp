@@ -51,6 +51,13 @@ inline double run_episode(Simulator &sim, const SolverPolicy &policy, std::uint6
     return sim.total_reward();
 }
 
+inline double run_episode(Simulator &sim, const PrimitiveTabularPolicy &policy, std::uint64_t seed,
+                          std::uint64_t episode) {
+    sim.reset(seed, episode);
+    while (!sim.done()) sim.step(policy.act(sim.state()));
+    return sim.total_reward();
+}
+
 // Checks that the policy's abstraction fits the model (ROVER_E_MISMATCH).
 void check_fits(const Model &m, const Policy &p);
 

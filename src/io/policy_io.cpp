@@ -34,6 +34,23 @@ constexpr std::size_t kMaxHeaderBytes = 65536;
 // bytes per state at most: 8.8 MB).
 constexpr std::size_t kJsonLearnerMaxStates = 65536;
 constexpr const char *kChecksumName = "fnv1a64-words";
+// Learners other than the paper's (another algorithm or the primitive
+// actions) are written as versions 3 (JSON) and 4 (binary): versions 1 and 2
+// plus "algorithm", "actions" and settings.lambda, with Q rows as wide as the
+// action set. A reader of versions 1 and 2 only (release 1.2's) refuses them
+// instead of taking them for first-visit Monte Carlo.
+constexpr std::uint64_t kJsonAlgorithmsVersion = 3;
+constexpr std::uint64_t kBinaryAlgorithmsVersion = 4;
+
+bool paper_learner(const Learner &l) {
+    return l.algorithm() == Algorithm::mc && l.action_set() == ActionSet::macro;
+}
+
+// What versions 3 and 4 add to the header, checked; versions 1 and 2 are the paper's learner.
+struct LearnerKind {
+    Algorithm algorithm = Algorithm::mc;
+    ActionSet actions = ActionSet::macro;
+};
 
 using json = nlohmann::json;
 using ojson = nlohmann::ordered_json;
@@ -133,7 +150,8 @@ std::vector<std::uint8_t> read_choices(const json &doc, std::size_t states, cons
 }
 
 template <class T, class Get>
-void read_pairs(const json &doc, const char *key, std::size_t states, const std::string &origin, T *out, Get get) {
+void read_pairs(const json &doc, const char *key, std::size_t states, unsigned width, const std::string &origin, T *out,
+                Get get) {
     const json &arr = get_member(doc, key, json::value_t::array, origin);
     if (arr.size() != states) {
         fail(ROVER_E_PARSE, origin + ": \"" + key + "\" has " + std::to_string(arr.size()) + " rows; the abstraction has " +
@@ -141,11 +159,13 @@ void read_pairs(const json &doc, const char *key, std::size_t states, const std:
     }
     for (std::size_t s = 0; s < states; ++s) {
         const json &row = arr[s];
-        if (!row.is_array() || row.size() != 2) {
-            fail(ROVER_E_PARSE, origin + ": " + key + "[" + std::to_string(s) + "] must be a pair [leave, investigate]");
+        if (!row.is_array() || row.size() != width) {
+            fail(ROVER_E_PARSE, origin + ": " + key + "[" + std::to_string(s) + "] must be " +
+                                    (width == 2 ? std::string("a pair [leave, investigate]")
+                                                : "a row of " + std::to_string(width) + " values (one per action)"));
         }
-        for (std::size_t a = 0; a < 2; ++a) {
-            out[2 * s + a] = get(row[a], std::string(key) + "[" + std::to_string(s) + "][" + std::to_string(a) + "]");
+        for (std::size_t a = 0; a < width; ++a) {
+            out[width * s + a] = get(row[a], std::string(key) + "[" + std::to_string(s) + "][" + std::to_string(a) + "]");
         }
     }
 }
@@ -180,15 +200,42 @@ std::uint64_t word_of(T v) {
 }
 
 // The "settings" object of a learner file (both versions), checked.
-LearnerSettings read_settings(const json &doc, const std::string &origin) {
+LearnerSettings read_settings(const json &doc, const std::string &origin, bool with_lambda) {
     const json &set = get_member(doc, "settings", json::value_t::object, origin);
     LearnerSettings st;
     st.alpha = get_number(set, "alpha", origin);
     st.epsilon = get_number(set, "epsilon", origin);
     st.initial_q = get_number(set, "initial_q", origin);
+    if (with_lambda) {
+        st.lambda = get_number(set, "lambda", origin);
+        if (!(st.lambda >= 0.0 && st.lambda <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.lambda must lie in [0, 1]");
+    }
     if (!(st.alpha > 0.0 && st.alpha <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.alpha must lie in (0, 1]");
     if (!(st.epsilon >= 0.0 && st.epsilon <= 1.0)) fail(ROVER_E_PARSE, origin + ": settings.epsilon must lie in [0, 1]");
     return st;
+}
+
+LearnerKind read_kind(const json &doc, const std::string &origin) {
+    LearnerKind k;
+    const std::string name = get_member(doc, "algorithm", json::value_t::string, origin).get<std::string>();
+    const int a = algorithm_from_name(name.c_str());
+    if (a < 0) fail(ROVER_E_PARSE, origin + ": \"algorithm\" = \"" + util::escape(name) + "\" is not a learner algorithm");
+    k.algorithm = static_cast<Algorithm>(a);
+    const std::string acts = get_member(doc, "actions", json::value_t::string, origin).get<std::string>();
+    if (acts == "macro") k.actions = ActionSet::macro;
+    else if (acts == "primitive") k.actions = ActionSet::primitive;
+    else fail(ROVER_E_PARSE, origin + ": \"actions\" must be \"macro\" or \"primitive\", not \"" + util::escape(acts) + "\"");
+    return k;
+}
+
+// A learner as a file describes it, its tables not yet read.
+std::unique_ptr<Learner> make_learner(const ModelPtr &m, const Abstraction &a, std::uint64_t seed, LearnerKind k,
+                                      const std::string &origin) {
+    try {
+        return std::make_unique<Learner>(m, a, seed, k.algorithm, k.actions);
+    } catch (const Error &e) {
+        fail(e.status() == ROVER_E_LIMIT ? ROVER_E_LIMIT : ROVER_E_PARSE, origin + ": " + e.what());
+    }
 }
 
 bool has_magic(const std::string &path) {
@@ -204,31 +251,37 @@ void put_u32(std::string &out, std::uint32_t v) {
     for (int b = 0; b < 4; ++b) out.push_back(static_cast<char>((v >> (8 * b)) & 0xFF));
 }
 
-ojson learner_header(const McLearner &l, std::uint64_t version) {
+ojson learner_header(const Learner &l, std::uint64_t version) {
     // Reserved so that it never grows (see file_object()).
     ojson doc = ojson::object();
     doc.get_ref<ojson::object_t &>().reserve(16);
     doc["format"] = kLearnerFormat;
     doc["version"] = version;
     doc["model_fingerprint"] = fingerprint_hex(l.model()->params.fingerprint());
+    if (!paper_learner(l)) {
+        doc["algorithm"] = algorithm_name(l.algorithm());
+        doc["actions"] = l.action_set() == ActionSet::macro ? "macro" : "primitive";
+    }
     doc["abstraction"] = abstraction_json(l.abstraction());
     doc["settings"] = {{"alpha", l.settings.alpha}, {"epsilon", l.settings.epsilon}, {"initial_q", l.settings.initial_q}};
+    if (!paper_learner(l)) doc["settings"]["lambda"] = l.settings.lambda;
     doc["seed"] = l.seed();
     doc["episodes"] = l.episodes();
     return doc;
 }
 
-void save_learner_binary(const McLearner &l, const std::string &path) {
-    const std::size_t n = static_cast<std::size_t>(l.q.rows()) * 2;
+void save_learner_binary(const Learner &l, const std::string &path) {
+    const std::size_t n = l.value_count();
     const std::size_t payload = 16 * n;
     WordHash hash;
     const double *q = l.q.data();
     const std::uint64_t *v = l.visits.data();
     for (std::size_t i = 0; i < n; ++i) hash.add(word_of(q[i]));
     for (std::size_t i = 0; i < n; ++i) hash.add(v[i]);
-    ojson doc = learner_header(l, kBinaryVersion);
+    ojson doc = learner_header(l, paper_learner(l) ? kBinaryVersion : kBinaryAlgorithmsVersion);
     TeardownGuard<ojson> free_doc(doc);
-    doc["payload"] = {{"layout", "q float64 [states][2], then visits uint64 [states][2], little-endian"},
+    const std::string w = std::to_string(l.action_count());
+    doc["payload"] = {{"layout", "q float64 [states][" + w + "], then visits uint64 [states][" + w + "], little-endian"},
                       {"bytes", payload},
                       {"checksum", kChecksumName},
                       {"checksum_value", fingerprint_hex(hash.h)}};
@@ -274,7 +327,7 @@ void read_exact(std::FILE *f, void *dst, std::size_t n, const std::string &origi
 // settings, the model fingerprint, and that the file's size is exactly what
 // the header declares. Only then are the tables allocated and read, and the
 // checksum and every Q value checked.
-std::unique_ptr<McLearner> load_learner_binary(const ModelPtr &m, const std::string &path, LoadOptions opt,
+std::unique_ptr<Learner> load_learner_binary(const ModelPtr &m, const std::string &path, LoadOptions opt,
                                                LoadReport &report) {
     const std::string origin = origin_of(path);
     File file{std::fopen(path.c_str(), "rb")};
@@ -302,20 +355,29 @@ std::unique_ptr<McLearner> load_learner_binary(const ModelPtr &m, const std::str
                                 kLearnerFormat + "\"");
     }
     const std::uint64_t version = get_uint(doc, "version", origin);
-    if (version != kBinaryVersion) {
+    if (version != kBinaryVersion && version != kBinaryAlgorithmsVersion) {
         fail(ROVER_E_PARSE, origin + ": binary learner format version " + std::to_string(version) +
-                                " is not supported (this library reads version " + std::to_string(kBinaryVersion) + ")");
+                                " is not supported (this library reads versions " + std::to_string(kBinaryVersion) +
+                                " and " + std::to_string(kBinaryAlgorithmsVersion) + ")");
     }
+    const bool kinds = version == kBinaryAlgorithmsVersion;
+    const LearnerKind kind = kinds ? read_kind(doc, origin) : LearnerKind{};
     Abstraction a = read_abstraction(doc, *m, origin);
-    const LearnerSettings ls = read_settings(doc, origin);
+    const LearnerSettings ls = read_settings(doc, origin, kinds);
     const std::uint64_t seed = get_uint(doc, "seed", origin);
     const std::uint64_t episodes = get_uint(doc, "episodes", origin);
     const json &pl = get_member(doc, "payload", json::value_t::object, origin);
     const std::uint64_t bytes = get_uint(pl, "bytes", origin);
-    const std::uint64_t expected = 32 * static_cast<std::uint64_t>(a.states);
+    const std::uint64_t rows = kind.actions == ActionSet::macro ? a.states : 6 * static_cast<std::uint64_t>(a.states);
+    const unsigned width = kind.actions == ActionSet::macro ? 2 : 4;
+    const std::uint64_t expected = 16 * width * rows;
+    if (rows * width > 2 * static_cast<std::uint64_t>(ROVER_MAX_ABSTRACT_STATES)) {
+        fail(ROVER_E_LIMIT, origin + ": " + std::to_string(rows * width) + " Q values are over the limit of " +
+                                std::to_string(2ull * ROVER_MAX_ABSTRACT_STATES));
+    }
     if (bytes != expected) {
         fail(ROVER_E_PARSE, origin + ": payload.bytes = " + std::to_string(bytes) + ", but " +
-                                std::to_string(a.states) + " states take " + std::to_string(expected));
+                                std::to_string(rows) + " states take " + std::to_string(expected));
     }
     if (get_member(pl, "checksum", json::value_t::string, origin).get<std::string>() != kChecksumName) {
         fail(ROVER_E_PARSE, origin + ": payload.checksum must be \"" + kChecksumName + "\"");
@@ -327,8 +389,8 @@ std::unique_ptr<McLearner> load_learner_binary(const ModelPtr &m, const std::str
     }
     check_fingerprint(doc, *m, origin, opt, report);
 
-    auto l = std::make_unique<McLearner>(m, a, seed);
-    const std::size_t n = a.states * 2;
+    auto l = make_learner(m, a, seed, kind, origin);
+    const std::size_t n = l->value_count();
     double *q = l->q.data();
     std::uint64_t *v = l->visits.data();
     read_exact(file.f, q, 8 * n, origin);
@@ -349,7 +411,7 @@ std::unique_ptr<McLearner> load_learner_binary(const ModelPtr &m, const std::str
     }
     for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(q[i])) {
-            fail(ROVER_E_PARSE, origin + ": q[" + std::to_string(i / 2) + "][" + std::to_string(i % 2) +
+            fail(ROVER_E_PARSE, origin + ": q[" + std::to_string(i / width) + "][" + std::to_string(i % width) +
                                     "] must be a finite number");
         }
     }
@@ -393,6 +455,11 @@ void save_policy(const Policy &p, const Model &m, const std::string &path) {
         doc["kind"] = "tabular";
         doc["abstraction"] = abstraction_json(tab->abstraction);
         doc["choices"] = tab->table;
+    } else if (auto *pt = std::get_if<PrimitiveTabularPolicy>(&p)) {
+        if (!pt->abstraction.fits(m)) fail(ROVER_E_MISMATCH, "the policy's abstraction does not fit the model");
+        doc["kind"] = "tabular-primitive";
+        doc["abstraction"] = abstraction_json(pt->abstraction);
+        doc["actions"] = pt->table;
     } else if (auto *sp = std::get_if<SolverPolicy>(&p)) {
         save_solution(*sp->solution, m, path);
         return;
@@ -426,55 +493,95 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
         check_fingerprint(doc, m, origin, opt, report);
         return ThresholdPolicy{static_cast<int>(k)};
     }
-    if (kind != "tabular") fail(ROVER_E_PARSE, origin + ": \"kind\" must be \"threshold\" or \"tabular\", not \"" + util::escape(kind) + "\"");
+    if (kind == "tabular-primitive") {
+        Abstraction a = read_abstraction(doc, m, origin);
+        const json &c = get_member(doc, "actions", json::value_t::array, origin);
+        if (c.size() != a.states * 6) {
+            fail(ROVER_E_PARSE, origin + ": \"actions\" has " + std::to_string(c.size()) + " entries; the abstraction has " +
+                                    std::to_string(a.states) + " states times 6 (pictures, spectrometer)");
+        }
+        std::vector<std::uint8_t> table(c.size());
+        for (std::size_t i = 0; i < c.size(); ++i) {
+            if (!c[i].is_number_unsigned() || c[i].get<std::uint64_t>() > 3) {
+                fail(ROVER_E_PARSE, origin + ": actions[" + std::to_string(i) + "] must be a rover_action (0..3)");
+            }
+            table[i] = static_cast<std::uint8_t>(c[i].get<std::uint64_t>());
+        }
+        check_fingerprint(doc, m, origin, opt, report);
+        return PrimitiveTabularPolicy{a, std::move(table)};
+    }
+    if (kind != "tabular") fail(ROVER_E_PARSE, origin + ": \"kind\" must be \"threshold\", \"tabular\" or \"tabular-primitive\", not \"" + util::escape(kind) + "\"");
     Abstraction a = read_abstraction(doc, m, origin);
     std::vector<std::uint8_t> table = read_choices(doc, a.states, origin);
     check_fingerprint(doc, m, origin, opt, report);
     return TabularPolicy{a, std::move(table)};
 }
 
-void save_learner(const McLearner &l, const std::string &path) {
-    if (l.abstraction().states > kJsonLearnerMaxStates) {
+void save_learner(const Learner &l, const std::string &path) {
+    // The same bound in values as for the paper's learner.
+    if (l.value_count() > 2 * kJsonLearnerMaxStates) {
         save_learner_binary(l, path);
         return;
     }
-    ojson doc = learner_header(l, kVersion);
+    ojson doc = learner_header(l, paper_learner(l) ? kVersion : kJsonAlgorithmsVersion);
     TeardownGuard<ojson> free_doc(doc);
     ojson q = ojson::array(), visits = ojson::array();
     TeardownGuard<ojson> free_q(q), free_visits(visits);
     for (Eigen::Index s = 0; s < l.q.rows(); ++s) {
-        q.push_back({l.q(s, 0), l.q(s, 1)});
-        visits.push_back({l.visits(s, 0), l.visits(s, 1)});
+        if (l.action_count() == 2) {
+            q.push_back({l.q(s, 0), l.q(s, 1)});
+            visits.push_back({l.visits(s, 0), l.visits(s, 1)});
+        } else {
+            q.push_back({l.q(s, 0), l.q(s, 1), l.q(s, 2), l.q(s, 3)});
+            visits.push_back({l.visits(s, 0), l.visits(s, 1), l.visits(s, 2), l.visits(s, 3)});
+        }
     }
     doc["q"] = std::move(q);
     doc["visits"] = std::move(visits);
-    doc["choices"] = l.greedy().table;
+    // The greedy table: choices (macro) or greedy_actions (primitive).
+    doc[l.action_set() == ActionSet::macro ? "choices" : "greedy_actions"] = l.greedy_choices();
     write_atomic(path, doc.dump(1) + "\n");
 }
 
-std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
-                                        LoadReport &report) {
+std::unique_ptr<Learner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
+                                      LoadReport &report) {
     const std::string origin = origin_of(path);
     if (has_magic(path)) return load_learner_binary(m, path, opt, report);
     Document parsed = parse(read_file(path), origin);
     const json &doc = parsed.root();
-    check_header(doc, kLearnerFormat, origin);
+    bool kinds = false;
+    if (doc.is_object() && doc.contains("version") && doc["version"] == kJsonAlgorithmsVersion) {
+        // Version 3: the header of version 1 plus the learner's kind.
+        if (get_member(doc, "format", json::value_t::string, origin).get<std::string>() != kLearnerFormat) {
+            fail(ROVER_E_PARSE, origin + ": field \"format\" is not \"" + kLearnerFormat + "\"");
+        }
+        kinds = true;
+    } else {
+        check_header(doc, kLearnerFormat, origin);
+    }
+    const LearnerKind kind = kinds ? read_kind(doc, origin) : LearnerKind{};
     Abstraction a = read_abstraction(doc, *m, origin);
-    const LearnerSettings st = read_settings(doc, origin);
+    const LearnerSettings st = read_settings(doc, origin, kinds);
     std::uint64_t seed = get_uint(doc, "seed", origin);
     std::uint64_t episodes = get_uint(doc, "episodes", origin);
-    std::vector<double> q(a.states * 2);
-    std::vector<std::uint64_t> visits(a.states * 2);
-    read_pairs(doc, "q", a.states, origin, q.data(), [&](const json &v, const std::string &where) {
+    const std::size_t rows = kind.actions == ActionSet::macro ? a.states : a.states * 6;
+    const unsigned width = kind.actions == ActionSet::macro ? 2 : 4;
+    if (rows * width > 2 * kJsonLearnerMaxStates) {
+        fail(ROVER_E_LIMIT, origin + ": " + std::to_string(rows * width) + " Q values are over the limit of a JSON learner file (" +
+                                std::to_string(2 * kJsonLearnerMaxStates) + "; larger learners are written in binary)");
+    }
+    std::vector<double> q(rows * width);
+    std::vector<std::uint64_t> visits(rows * width);
+    read_pairs(doc, "q", rows, width, origin, q.data(), [&](const json &v, const std::string &where) {
         if (!v.is_number() || !std::isfinite(v.get<double>())) fail(ROVER_E_PARSE, origin + ": " + where + " must be a finite number");
         return v.get<double>();
     });
-    read_pairs(doc, "visits", a.states, origin, visits.data(), [&](const json &v, const std::string &where) {
+    read_pairs(doc, "visits", rows, width, origin, visits.data(), [&](const json &v, const std::string &where) {
         if (!v.is_number_unsigned()) fail(ROVER_E_PARSE, origin + ": " + where + " must be a non-negative integer");
         return v.get<std::uint64_t>();
     });
     check_fingerprint(doc, *m, origin, opt, report);
-    auto l = std::make_unique<McLearner>(m, a, seed);
+    auto l = make_learner(m, a, seed, kind, origin);
     l->settings = st;
     for (std::size_t i = 0; i < q.size(); ++i) {
         l->q.data()[i] = q[i];
@@ -483,13 +590,24 @@ std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &pa
     l->set_episodes(episodes);
     // "choices" is written for readers of the file (the greedy policy of q);
     // a file whose choices disagree with its q was edited or damaged.
-    if (doc.contains("choices")) {
+    if (kind.actions == ActionSet::macro && doc.contains("choices")) {
         std::vector<std::uint8_t> choices = read_choices(doc, a.states, origin);
-        std::vector<std::uint8_t> greedy = l->greedy().table;
+        std::vector<std::uint8_t> greedy = l->greedy_choices();
         for (std::size_t s = 0; s < a.states; ++s) {
             if (choices[s] != greedy[s]) {
                 fail(ROVER_E_PARSE, origin + ": choices[" + std::to_string(s) + "] = " + std::to_string(choices[s]) +
                                         " disagrees with q, whose greedy choice is " + std::to_string(greedy[s]));
+            }
+        }
+    }
+    if (kind.actions == ActionSet::primitive && doc.contains("greedy_actions")) {
+        const json &c = get_member(doc, "greedy_actions", json::value_t::array, origin);
+        std::vector<std::uint8_t> greedy = l->greedy_choices();
+        if (c.size() != greedy.size()) fail(ROVER_E_PARSE, origin + ": \"greedy_actions\" has " + std::to_string(c.size()) + " entries, q has " + std::to_string(greedy.size()) + " rows");
+        for (std::size_t s = 0; s < greedy.size(); ++s) {
+            if (!c[s].is_number_unsigned() || c[s].get<std::uint64_t>() != greedy[s]) {
+                fail(ROVER_E_PARSE, origin + ": greedy_actions[" + std::to_string(s) + "] disagrees with q, whose greedy action is " +
+                                        std::to_string(greedy[s]));
             }
         }
     }

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "learn/mc_learner.hpp"
+#include "learn/learner.hpp"
 #include "policy/policy.hpp"
 
 namespace rover::io {
@@ -25,9 +25,9 @@ struct LoadReport {
 void save_policy(const Policy &p, const Model &m, const std::string &path);
 Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, LoadReport &report);
 
-void save_learner(const McLearner &l, const std::string &path);
-std::unique_ptr<McLearner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
-                                        LoadReport &report);
+void save_learner(const Learner &l, const std::string &path);
+std::unique_ptr<Learner> load_learner(const ModelPtr &m, const std::string &path, LoadOptions opt,
+                                      LoadReport &report);
 
 std::string fingerprint_hex(std::uint64_t fp);
 

@@ -61,8 +61,14 @@ Action SolverPolicy::act(const State &s) const {
                                                                   s.importance))]);
 }
 
+Choice PrimitiveTabularPolicy::choose(const State &) const {
+    fail(ROVER_E_INVALID_ARGUMENT,
+         "a primitive-action learner's policy chooses primitive actions, not leave/investigate (use rover_policy_act)");
+}
+
 const Abstraction *policy_abstraction(const Policy &p) {
     if (auto *t = std::get_if<TabularPolicy>(&p)) return &t->abstraction;
+    if (auto *t = std::get_if<PrimitiveTabularPolicy>(&p)) return &t->abstraction;
     if (auto *c = std::get_if<CallbackPolicy>(&p)) return &c->abstraction;
     return nullptr;
 }
@@ -70,6 +76,9 @@ const Abstraction *policy_abstraction(const Policy &p) {
 std::vector<int> policy_thresholds(const Policy &p) {
     if (auto *t = std::get_if<ThresholdPolicy>(&p)) return {t->threshold};
     auto *tab = std::get_if<TabularPolicy>(&p);
+    if (std::holds_alternative<PrimitiveTabularPolicy>(p)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "a primitive-action policy has no per-time-bin investigate thresholds");
+    }
     if (std::holds_alternative<SolverPolicy>(p)) {
         fail(ROVER_E_INVALID_ARGUMENT, "a solver policy decides from the full state: it has no per-time-bin thresholds");
     }

@@ -47,7 +47,23 @@ struct SolverPolicy {
     bool primitive() const { return solution->actions == ActionSet::primitive; }
 };
 
-using Policy = std::variant<ThresholdPolicy, TabularPolicy, CallbackPolicy, SolverPolicy>;
+// The greedy policy of a primitive-action learner (src/learn): a primitive
+// action per abstract state and (pictures, spectrometer) local state, index
+// (abstraction.index(s) * 3 + pictures) * 2 + spectrometer. It has no
+// two-action choice (choose() throws ROVER_E_INVALID_ARGUMENT).
+struct PrimitiveTabularPolicy {
+    Abstraction abstraction;
+    std::vector<std::uint8_t> table;  // an Action per learner state
+    static std::size_t index(const Abstraction &a, const State &s) {
+        return (a.index(s) * 3 + static_cast<std::size_t>(s.pictures)) * 2 + (s.spectrometer ? 1u : 0u);
+    }
+    Choice choose(const State &s) const;
+    Action act(const State &s) const { return static_cast<Action>(table[index(abstraction, s)]); }
+};
+
+// The order is that of rover_policy_kind (and ROVER_POLICY_SOLVER,
+// ROVER_POLICY_TABULAR_PRIMITIVE of the experimental headers).
+using Policy = std::variant<ThresholdPolicy, TabularPolicy, CallbackPolicy, SolverPolicy, PrimitiveTabularPolicy>;
 
 // The abstraction a policy depends on, if any.
 const Abstraction *policy_abstraction(const Policy &p);

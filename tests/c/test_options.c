@@ -269,12 +269,10 @@ static void learner_ext_matches_create(void **state) {
     o.initial_q = NAN;
     EXPECT_ERROR(rover_learner_create_ext(&ext, m, &o), ROVER_E_INVALID_ARGUMENT, "initial_q");
     o.initial_q = 0.0;
-    o.actions = ROVER_ACTIONS_PRIMITIVE;
-    EXPECT_ERROR(rover_learner_create_ext(&ext, m, &o), ROVER_E_INVALID_ARGUMENT, "ROVER_ACTIONS_MACRO");
     o.actions = 5;
     EXPECT_ERROR(rover_learner_create_ext(&ext, m, &o), ROVER_E_INVALID_ARGUMENT, "rover_action_set");
     o.actions = ROVER_ACTIONS_MACRO;
-    o.algorithm = 1;
+    o.algorithm = 4; /* 1..3: the learners of rover-mdp/learners.h (tests/c/test_learners.c) */
     EXPECT_ERROR(rover_learner_create_ext(&ext, m, &o), ROVER_E_INVALID_ARGUMENT, "algorithm");
     o.algorithm = ROVER_LEARNER_MC;
     o.version = 0;

@@ -314,7 +314,10 @@ test("options tables (the ROVER_MDP_1.2 calls)", function()
   for s = 1, #qa do assert(qa[s][1] == qb[s][1] and qa[s][2] == qb[s][2]) end
   local fine = rover.Learner(m, { abstraction = rover.Abstraction(m, 12, 2), alpha = 0.1, initial_q = 1.5 })
   assert(fine:n_states() == 240 and fine:get("alpha") == 0.1 and fine:get("initial_q") == 1.5)
-  raises("ROVER_E_INVALID_ARGUMENT", rover.Learner, m, { actions = "primitive" })
+  raises("ROVER_E_INVALID_ARGUMENT", rover.Learner, m, { actions = "diagonal" })
+  local ql = rover.Learner(m, { algorithm = "q", seed = 5 })
+  ql:run(300)
+  assert(ql:n_states() == 60 and ql:q()[1][1] ~= nil)
   raises("ROVER_E_INVALID_ARGUMENT", rover.Learner, m, { algorithm = "td" })
   raises("ROVER_E_INVALID_ARGUMENT", rover.Learner, m, { epsilon = 2 })
   -- Loaders: the mismatch message comes from the load report.

@@ -1,0 +1,81 @@
+/**
+ * @file learners.h
+ * @brief Experimental: the learners beyond the paper's first-visit Monte
+ *        Carlo, behind the one learner handle (docs/learners.md).
+ *
+ * A learner is still created by rover_learner_create_ext(): its
+ * rover_learner_options::algorithm takes the values below as well as
+ * ROVER_LEARNER_MC, and its rover_learner_options::actions may be
+ * ROVER_ACTIONS_PRIMITIVE for every algorithm. The trace decay of SARSA(lambda)
+ * is the setting "lambda" of rover_learner_set() / rover_learner_get()
+ * (in [0, 1], default 0.8). No options struct changes: the stable
+ * rover_learner_options keeps its version 1 layout.
+ *
+ * A primitive-action learner keeps Q per (abstract state, pictures 0..2,
+ * spectrometer 0/1) and rover_action: rover_learner_state_count() reports
+ * 6 times the abstraction's states and rover_learner_action_count() 4; the
+ * layouts of rover_learner_q() and rover_learner_visits() are
+ * out[4 * s + a], s = (abstract state * 3 + pictures) * 2 + spectrometer.
+ * Its greedy policy (rover_learner_policy()) has kind
+ * ROVER_POLICY_TABULAR_PRIMITIVE and answers rover_policy_act() (solver.h);
+ * rover_policy_choose() refuses it.
+ *
+ * Declared only when ROVER_MDP_EXPERIMENTAL is defined; exported under the
+ * version node ROVER_MDP_EXPERIMENTAL, outside the ABI promise.
+ */
+#ifndef ROVER_MDP_LEARNERS_H
+#define ROVER_MDP_LEARNERS_H
+
+#include "rover-mdp/common.h"
+#include "rover-mdp/learner.h"
+#include "rover-mdp/policy.h"
+
+#if defined(ROVER_MDP_EXPERIMENTAL)
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Further values of rover_learner_options::algorithm (docs/learners.md states each rule). */
+typedef enum rover_learner_algorithm_experimental {
+    ROVER_LEARNER_MC_EVERY = 1, /**< Every-visit Monte Carlo control ("mc-every"). */
+    ROVER_LEARNER_Q = 2,        /**< Q-learning, Watkins 1989 ("q"). */
+    ROVER_LEARNER_SARSA = 3     /**< SARSA(lambda) with replacing traces ("sarsa"). */
+} rover_learner_algorithm_experimental;
+
+/** Kind reported by rover_policy_kind_get() for the greedy policy of a primitive-action learner. */
+#define ROVER_POLICY_TABULAR_PRIMITIVE 4
+
+/**
+ * @brief Number of actions per state of a learner's Q table.
+ * @param learner The learner.
+ * @param[out] out Receives 2 (the macro view: a rover_choice) or 4 (the
+ *                 primitive actions: a rover_action).
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_learner_action_count(const rover_learner *learner, size_t *out);
+
+/**
+ * @brief The name of an algorithm ("mc", "mc-every", "q", "sarsa"), as in
+ *        learner files and on the command line.
+ * @param algorithm A rover_learner_algorithm value.
+ * @param[out] out Receives a static string (never freed).
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (an unknown value).
+ */
+ROVER_API int rover_learner_algorithm_name(int algorithm, const char **out);
+
+/**
+ * @brief The algorithm of a name (the inverse of rover_learner_algorithm_name()).
+ * @param name The name.
+ * @param[out] out Receives the rover_learner_algorithm value.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (an unknown name).
+ */
+ROVER_API int rover_learner_algorithm_parse(const char *name, int *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ROVER_MDP_EXPERIMENTAL */
+
+#endif /* ROVER_MDP_LEARNERS_H */

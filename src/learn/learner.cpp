@@ -1,0 +1,120 @@
+#include "learn/learner.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "rover-mdp/policy.h"
+#include "util/error.hpp"
+
+namespace rover {
+
+namespace {
+
+constexpr const char *kNames[kAlgorithmCount] = {"mc", "mc-every", "q", "sarsa"};
+
+// Ties among the primitive actions go to the first of this order: the
+// actions that gather data before those that end or idle a site, as the
+// macro's ties go to investigate.
+constexpr unsigned kPrimitivePreference[4] = {1, 2, 0, 3};  // picture, spectrometer, leave, wait
+
+}  // namespace
+
+const char *algorithm_name(Algorithm a) {
+    const int i = static_cast<int>(a);
+    return i >= 0 && i < kAlgorithmCount ? kNames[i] : nullptr;
+}
+
+int algorithm_from_name(const char *name) {
+    for (int i = 0; i < kAlgorithmCount; ++i) {
+        if (std::strcmp(name, kNames[i]) == 0) return i;
+    }
+    return -1;
+}
+
+Learner::Learner(ModelPtr model, const Abstraction &abstraction, std::uint64_t seed, Algorithm algorithm,
+                 ActionSet actions)
+    : abstraction_(abstraction), sim_(std::move(model), seed), seed_(seed), algorithm_(algorithm), actions_(actions) {
+    const std::size_t rows = actions == ActionSet::macro ? abstraction_.states : abstraction_.states * 6;
+    const unsigned cols = action_count();
+    // The files' limit: as many values as a two-action learner at the largest abstraction.
+    if (rows * cols > 2 * static_cast<std::size_t>(ROVER_MAX_ABSTRACT_STATES)) {
+        fail(ROVER_E_LIMIT, "a primitive-action learner over " + std::to_string(abstraction_.states) +
+                                " abstract states would have " + std::to_string(rows * cols) +
+                                " Q values, over the limit of " + std::to_string(2ull * ROVER_MAX_ABSTRACT_STATES));
+    }
+    q = QTable::Constant(static_cast<Eigen::Index>(rows), cols, settings.initial_q);
+    visits = Visits::Zero(static_cast<Eigen::Index>(rows), cols);
+    seen_.assign(rows * cols, 0);
+    trace_.reserve(256);
+    traces_.reserve(256);
+}
+
+void Learner::reset_q(double value) {
+    settings.initial_q = value;
+    q.setConstant(value);
+    visits.setZero();
+    std::fill(seen_.begin(), seen_.end(), 0);
+    episodes_ = 0;
+}
+
+unsigned Learner::greedy_action(std::uint32_t s) const {
+    const double *row = q.data() + static_cast<std::size_t>(s) * action_count();
+    if (actions_ == ActionSet::macro) return row[1] >= row[0] ? 1u : 0u;  // ties to investigate
+    unsigned best = kPrimitivePreference[0];
+    for (unsigned k = 1; k < 4; ++k) {
+        const unsigned a = kPrimitivePreference[k];
+        if (row[a] > row[best]) best = a;
+    }
+    return best;
+}
+
+unsigned Learner::choose(std::uint32_t s) {
+    unsigned a = greedy_action(s);
+    const double u = explore_.uniform();
+    if (u < settings.epsilon) {
+        if (actions_ == ActionSet::macro) return a ^ 1u;
+        // The same draw picks one of the three other actions, in increasing
+        // action order: u / epsilon is uniform on [0, 1) given u < epsilon.
+        auto j = static_cast<unsigned>(u / settings.epsilon * 3.0);
+        j = std::min(j, 2u);
+        const unsigned other = j < a ? j : j + 1;
+        return other;
+    }
+    return a;
+}
+
+double Learner::max_q(std::uint32_t s) const {
+    const double *row = q.data() + static_cast<std::size_t>(s) * action_count();
+    double m = row[0];
+    for (unsigned a = 1; a < action_count(); ++a) m = std::max(m, row[a]);
+    return m;
+}
+
+double Learner::learn_episode() {
+    const std::uint64_t k = episodes_;
+    sim_.reset(seed_, k);
+    explore_.seed(seed_, k, Stream::exploration);
+    double g = 0.0;
+    switch (algorithm_) {
+        case Algorithm::mc: g = episode_mc(false); break;
+        case Algorithm::mc_every: g = episode_mc(true); break;
+        case Algorithm::q: g = episode_q(); break;
+        case Algorithm::sarsa: g = episode_sarsa(); break;
+    }
+    episodes_ = k + 1;
+    return g;
+}
+
+std::vector<std::uint8_t> Learner::greedy_choices() const {
+    std::vector<std::uint8_t> table(state_count());
+    for (std::size_t s = 0; s < table.size(); ++s) table[s] = static_cast<std::uint8_t>(greedy_action(static_cast<std::uint32_t>(s)));
+    return table;
+}
+
+Policy Learner::greedy() const {
+    if (actions_ == ActionSet::macro) return TabularPolicy{abstraction_, greedy_choices()};
+    return PrimitiveTabularPolicy{abstraction_, greedy_choices()};
+}
+
+}  // namespace rover

@@ -1,0 +1,122 @@
+// Tabular control learners over an abstraction: the paper's first-visit
+// Monte Carlo, every-visit Monte Carlo, Q-learning and SARSA(lambda), over the
+// two-action view (macro) or the four primitive actions. docs/learners.md
+// states every update rule; each algorithm's episode is in its own file
+// (mc_learner.cpp, q_learner.cpp, sarsa_learner.cpp), this class holds what
+// they share: the tables, the state index, the exploration rule.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "policy/abstraction.hpp"
+#include "policy/policy.hpp"
+#include "policy/solution.hpp"
+#include "sim/simulator.hpp"
+
+namespace rover {
+
+// Values are those of the public rover_learner_algorithm (learner.h, learners.h).
+enum class Algorithm : int { mc = 0, mc_every = 1, q = 2, sarsa = 3 };
+
+inline constexpr int kAlgorithmCount = 4;
+
+// The name used in files, on the command line and in docs/learners.md; nullptr for an unknown value.
+const char *algorithm_name(Algorithm a);
+// -1 when the name is not an algorithm's.
+int algorithm_from_name(const char *name);
+
+struct LearnerSettings {
+    double alpha = 0.01;
+    double epsilon = 0.3;
+    double initial_q = 0.0;
+    double lambda = 0.8;  // SARSA(lambda) only
+};
+
+// A trace of SARSA(lambda) below this is dropped (docs/learners.md).
+inline constexpr double kTraceCutoff = 1e-4;
+
+class Learner {
+public:
+    using QTable = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    using Visits = Eigen::Matrix<std::uint64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+    // The primitive action set learns over the abstraction's states times the
+    // 3 x 2 (pictures, spectrometer) local states.
+    Learner(ModelPtr model, const Abstraction &abstraction, std::uint64_t seed, Algorithm algorithm = Algorithm::mc,
+            ActionSet actions = ActionSet::macro);
+
+    // One learning episode (index episodes()) and its updates; returns the episode's return.
+    double learn_episode();
+
+    void reset_q(double value);
+
+    // The greedy policy of Q: a TabularPolicy (macro) or a PrimitiveTabularPolicy.
+    Policy greedy() const;
+    // The macro greedy table (ties to investigate); macro learners only.
+    std::vector<std::uint8_t> greedy_choices() const;
+
+    const Abstraction &abstraction() const { return abstraction_; }
+    const ModelPtr &model() const { return sim_.model_ptr(); }
+    std::uint64_t seed() const { return seed_; }
+    std::uint64_t episodes() const { return episodes_; }
+    void set_episodes(std::uint64_t n) { episodes_ = n; }
+    Algorithm algorithm() const { return algorithm_; }
+    ActionSet action_set() const { return actions_; }
+    // Columns of Q: 2 (rover_choice) or 4 (rover_action).
+    unsigned action_count() const { return actions_ == ActionSet::macro ? 2u : 4u; }
+    // Rows of Q.
+    std::size_t state_count() const { return static_cast<std::size_t>(q.rows()); }
+    std::size_t value_count() const { return static_cast<std::size_t>(q.size()); }
+
+    LearnerSettings settings;
+    QTable q;
+    Visits visits;
+
+private:
+    struct Decision {
+        std::uint32_t sa;  // action_count() * state + action
+        bool first;
+        double reward;
+    };
+    struct Trace {
+        std::uint32_t sa;
+        double e;
+    };
+
+    double episode_mc(bool every_visit);
+    double episode_q();
+    double episode_sarsa();
+
+    std::uint32_t state_index(const State &s) const {
+        auto i = static_cast<std::uint32_t>(abstraction_.index(s));
+        if (actions_ == ActionSet::macro) return i;
+        return (i * 3 + static_cast<std::uint32_t>(s.pictures)) * 2 + (s.spectrometer ? 1u : 0u);
+    }
+    unsigned greedy_action(std::uint32_t s) const;
+    // The behaviour policy: one exploration draw per decision.
+    unsigned choose(std::uint32_t s);
+    double max_q(std::uint32_t s) const;
+    double take(unsigned a) {
+        return actions_ == ActionSet::macro ? sim_.decide(static_cast<Choice>(a)) : sim_.step(static_cast<Action>(a));
+    }
+    void count_visit(std::uint32_t sa) {
+        // Saturates: a count loaded from a file may sit at the maximum.
+        std::uint64_t &v = visits.data()[sa];
+        if (v != UINT64_MAX) ++v;
+    }
+
+    Abstraction abstraction_;
+    Simulator sim_;
+    Rng explore_;
+    std::uint64_t seed_;
+    std::uint64_t episodes_ = 0;
+    Algorithm algorithm_;
+    ActionSet actions_;
+    std::vector<Decision> trace_;
+    std::vector<Trace> traces_;
+    std::vector<std::uint64_t> seen_;  // episode stamp (index + 1) of each (s, a)'s last first visit
+};
+
+}  // namespace rover
