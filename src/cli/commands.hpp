@@ -26,6 +26,7 @@ void register_params(CLI::App &app, Action &action);
 void register_simulate(CLI::App &app, Action &action);
 void register_sweep(CLI::App &app, Action &action);
 void register_solve(CLI::App &app, Action &action);
+void register_experiment(CLI::App &app, Action &action);
 #ifdef ROVER_CLI_HAVE_CALIBRATE
 void register_calibrate(CLI::App &app, Action &action);
 #endif

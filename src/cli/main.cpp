@@ -151,6 +151,7 @@ int run(int argc, char **argv) {
     register_simulate(app, action);
     register_solve(app, action);
     register_sweep(app, action);
+    register_experiment(app, action);
 #ifdef ROVER_CLI_HAVE_CALIBRATE
     register_calibrate(app, action);
 #endif

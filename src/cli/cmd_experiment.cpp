@@ -1,0 +1,385 @@
+// experiment learners: every learner (algorithm x action set) learned from
+// several seeds, its greedy policy evaluated at log-spaced checkpoints on
+// common random numbers, against the solver's bracket (docs/learners.md).
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "commands.hpp"
+
+namespace rover_cli {
+
+namespace {
+
+struct ExperimentOptions {
+    std::string params;
+    std::string learners = "mc,mc-every,q,sarsa";
+    std::string actions = "both";
+    std::string seeds = "5";
+    std::string seed = "1";
+    std::string episodes = "1000000";
+    std::string first = "1000";
+    std::string per_decade = "2";
+    std::string eval_episodes = "10000";
+    std::string final_episodes = "100000";
+    std::string eval_seed = "1000003";
+    std::string time_bins = "6";
+    std::string alpha = "0.01";
+    std::string epsilon = "0.3";
+    std::string lambda = "0.8";
+    std::string threads = "0";
+    std::string format = "table";
+};
+
+struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
+
+struct Arm {
+    std::string name;      // "q", "q-primitive"
+    std::string algorithm;
+    int algorithm_value = 0;
+    int actions = ROVER_ACTIONS_MACRO;
+};
+
+// One learning run: the greedy policy's mean at each checkpoint, then on the final episodes.
+struct Run {
+    std::vector<double> curve;
+    double final_mean = 0.0;
+};
+
+std::vector<std::uint64_t> checkpoints(std::uint64_t first, std::uint64_t last, std::uint64_t per_decade) {
+    std::vector<std::uint64_t> out;
+    for (std::uint64_t k = 0;; ++k) {
+        const double x = static_cast<double>(first) * std::pow(10.0, static_cast<double>(k) / static_cast<double>(per_decade));
+        const auto n = static_cast<std::uint64_t>(std::llround(x));
+        if (n >= last) break;
+        if (out.empty() || n > out.back()) out.push_back(n);
+    }
+    out.push_back(last);
+    return out;
+}
+
+struct Plan {
+    const rover_model *model;
+    std::vector<Arm> arms;
+    std::vector<std::uint64_t> points;
+    std::uint64_t seeds, seed, eval_episodes, final_episodes, eval_seed;
+    std::uint32_t time_bins;
+    double alpha, epsilon, lambda;
+};
+
+double policy_mean(const rover_model *model, const rover_policy *p, std::uint64_t episodes, std::uint64_t seed) {
+    rover_summary s{};
+    // One thread per evaluation: the runs themselves are spread over the workers.
+    check(rover_evaluate(model, p, episodes, seed, 1, &s, nullptr, 0), "cannot evaluate a learner's policy");
+    return s.mean;
+}
+
+Run learn_one(const Plan &plan, const Arm &arm, std::uint64_t seed) {
+    rover_abstraction *ar = nullptr;
+    check(rover_abstraction_create(&ar, plan.model, plan.time_bins, 1, 1, 1), "cannot create the abstraction");
+    Abstraction abstraction(ar);
+    rover_learner_options lo = ROVER_LEARNER_OPTIONS_INIT;
+    lo.algorithm = arm.algorithm_value;
+    lo.actions = arm.actions;
+    lo.abstraction = abstraction.get();
+    lo.seed = seed;
+    lo.alpha = plan.alpha;
+    lo.epsilon = plan.epsilon;
+    rover_learner *lr = nullptr;
+    check(rover_learner_create_ext(&lr, plan.model, &lo), "cannot create the learner");
+    Learner learner(lr);
+    check(rover_learner_set(learner.get(), "lambda", plan.lambda), "cannot set lambda");
+    Run run;
+    std::uint64_t done = 0;
+    for (std::uint64_t point : plan.points) {
+        check(rover_learner_run(learner.get(), point - done), "learning failed");
+        done = point;
+        rover_policy *pr = nullptr;
+        check(rover_learner_policy(learner.get(), &pr), "cannot extract the learned policy");
+        Policy policy(pr);
+        // Common random numbers: every learner, seed and checkpoint on the same episodes.
+        run.curve.push_back(policy_mean(plan.model, policy.get(), plan.eval_episodes, plan.eval_seed));
+        if (point == plan.points.back()) {
+            run.final_mean = policy_mean(plan.model, policy.get(), plan.final_episodes, plan.eval_seed);
+        }
+    }
+    return run;
+}
+
+// runs[arm][seed], learned by `workers` threads; the result does not depend on their number.
+std::vector<std::vector<Run>> run_all(const Plan &plan, unsigned workers) {
+    const std::size_t jobs = plan.arms.size() * plan.seeds;
+    std::vector<std::vector<Run>> runs(plan.arms.size(), std::vector<Run>(plan.seeds));
+    std::vector<std::exception_ptr> errors(jobs);
+    std::atomic<std::size_t> next{0}, finished{0};
+    std::mutex mutex;
+    auto work = [&] {
+        for (std::size_t j = next++; j < jobs; j = next++) {
+            const std::size_t arm = j / plan.seeds, k = j % plan.seeds;
+            try {
+                runs[arm][k] = learn_one(plan, plan.arms[arm], plan.seed + k);
+            } catch (...) {
+                errors[j] = std::current_exception();
+            }
+            const std::size_t f = ++finished;
+            std::lock_guard<std::mutex> lock(mutex);
+            progress_line(strf("experiment: %zu / %zu learning runs", f, jobs));
+        }
+    };
+    workers = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(jobs)));
+    std::vector<std::thread> pool;
+    try {
+        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+    } catch (const std::exception &) {
+        // Fewer threads: the calling one does the rest.
+    }
+    work();
+    for (auto &t : pool) t.join();
+    progress_done();
+    for (auto &e : errors) {
+        if (e) std::rethrow_exception(e);
+    }
+    return runs;
+}
+
+rover_summary summarize(const std::vector<double> &v) {
+    rover_summary s{};
+    check(rover_summarize(v.data(), v.size(), &s), "cannot summarize");
+    return s;
+}
+
+// Half-width of the 95% t interval of a mean over seeds (0 with one seed).
+double ci95(const rover_summary &s) {
+    if (s.episodes < 2) return 0.0;
+    double lo = 0, hi = 0;
+    check(rover_mean_ci(&s, 0.95, &lo, &hi), "cannot compute an interval");
+    return (hi - lo) / 2.0;
+}
+
+std::vector<Arm> parse_arms(const std::string &learners, const std::string &actions) {
+    std::vector<int> sets;
+    if (actions == "macro") sets = {ROVER_ACTIONS_MACRO};
+    else if (actions == "primitive") sets = {ROVER_ACTIONS_PRIMITIVE};
+    else if (actions == "both") sets = {ROVER_ACTIONS_MACRO, ROVER_ACTIONS_PRIMITIVE};
+    else throw UsageError("--actions: '" + actions + "' is not one of macro, primitive, both");
+    std::vector<Arm> arms;
+    for (int set : sets) {
+        for (const std::string &name : split_list(learners)) {
+            int value = -1;
+            if (rover_learner_algorithm_parse(name.c_str(), &value) != ROVER_OK) {
+                throw UsageError("--learners: '" + name + "' is not one of mc, mc-every, q, sarsa");
+            }
+            Arm a;
+            a.algorithm = name;
+            a.algorithm_value = value;
+            a.actions = set;
+            a.name = set == ROVER_ACTIONS_MACRO ? name : name + "-primitive";
+            for (const Arm &b : arms) {
+                if (b.name == a.name) throw UsageError("--learners: '" + name + "' is given twice");
+            }
+            arms.push_back(a);
+        }
+    }
+    return arms;
+}
+
+int run_experiment(const ExperimentOptions &o) {
+    Model model = load_model(o.params);
+    Plan plan{};
+    plan.model = model.get();
+    plan.arms = parse_arms(o.learners, o.actions);
+    plan.seeds = parse_uint("--seeds", o.seeds, 1, 10000);
+    plan.seed = parse_seed(o.seed);
+    const std::uint64_t episodes = parse_episodes(o.episodes);
+    const std::uint64_t first = parse_uint("--first", o.first, 1, ROVER_MAX_EPISODES);
+    const std::uint64_t per_decade = parse_uint("--per-decade", o.per_decade, 1, 100);
+    plan.points = checkpoints(std::min(first, episodes), episodes, per_decade);
+    plan.eval_episodes = parse_uint("--eval-episodes", o.eval_episodes, 1, ROVER_MAX_EPISODES);
+    plan.final_episodes = parse_uint("--final-episodes", o.final_episodes, 2, ROVER_MAX_EPISODES);
+    plan.eval_seed = parse_seed(o.eval_seed);
+    plan.time_bins = static_cast<std::uint32_t>(parse_uint("--time-bins", o.time_bins, 1, ROVER_MAX_BINS));
+    plan.alpha = parse_real("--alpha", o.alpha, 0.0, 1.0, true, false);
+    plan.epsilon = parse_real("--epsilon", o.epsilon, 0.0, 1.0);
+    plan.lambda = parse_real("--lambda", o.lambda, 0.0, 1.0);
+    const std::uint32_t threads = parse_threads(o.threads);
+    const std::string format = parse_format(o.format, {"table", "json"});
+
+    // The optimum's bracket for each action set in the experiment, at the solver's default grid.
+    struct Bound {
+        double upper = 0.0;
+        rover_summary lower{};
+    };
+    Bound bounds[2];
+    bool need[2] = {false, false};
+    for (const Arm &a : plan.arms) need[a.actions] = true;
+    for (int set = 0; set < 2; ++set) {
+        if (!need[set]) continue;
+        progress_line(std::string("solving the ") + (set == 0 ? "macro" : "primitive") + " problem for the bounds");
+        rover_solver_options so = ROVER_SOLVER_OPTIONS_INIT;
+        so.actions = set == 0 ? ROVER_SOLVER_MACRO : ROVER_SOLVER_PRIMITIVE;
+        so.threads = threads;
+        rover_solver *raw = nullptr;
+        check(rover_solver_create(&raw, model.get(), &so), "cannot create the solver");
+        std::unique_ptr<rover_solver, SolverDeleter> solver(raw);
+        check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
+        check(rover_solver_upper(solver.get(), &bounds[set].upper), "cannot read the bound");
+        check(rover_solver_lower(solver.get(), plan.final_episodes, plan.eval_seed, threads, &bounds[set].lower),
+              "cannot simulate the solver's policy");
+    }
+    progress_done();
+
+    const auto runs = run_all(plan, worker_count(threads));
+
+    // The paper's learner is the reference of the tests, when it is in the experiment.
+    std::size_t ref = plan.arms.size();
+    for (std::size_t i = 0; i < plan.arms.size(); ++i) {
+        if (plan.arms[i].name == "mc") ref = i;
+    }
+    auto finals = [&](std::size_t arm) {
+        std::vector<double> v;
+        for (const Run &r : runs[arm]) v.push_back(r.final_mean);
+        return v;
+    };
+    const double upper = bounds[need[0] ? 0 : 1].upper;  // the macro bound when the macro set is in the experiment
+    auto pct = [](double x, double u) { return u > 0 ? 100.0 * x / u : 0.0; };
+
+    ojson js = ojson::array();
+    for (std::size_t i = 0; i < plan.arms.size(); ++i) {
+        const Arm &arm = plan.arms[i];
+        const double u = bounds[arm.actions].upper;
+        ojson curve = ojson::array();
+        for (std::size_t c = 0; c < plan.points.size(); ++c) {
+            std::vector<double> v;
+            for (const Run &r : runs[i]) v.push_back(r.curve[c]);
+            const rover_summary s = summarize(v);
+            curve.push_back({{"episodes", plan.points[c]},
+                             {"mean", s.mean},
+                             {"ci95", ci95(s)},
+                             {"percent_of_upper", pct(s.mean, u)}});
+        }
+        const rover_summary f = summarize(finals(i));
+        ojson jf = {{"mean", f.mean}, {"se", f.se}, {"ci95", ci95(f)}, {"percent_of_upper", pct(f.mean, u)},
+                    {"episodes", plan.final_episodes}};
+        ojson j = {{"name", arm.name}, {"algorithm", arm.algorithm},
+                   {"actions", arm.actions == ROVER_ACTIONS_MACRO ? "macro" : "primitive"},
+                   {"curve", curve}, {"final", jf}};
+        if (ref < plan.arms.size() && i != ref && plan.seeds >= 2) {
+            bool degenerate = false;
+            const rover_ttest_result t = ttest(f, summarize(finals(ref)), ROVER_TTEST_WELCH, 0.95, degenerate);
+            j["vs_mc"] = {{"difference", t.difference}, {"t", std::isfinite(t.t) ? ojson(t.t) : ojson(nullptr)},
+                          {"df", std::isfinite(t.df) ? ojson(t.df) : ojson(nullptr)}, {"p", t.p_value},
+                          {"test", "welch"}};
+        }
+        js.push_back(j);
+    }
+
+    if (format == "json") {
+        ojson j;
+        j["model_fingerprint"] = model_fingerprint_hex(model.get());
+        j["seeds"] = plan.seeds;
+        j["first_seed"] = plan.seed;
+        j["episodes"] = episodes;
+        j["eval_episodes"] = plan.eval_episodes;
+        j["final_episodes"] = plan.final_episodes;
+        j["eval_seed"] = plan.eval_seed;
+        j["abstraction"] = {{"time_bins", plan.time_bins}};
+        j["settings"] = {{"alpha", plan.alpha}, {"epsilon", plan.epsilon}, {"lambda", plan.lambda}};
+        j["learners"] = js;
+        ojson opt;
+        opt["upper"] = upper;
+        opt["actions"] = need[0] ? "macro" : "primitive";
+        for (int set = 0; set < 2; ++set) {
+            if (!need[set]) continue;
+            ojson lo = summary_json(bounds[set].lower);
+            lo["episodes"] = bounds[set].lower.episodes;
+            opt[set == 0 ? "macro" : "primitive"] = {{"upper", bounds[set].upper}, {"lower", lo}};
+        }
+        opt["grid"] = "the solver's default (1/32 h x 0.1 Ah)";
+        j["optimum"] = opt;
+        out_json(j);
+        return kExitOk;
+    }
+    outf("Learners: %llu seeds (from %llu) x %llu episodes; greedy policies on %llu episodes (seed %llu) at each "
+         "checkpoint, %llu at the end\n",
+         static_cast<unsigned long long>(plan.seeds), static_cast<unsigned long long>(plan.seed),
+         static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(plan.eval_episodes),
+         static_cast<unsigned long long>(plan.eval_seed), static_cast<unsigned long long>(plan.final_episodes));
+    for (int set = 0; set < 2; ++set) {
+        if (!need[set]) continue;
+        outf("optimum (%s, solver's default grid): upper %.3f, lower %.3f (se %.3f)\n", set == 0 ? "macro" : "primitive",
+             bounds[set].upper, bounds[set].lower.mean, bounds[set].lower.se);
+    }
+    out("\nlearning curves: mean over seeds (95% interval) at each checkpoint\n");
+    std::string head = strf("%-20s", "episodes");
+    for (std::size_t i = 0; i < plan.arms.size(); ++i) head += strf(" %20s", plan.arms[i].name.c_str());
+    out(head + "\n");
+    for (std::size_t c = 0; c < plan.points.size(); ++c) {
+        std::string line = strf("%-20llu", static_cast<unsigned long long>(plan.points[c]));
+        for (std::size_t i = 0; i < plan.arms.size(); ++i) {
+            const ojson &p = js[i]["curve"][c];
+            line += strf(" %11.2f (%5.2f) ", p["mean"].get<double>(), p["ci95"].get<double>());
+        }
+        out(line + "\n");
+    }
+    out("\nfinal: mean over seeds of each greedy policy's mean on the final episodes\n");
+    outf("%-20s %10s %8s %10s %10s %10s\n", "learner", "mean", "se", "% upper", "vs mc", "p (Welch)");
+    for (const ojson &j : js) {
+        const ojson &f = j["final"];
+        std::string vs = "", p = "";
+        if (j.contains("vs_mc")) {
+            vs = strf("%+.2f", j["vs_mc"]["difference"].get<double>());
+            p = strf("%.3g", j["vs_mc"]["p"].get<double>());
+        }
+        outf("%-20s %10.3f %8.3f %9.2f%% %10s %10s\n", j["name"].get<std::string>().c_str(), f["mean"].get<double>(),
+             f["se"].get<double>(), f["percent_of_upper"].get<double>(), vs.c_str(), p.c_str());
+    }
+    out("(% upper: of the solver's upper bound of the learner's own action set)\n");
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_experiment(CLI::App &app, Action &action) {
+    CLI::App *exp = app.add_subcommand("experiment", "Experiments that measure the library's learners (docs/learners.md)");
+    exp->require_subcommand(1);
+    auto o = std::make_shared<ExperimentOptions>();
+    CLI::App *sub = exp->add_subcommand(
+        "learners", "Learning curves of every learner against the solver's bounds, with Welch t-tests against mc");
+    add_params_option(sub, o->params);
+    sub->add_option("--learners", o->learners, "Algorithms, comma-separated (default: " + o->learners + ")")
+        ->type_name("LIST");
+    sub->add_option("--actions", o->actions, "Action sets: macro, primitive or both (default: " + o->actions + ")")
+        ->type_name("SET");
+    sub->add_option("--seeds", o->seeds, "Learning runs per learner, seeds SEED..SEED+K-1 (default: " + o->seeds + ")")
+        ->type_name("K");
+    add_seed_option(sub, o->seed, "; the first learning seed");
+    add_episodes_option(sub, o->episodes, "Learning episodes of each run (default: " + o->episodes + ")");
+    sub->add_option("--first", o->first, "First checkpoint, in episodes (default: " + o->first + ")")->type_name("N");
+    sub->add_option("--per-decade", o->per_decade, "Checkpoints per factor of 10 (default: " + o->per_decade + ")")
+        ->type_name("N");
+    sub->add_option("--eval-episodes", o->eval_episodes,
+                    "Evaluation episodes at each checkpoint (default: " + o->eval_episodes + ")")
+        ->type_name("N");
+    sub->add_option("--final-episodes", o->final_episodes,
+                    "Evaluation episodes of the final policies and of the solver's (default: " + o->final_episodes + ")")
+        ->type_name("N");
+    sub->add_option("--eval-seed", o->eval_seed, "Seed of every evaluation: common random numbers (default: " + o->eval_seed + ")")
+        ->type_name("S");
+    sub->add_option("--time-bins", o->time_bins, "Time bins of the abstraction (x 10 importance; default: " + o->time_bins + ")")
+        ->type_name("N");
+    sub->add_option("--alpha", o->alpha, "Learning rate (default: " + o->alpha + ")")->type_name("X");
+    sub->add_option("--epsilon", o->epsilon, "Exploration probability (default: " + o->epsilon + ")")->type_name("X");
+    sub->add_option("--lambda", o->lambda, "Trace decay of sarsa (default: " + o->lambda + ")")->type_name("X");
+    add_threads_option(sub, o->threads);
+    add_format_option(sub, o->format, {"table", "json"});
+    sub->callback([o, &action] { action = [o] { return run_experiment(*o); }; });
+}
+
+}  // namespace rover_cli
