@@ -29,3 +29,9 @@ if(TARGET rover-mdp-completion AND TARGET rover-mdp-man)
   # (scripts/sanitize.sh leaves the label out).
   set_tests_properties(cli.generated PROPERTIES LABELS "cli;generated" TIMEOUT 120)
 endif()
+
+# The learners' options of learn and experiment learners (docs/learners.md): a smoke run.
+add_test(NAME cli.learners
+         COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_learners_cli.py
+                 $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-learners)
+set_tests_properties(cli.learners PROPERTIES LABELS cli TIMEOUT 300)

@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""Smoke tests of `rover-mdp learn --algorithm/--actions` and
+`rover-mdp experiment learners` (docs/learners.md, docs/cli.md).
+
+Usage: test_learners_cli.py ROVER_MDP_BINARY WORK_DIR
+
+Seconds, not minutes: small budgets. No figure of the model is hard-coded;
+the checks are shapes, consistency (the default learner equals --algorithm mc
+--actions macro byte for byte; results do not depend on the thread count)
+and usage errors.
+"""
+import json
+import os
+import subprocess
+import sys
+
+BIN = os.path.abspath(sys.argv[1])
+WORK = os.path.abspath(sys.argv[2])
+os.makedirs(WORK, exist_ok=True)
+failures = []
+
+
+def run(*args):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, cwd=WORK)
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+    return cond
+
+
+def ok_json(*args):
+    r = run(*args, "--format", "json")
+    check(r.returncode == 0 and r.stderr == "", f"{' '.join(args)}: exit {r.returncode}, stderr {r.stderr!r}")
+    try:
+        return json.loads(r.stdout)
+    except ValueError:
+        check(False, f"{' '.join(args)}: invalid JSON")
+        return {}
+
+
+def read(name):
+    with open(os.path.join(WORK, name), "rb") as f:
+        return f.read()
+
+
+# The paper's learner, with and without the new options: the same bytes.
+ok_json("learn", "--seed", "3", "--episodes", "20000", "--out", "plain.json")
+ok_json("learn", "--seed", "3", "--episodes", "20000", "--out", "mc.json", "--algorithm", "mc", "--actions", "macro")
+check(read("plain.json") == read("mc.json"), "--algorithm mc --actions macro differs from the default learner")
+check(b'"algorithm"' not in read("plain.json"), "the paper's learner file names an algorithm (it must stay version 1)")
+
+for alg in ("mc", "mc-every", "q", "sarsa"):
+    for actions in ("macro", "primitive"):
+        out = f"{alg}-{actions}.json"
+        j = ok_json("learn", "--seed", "2", "--episodes", "3000", "--algorithm", alg, "--actions", actions, "--out", out)
+        if alg != "mc" or actions != "macro":
+            check(j.get("algorithm") == alg and j.get("actions") == actions, f"learn {alg} {actions}: JSON {j}")
+        check(j.get("states") == (60 if actions == "macro" else 360), f"learn {alg} {actions}: states {j.get('states')}")
+        check(("thresholds_per_time_bin" in j) == (actions == "macro"), f"learn {alg} {actions}: thresholds")
+        e = ok_json("evaluate", "--policy", out, "--episodes", "500", "--seed", "4")
+        check(isinstance(e.get("mean"), float), f"evaluate {out}: {e}")
+
+# Usage errors.
+for args, needle in ((["--algorithm", "td"], "--algorithm"), (["--actions", "both"], "--actions"),
+                     (["--lambda", "2"], "--lambda")):
+    r = run("learn", "--out", "x.json", "--episodes", "10", *args)
+    check(r.returncode == 2 and needle in r.stderr, f"learn {args}: exit {r.returncode}, {r.stderr!r}")
+r = run("experiment", "learners", "--learners", "mc,zz")
+check(r.returncode == 2 and "--learners" in r.stderr, f"experiment --learners mc,zz: {r.returncode} {r.stderr!r}")
+
+# The experiment, small: shapes, and the same figures with 1 and 2 threads.
+small = ["experiment", "learners", "--seeds", "2", "--episodes", "3000", "--first", "300", "--eval-episodes", "200",
+         "--final-episodes", "400"]
+j = ok_json(*small, "--threads", "2")
+names = [x.get("name") for x in j.get("learners", [])]
+check(names == ["mc", "mc-every", "q", "sarsa", "mc-primitive", "mc-every-primitive", "q-primitive", "sarsa-primitive"],
+      f"experiment learners: names {names}")
+opt = j.get("optimum", {})
+check(opt.get("upper", 0) > opt.get("macro", {}).get("lower", {}).get("mean", 1e9), f"optimum {opt}")
+check(opt.get("primitive", {}).get("upper", 0) > 0, f"optimum {opt}")
+for x in j.get("learners", []):
+    curve = x.get("curve", [])
+    check([p.get("episodes") for p in curve] == [300, 949, 3000], f"{x.get('name')}: checkpoints {curve}")
+    check(all(set(p) >= {"episodes", "mean", "ci95"} for p in curve), f"{x.get('name')}: curve keys")
+    check(set(x.get("final", {})) >= {"mean", "se"}, f"{x.get('name')}: final {x.get('final')}")
+    check(("vs_mc" in x) == (x.get("name") != "mc"), f"{x.get('name')}: vs_mc")
+    if "vs_mc" in x:
+        check(0.0 <= x["vs_mc"]["p"] <= 1.0, f"{x.get('name')}: p {x['vs_mc']}")
+macro = ok_json(*small, "--actions", "macro", "--threads", "1")
+check(macro.get("learners") == j.get("learners", [])[:4], "experiment learners: results depend on the thread count")
+r = run(*small, "--actions", "macro", "--learners", "q,mc")
+check(r.returncode == 0 and "p (Welch)" in r.stdout and "q" in r.stdout, f"table output: {r.stdout!r} {r.stderr!r}")
+
+if failures:
+    print(f"{len(failures)} failure(s)")
+    sys.exit(1)
+print("ok")
