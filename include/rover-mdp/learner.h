@@ -66,7 +66,9 @@ ROVER_API void rover_learner_destroy(rover_learner *learner);
  *
  * Names: "alpha" (learning rate, in (0, 1]), "epsilon" (exploration
  * probability, in [0, 1]), "initial_q" (finite; setting it resets every Q
- * value to it and the episode count to 0).
+ * value to it and the episode count to 0), and, experimental,
+ * "lambda" (the trace decay of SARSA(lambda), in [0, 1], default 0.8; see
+ * rover-mdp/learners.h).
  * @param learner The learner.
  * @param name The setting.
  * @param value Its value.
@@ -75,7 +77,7 @@ ROVER_API void rover_learner_destroy(rover_learner *learner);
 ROVER_API int rover_learner_set(rover_learner *learner, const char *name, double value);
 
 /**
- * @brief Read a learning setting by name ("alpha", "epsilon", "initial_q").
+ * @brief Read a learning setting by name ("alpha", "epsilon", "initial_q", "lambda").
  * @param learner The learner.
  * @param name The setting.
  * @param[out] out Receives its value.
@@ -118,7 +120,9 @@ ROVER_API int rover_learner_episodes(const rover_learner *learner, uint64_t *out
 /**
  * @brief Number of abstract states of the learner's abstraction.
  * @param learner The learner.
- * @param[out] out Receives the count; the Q table has twice as many values.
+ * @param[out] out Receives the count; the Q table has twice as many values
+ *                 (a primitive-action learner, rover-mdp/learners.h: the
+ *                 learner's states, 6 per abstract state, and 4 values each).
  * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
  */
 ROVER_API int rover_learner_state_count(const rover_learner *learner, size_t *out);
@@ -224,8 +228,9 @@ ROVER_API int rover_learner_load(rover_learner **out, const rover_model *model, 
 /** Learning algorithms (rover_learner_options::algorithm). */
 typedef enum rover_learner_algorithm {
     /** The paper's first-visit Monte Carlo control, the learner of
-        rover_learner_create(). The values of further algorithms are
-        reserved for the learners of later releases. */
+        rover_learner_create(). Further values (every-visit Monte Carlo,
+        Q-learning, SARSA(lambda)) are in the experimental tier:
+        rover-mdp/learners.h and docs/learners.md. */
     ROVER_LEARNER_MC = 0
 } rover_learner_algorithm;
 
@@ -242,10 +247,9 @@ typedef enum rover_action_set {
 typedef struct rover_learner_options {
     unsigned int version;  /**< ROVER_LEARNER_OPTIONS_VERSION. */
     int algorithm;         /**< A rover_learner_algorithm (default ROVER_LEARNER_MC). */
-    /** A rover_action_set (default ROVER_ACTIONS_MACRO). ROVER_LEARNER_MC
-        learns over the macro only; ROVER_ACTIONS_PRIMITIVE is refused with
-        ROVER_E_INVALID_ARGUMENT until a learner over the primitive actions
-        is available. */
+    /** A rover_action_set (default ROVER_ACTIONS_MACRO). A learner over
+        ROVER_ACTIONS_PRIMITIVE (every algorithm) is experimental: its
+        tables and policy are described in rover-mdp/learners.h. */
     int actions;
     /** The abstraction (copied; borrowed for the call), or NULL (default)
         for the paper's: 6 time bins x 10 importance values. */
