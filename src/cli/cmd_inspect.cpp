@@ -50,6 +50,30 @@ int run_policy_show(const PolicyShowOptions &o) {
         }
         return kExitOk;
     }
+#ifdef ROVER_POLICY_TABULAR_PRIMITIVE
+    if (kind == ROVER_POLICY_TABULAR_PRIMITIVE) {
+        // A primitive-action learner's policy: an action per learner state, no thresholds.
+        rover_abstraction *araw = nullptr;
+        check(rover_policy_abstraction(policy.get(), &araw), "cannot read the policy");
+        Abstraction abstraction(araw);
+        size_t states = 0;
+        check(rover_abstraction_state_count(abstraction.get(), &states), "cannot read the policy");
+        if (format == "json") {
+            ojson j;
+            j["file"] = o.file;
+            j["kind"] = "tabular-primitive";
+            j["actions"] = "primitive";
+            j["abstract_states"] = states;
+            j["states"] = states * 6;
+            out_json(j);
+        } else {
+            outf("%s: primitive-action tabular policy over %zu abstract states x 6 (pictures, spectrometer) = %zu "
+                 "states; it has no investigate thresholds\n",
+                 o.file.c_str(), states, states * 6);
+        }
+        return kExitOk;
+    }
+#endif
     std::vector<int> th = policy_thresholds(policy.get());
 
     // A learner file also loads as a learner: report its settings.

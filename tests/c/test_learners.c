@@ -284,6 +284,32 @@ static void test_primitive(void **state) {
         rover_summary sum;
         CHECK_OK(rover_evaluate(m, p, 200, 1, 1, &sum, NULL, 0));
         assert_true(sum.mean > 0.0);
+        /* Saved and loaded as a policy file (kind tabular-primitive): the same returns. */
+        char dir[512], path[600];
+        test_mkdtemp(dir, sizeof dir);
+        snprintf(path, sizeof path, "%s/p.json", dir);
+        CHECK_OK(rover_policy_save(p, m, path));
+        char *text = test_read_file(path, NULL);
+        assert_non_null(strstr(text, "\"tabular-primitive\""));
+        free(text);
+        rover_policy *back = NULL;
+        CHECK_OK(rover_policy_load(&back, m, path, 0));
+        CHECK_OK(rover_policy_kind_get(back, &kind));
+        assert_int_equal(kind, ROVER_POLICY_TABULAR_PRIMITIVE);
+        rover_summary again;
+        CHECK_OK(rover_evaluate(m, back, 200, 1, 1, &again, NULL, 0));
+        assert_true(again.mean == sum.mean);
+        /* Compared with a threshold policy like any other. */
+        rover_policy *th = NULL;
+        CHECK_OK(rover_policy_create_threshold(&th, 3));
+        rover_ttest_result t;
+        CHECK_OK(rover_compare(m, back, th, 200, 1, 1, ROVER_TTEST_WELCH, &t));
+        assert_true(t.a.mean == sum.mean);
+        int32_t th_out[8];
+        size_t bins = 0;
+        EXPECT_ERROR(rover_policy_thresholds(back, th_out, 8, &bins), ROVER_E_INVALID_ARGUMENT, "primitive");
+        rover_policy_destroy(th);
+        rover_policy_destroy(back);
         rover_abstraction_destroy(a);
         rover_sim_destroy(sim);
         rover_policy_destroy(p);
