@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import types
 import warnings
+import ctypes
 from ctypes import byref, c_double, c_size_t, c_uint64
 from typing import Any, Callable, Dict, List, NamedTuple, Optional, Union
 
@@ -37,6 +38,15 @@ class Progress(NamedTuple):
 
 _SETTINGS = ("alpha", "epsilon", "initial_q")
 
+# The algorithms and action sets of rover-mdp/learners.h (experimental:
+# every value but "mc" over "macro" is outside the ABI promise, docs/learners.md).
+ALGORITHMS = {"mc": 0, "mc-every": 1, "q": 2, "sarsa": 3}
+ACTION_SETS = {"macro": 0, "primitive": 1}
+_ALGORITHM_NAMES = {v: k for k, v in ALGORITHMS.items()}
+_ACTION_SET_NAMES = {v: k for k, v in ACTION_SETS.items()}
+lib.rover_learner_action_count.restype = ctypes.c_int
+lib.rover_learner_action_count.argtypes = [ctypes.c_void_p, ctypes.POINTER(c_size_t)]
+
 
 
 class Learner(_Handle):
@@ -58,7 +68,14 @@ class Learner(_Handle):
         alpha: Optional[float] = None,
         epsilon: Optional[float] = None,
         initial_q: Optional[float] = None,
+        algorithm: str = "mc",
+        actions: str = "macro",
+        lambda_: Optional[float] = None,
     ) -> None:
+        if algorithm not in ALGORITHMS:
+            raise ValueError(f"algorithm = {algorithm!r} is not one of {', '.join(ALGORITHMS)}")
+        if actions not in ACTION_SETS:
+            raise ValueError(f"actions = {actions!r} is neither 'macro' nor 'primitive'")
         m, tmp_m = _model_or_default(model)
         try:
             a, tmp_a = _abstraction_or_default(abstraction, m)
@@ -67,6 +84,8 @@ class Learner(_Handle):
                 opts = _lib.LearnerOptions_c()
                 check(lib.rover_learner_options_init(byref(opts), _lib.LEARNER_OPTIONS_VERSION))
                 opts.seed = _u64(seed)
+                opts.algorithm = ALGORITHMS[algorithm]
+                opts.actions = ACTION_SETS[actions]
                 for name, value in (("alpha", alpha), ("epsilon", epsilon), ("initial_q", initial_q)):
                     if value is not None:
                         setattr(opts, name, float(value))
@@ -80,6 +99,31 @@ class Learner(_Handle):
             if tmp_m is not None:
                 tmp_m.close()
         self._h = h
+        if lambda_ is not None:
+            self.set("lambda", lambda_)
+
+    @property
+    def algorithm(self) -> str:
+        """The algorithm: "mc", "mc-every", "q" or "sarsa" (docs/learners.md)."""
+        return _ALGORITHM_NAMES[self._options().algorithm]
+
+    @property
+    def actions(self) -> str:
+        """The action set: "macro" (Q columns: Choice) or "primitive" (Q columns: Action)."""
+        return _ACTION_SET_NAMES[self._options().actions]
+
+    @property
+    def n_actions(self) -> int:
+        """Columns of Q: 2 (macro) or 4 (primitive)."""
+        out = c_size_t()
+        check(lib.rover_learner_action_count(self._handle(), byref(out)))
+        return out.value
+
+    def _options(self) -> Any:
+        opts = _lib.LearnerOptions_c()
+        check(lib.rover_learner_options_init(byref(opts), _lib.LEARNER_OPTIONS_VERSION))
+        check(lib.rover_learner_options_get(self._handle(), byref(opts)))
+        return opts
 
     @classmethod
     def load(cls, path: PathLike, model: Model, allow_model_mismatch: bool = False) -> "Learner":
@@ -266,12 +310,13 @@ class Learner(_Handle):
 
     @property
     def q(self) -> np.ndarray:
-        """A copy of Q: (n_states, 2) float64 array, column a a Choice
+        """A copy of Q: (n_states, n_actions) float64 array, column a a Choice
+        (macro) or an Action (primitive)
         """
-        n = self.n_states
-        out, ptr = _double_array(2 * n)
-        check(lib.rover_learner_q(self._handle(), ptr, 2 * n))
-        return out.reshape(n, 2)
+        n, w = self.n_states, self.n_actions
+        out, ptr = _double_array(w * n)
+        check(lib.rover_learner_q(self._handle(), ptr, w * n))
+        return out.reshape(n, w)
 
     @q.setter
     def q(self, values: Any) -> None:
@@ -284,18 +329,20 @@ class Learner(_Handle):
 
     @property
     def visits(self) -> np.ndarray:
-        """First visits that updated each Q value: (n_states, 2) uint64 array."""
-        n = self.n_states
-        out, ptr = _typed_array(2 * n, np.uint64, _lib.P_U64)
-        check(lib.rover_learner_visits(self._handle(), ptr, 2 * n))
-        return out.reshape(n, 2)
+        """Updates counted for each Q value (docs/learners.md): (n_states, n_actions) uint64 array."""
+        n, w = self.n_states, self.n_actions
+        out, ptr = _typed_array(w * n, np.uint64, _lib.P_U64)
+        check(lib.rover_learner_visits(self._handle(), ptr, w * n))
+        return out.reshape(n, w)
 
-    def policy(self) -> TabularPolicy:
-        """The greedy policy of the current Q (ties go to investigate)."""
+    def policy(self) -> Policy:
+        """The greedy policy of the current Q (ties go to investigate): a
+        TabularPolicy, or for a primitive learner a Policy of kind
+        "tabular-primitive" (act on it with rover_mdp.solver.act)."""
         h = _new_handle()
         check(lib.rover_learner_policy(self._handle(), byref(h)))
         policy = Policy._from_handle(h)
-        assert isinstance(policy, TabularPolicy)
+        assert isinstance(policy, TabularPolicy) or self.actions == "primitive"
         return policy
 
     def __repr__(self) -> str:

@@ -128,6 +128,7 @@ def _abstraction_or_default(
 
 
 _KIND_NAMES = {_lib.POLICY_THRESHOLD: "threshold", _lib.POLICY_TABULAR: "tabular", _lib.POLICY_CALLBACK: "callback"}
+_KIND_NAMES.setdefault(4, "tabular-primitive")  # ROVER_POLICY_TABULAR_PRIMITIVE (learners.h, experimental)
 
 
 class Policy(_Handle):

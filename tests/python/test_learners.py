@@ -1,0 +1,52 @@
+"""rover_mdp.Learner with the algorithms and action sets of docs/learners.md (experimental)."""
+
+import os
+
+import numpy as np
+import pytest
+
+import rover_mdp as rm
+from rover_mdp import solver
+
+
+@pytest.mark.parametrize("algorithm", ["mc", "mc-every", "q", "sarsa"])
+@pytest.mark.parametrize("actions", ["macro", "primitive"])
+def test_algorithms_and_action_sets(model, tmp_path, algorithm, actions):
+    lr = rm.Learner(model, seed=3, algorithm=algorithm, actions=actions, lambda_=0.6)
+    assert lr.algorithm == algorithm and lr.actions == actions
+    width = 2 if actions == "macro" else 4
+    assert lr.n_actions == width and lr.n_states == (60 if actions == "macro" else 360)
+    assert lr.get("lambda") == 0.6
+    lr.run(500)
+    assert lr.q.shape == (lr.n_states, width) and lr.visits.shape == (lr.n_states, width)
+    assert lr.visits.sum() > 0
+    p = lr.policy()
+    assert p.kind == ("tabular" if actions == "macro" else "tabular-primitive")
+    assert rm.evaluate(model, p, episodes=200, seed=1).mean > 0
+    path = os.fspath(tmp_path / "l.json")
+    lr.save(path)
+    back = rm.Learner.load(path, model)
+    assert back.algorithm == algorithm and back.actions == actions
+    assert np.array_equal(back.q, lr.q)
+    # Continued after a load: the same as one run.
+    whole = rm.Learner(model, seed=3, algorithm=algorithm, actions=actions, lambda_=0.6)
+    whole.run(700)
+    back.run(200)
+    assert np.array_equal(back.q, whole.q)
+
+
+def test_primitive_policy_acts(model):
+    lr = rm.Learner(model, seed=1, actions="primitive")
+    lr.run(300)
+    sim = rm.Simulator(model, seed=0)
+    a = solver.act(lr.policy(), sim)
+    assert a in (0, 1, 2, 3)
+    with pytest.raises(rm.InvalidArgument):
+        lr.policy().choose(sim)
+
+
+def test_unknown_algorithm(model):
+    with pytest.raises(ValueError):
+        rm.Learner(model, algorithm="td")
+    with pytest.raises(ValueError):
+        rm.Learner(model, actions="both")
