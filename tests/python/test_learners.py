@@ -50,3 +50,15 @@ def test_unknown_algorithm(model):
         rm.Learner(model, algorithm="td")
     with pytest.raises(ValueError):
         rm.Learner(model, actions="both")
+
+
+def test_algorithm_names_match_the_library():
+    from ctypes import byref, c_char_p, c_int
+
+    from rover_mdp import learner as _learner
+    from rover_mdp._lib import lib
+
+    for name, value in _learner.ALGORITHMS.items():
+        out, back = c_char_p(), c_int(-1)
+        assert lib.rover_learner_algorithm_name(value, byref(out)) == 0 and out.value.decode() == name
+        assert lib.rover_learner_algorithm_parse(name.encode(), byref(back)) == 0 and back.value == value

@@ -51,8 +51,11 @@ def test_prototypes_cover_the_version_script():
     }
     from rover_mdp import solver as _solver  # the experimental solver family declares its own
 
+    from rover_mdp import learner as _learner  # and so does the experimental learner family
+
     assert not set(_lib._PROTOTYPES) & set(_solver._PROTOTYPES)
-    assert names == set(_lib._PROTOTYPES) | set(_solver._PROTOTYPES)
+    assert not set(_lib._PROTOTYPES) & set(_learner._PROTOTYPES)
+    assert names == set(_lib._PROTOTYPES) | set(_solver._PROTOTYPES) | set(_learner._PROTOTYPES)
 
 
 def _run(code, **env):

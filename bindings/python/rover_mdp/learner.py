@@ -44,8 +44,16 @@ ALGORITHMS = {"mc": 0, "mc-every": 1, "q": 2, "sarsa": 3}
 ACTION_SETS = {"macro": 0, "primitive": 1}
 _ALGORITHM_NAMES = {v: k for k, v in ALGORITHMS.items()}
 _ACTION_SET_NAMES = {v: k for k, v in ACTION_SETS.items()}
-lib.rover_learner_action_count.restype = ctypes.c_int
-lib.rover_learner_action_count.argtypes = [ctypes.c_void_p, ctypes.POINTER(c_size_t)]
+# The experimental learner family declares its own functions, as the solver's does.
+_PROTOTYPES = {
+    "rover_learner_action_count": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(c_size_t)]),
+    "rover_learner_algorithm_name": (ctypes.c_int, [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p)]),
+    "rover_learner_algorithm_parse": (ctypes.c_int, [ctypes.c_char_p, ctypes.POINTER(ctypes.c_int)]),
+}
+for _name, (_res, _args) in _PROTOTYPES.items():
+    _fn = getattr(lib, _name)
+    _fn.restype = _res
+    _fn.argtypes = _args
 
 
 
