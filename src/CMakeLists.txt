@@ -23,7 +23,8 @@ set(ROVER_CORE_SOURCES
   capi/evaluate.cpp
   capi/learner.cpp
   capi/batch.cpp
-  capi/solver.cpp)
+  capi/solver.cpp
+  capi/variants.cpp)
 
 # The core is compiled once into an object library shared by the shared and
 # static libraries (and by the fuzzers and benchmarks, which link it directly).

@@ -27,5 +27,6 @@
 /* Each family lives in its own header, its declarations guarded by
    ROVER_MDP_EXPERIMENTAL; this umbrella includes them all. */
 #include "rover-mdp/solver.h"
+#include "rover-mdp/variants.h"
 
 #endif /* ROVER_MDP_EXPERIMENTAL_H */

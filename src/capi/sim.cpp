@@ -1,6 +1,7 @@
 // C API: rover_sim_*.
 #include "capi/capi.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +13,9 @@ namespace {
 
 void check_live(const Simulator &s) {
     if (s.done()) fail(ROVER_E_STATE, "the episode is over; call rover_sim_reset() or rover_sim_reset_next() first");
+    if (s.choosing()) {
+        fail(ROVER_E_STATE, "the rover is choosing among candidate sites (rover_sim_depart): call rover_sim_leave_to() first");
+    }
 }
 
 Simulator &live(rover_sim *sim) {
@@ -45,7 +49,9 @@ void report(double r, bool done, double *reward, int *done_out) {
 //   4 storage | difficulty << 32 | importance << 40 | pictures << 48 | flags << 56
 //   5 total reward (bits)       6 steps      7 seed      8 episode
 //   9 PCG state                 10 PCG increment
-//   11..14 zero (room for later formats)    15 checksum of words 0..14
+//   11 hidden_difficulty models only (else zero): site difficulty | start site << 8 |
+//      failed runs << 16 (24 bits) | satisfactory runs << 40 (24 bits)
+//   12..14 zero (room for later formats)    15 checksum of words 0..14
 constexpr std::uint64_t kStateTag = 0x54535652u;  // "RVST"
 constexpr std::uint64_t kStateVersion = 1;
 constexpr int kChecksumWord = ROVER_SIM_STATE_WORDS - 1;
@@ -94,7 +100,7 @@ Snapshot unpack(const std::uint64_t *w, const Simulator &sim) {
                       std::to_string(kStateVersion));
     }
     if (checksum(w) != w[kChecksumWord]) invalid_state("checksum mismatch (the value was altered)");
-    for (int i = 11; i < kChecksumWord; ++i) {
+    for (int i = 12; i < kChecksumWord; ++i) {
         if (w[i] != 0) invalid_state("reserved word " + std::to_string(i) + " is not zero");
     }
     std::uint64_t fp = fingerprint_of(sim.model_ptr());
@@ -106,6 +112,7 @@ Snapshot unpack(const std::uint64_t *w, const Simulator &sim) {
         fail(ROVER_E_MISMATCH, buf);
     }
     const Model &m = sim.model();
+    if (!m.hidden_difficulty && w[11] != 0) invalid_state("reserved word 11 is not zero");
     Snapshot x{};
     x.state.time = double_of(w[2]);
     x.state.battery = double_of(w[3]);
@@ -116,6 +123,15 @@ Snapshot unpack(const std::uint64_t *w, const Simulator &sim) {
     std::uint64_t flags = w[4] >> 56;
     x.state.spectrometer = (flags & kFlagSpectrometer) != 0;
     x.state.at_site = (flags & kFlagAtSite) != 0;
+    if (m.hidden_difficulty) {
+        x.state.site_difficulty = static_cast<int>(w[11] & 0xFF);
+        x.state.start_site = ((w[11] >> 8) & 0xFF) != 0;
+        x.state.failed_runs = static_cast<std::uint32_t>((w[11] >> 16) & 0xFFFFFF);
+        x.state.good_runs = static_cast<std::uint32_t>((w[11] >> 40) & 0xFFFFFF);
+        if (x.state.site_difficulty > 2 || ((w[11] >> 8) & 0xFF) > 1) invalid_state("hidden site fields out of range");
+    } else {
+        x.state.site_difficulty = x.state.difficulty;
+    }
     x.done = (flags & kFlagDone) != 0;
     x.total = double_of(w[5]);
     x.steps = w[6];
@@ -254,6 +270,10 @@ int rover_sim_save_state(const rover_sim *sim, rover_sim_state *out) {
     return guard(__func__, [&] {
         const Simulator &s = require(sim, "sim").sim;
         require(out, "out");
+        if (s.choosing()) {
+            fail(ROVER_E_STATE, "the rover is choosing among candidate sites: its candidates cannot be saved "
+                                "(call rover_sim_leave_to() first, or rover_sim_clone())");
+        }
         const Snapshot x = s.snapshot();
         std::uint64_t w[ROVER_SIM_STATE_WORDS] = {};
         w[0] = kStateTag | (kStateVersion << 32);
@@ -271,6 +291,13 @@ int rover_sim_save_state(const rover_sim *sim, rover_sim_state *out) {
         w[8] = x.episode;
         w[9] = x.rng.state;
         w[10] = x.rng.increment;
+        if (s.model().hidden_difficulty) {
+            // 24 bits per count: a day holds far fewer runs than 2^24.
+            w[11] = static_cast<std::uint64_t>(x.state.site_difficulty) |
+                    static_cast<std::uint64_t>(x.state.start_site ? 1 : 0) << 8 |
+                    static_cast<std::uint64_t>(std::min<std::uint32_t>(x.state.failed_runs, 0xFFFFFF)) << 16 |
+                    static_cast<std::uint64_t>(std::min<std::uint32_t>(x.state.good_runs, 0xFFFFFF)) << 40;
+        }
         w[kChecksumWord] = checksum(w);
         std::memcpy(out->words, w, sizeof w);
     });

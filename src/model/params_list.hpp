@@ -18,8 +18,10 @@
 //   description  one line, for people
 //
 // The order is the fingerprint's and the JSON dump's: append new parameters
-// at the end (the fingerprint of existing parameter sets then changes,
-// since it covers every parameter; see docs/formats.md). Rules that tie two
+// at the end. The first kFingerprintCore (params.hpp) always enter the
+// fingerprint; the later ones (the model variants) only when they differ
+// from their default, so a default keeps every existing fingerprint
+// (docs/formats.md). Rules that tie two
 // parameters together (min <= max, energies <= capacity) are code, in
 // Params::validate (params.cpp).
 #pragma once
@@ -53,5 +55,9 @@
     X(reward_pictures2_spectrometer1, "1", 0.0, 1000.0, REAL, 3.012, "f(2 pictures, spectrometer data)") \
     X(start_importance, "1", 0.0, 9.0, INTEGER, 0.0, "importance of the site where the day starts") \
     X(start_difficulty, "1", 0.0, 2.0, INTEGER, 0.0, "difficulty of the site where the day starts (0 easy, 1 medium, 2 hard)") \
-    X(investigate_max_spectrometer_runs, "1", 0.0, 1000.0, INTEGER, 0.0, "spectrometer runs the investigate macro makes at most (0: no limit)")
+    X(investigate_max_spectrometer_runs, "1", 0.0, 1000.0, INTEGER, 0.0, "spectrometer runs the investigate macro makes at most (0: no limit)") \
+    X(candidate_sites, "1", 1.0, 8.0, INTEGER, 1.0, "candidate next sites the rover sees and chooses among when it leaves") \
+    X(candidate_importance_correlation, "1", 0.0, 1.0, REAL, 0.0, "probability that a candidate has the importance of the site being left") \
+    X(hidden_difficulty, "1", 0.0, 1.0, INTEGER, 0.0, "1: the rover sees a noisy indication of a site's difficulty, not the difficulty") \
+    X(difficulty_indication_accuracy, "1", 0.0, 1.0, REAL, 0.6, "probability that the indication of a hidden difficulty is right")
 // clang-format on

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 
 #include "sim/model.hpp"
@@ -17,15 +18,36 @@ namespace rover {
 enum class Action : int { leave = 0, picture = 1, spectrometer = 2, wait = 3 };
 enum class Choice : int { leave = 0, investigate = 1 };
 
+// The largest candidate_sites (params_list.hpp; ROVER_MAX_CANDIDATES).
+inline constexpr int kMaxCandidates = 8;
+
 struct State {
     double time;     // hours remaining
     double battery;  // Ah
     int storage;     // free units
-    int difficulty;  // 0 easy, 1 medium, 2 hard
+    // The difficulty the rover observes, 0 easy, 1 medium, 2 hard: the
+    // site's own, or with hidden_difficulty the arrival indication. Every
+    // reader of the observation (policies, abstraction) reads this one.
+    int difficulty;
     int importance;  // 0..9
     int pictures;    // 0..2
     bool spectrometer;
     bool at_site;    // false only after the day ended during a traversal
+    // The site's true difficulty, which the spectrometer's success depends on.
+    int site_difficulty;
+    // hidden_difficulty only (else zero and true): completed spectrometer
+    // runs at this site without / with satisfactory data, and whether this
+    // is the start site, whose difficulty the rover knows.
+    std::uint32_t failed_runs;
+    std::uint32_t good_runs;
+    bool start_site;
+};
+
+// A candidate next site, drawn when a leave starts (docs/model.md, "Candidate sites").
+struct Candidate {
+    double traverse_time;
+    int importance;
+    int difficulty;
 };
 
 // Everything a simulator's future depends on besides its model: restoring a
@@ -68,10 +90,21 @@ public:
         s_.pictures = 0;
         s_.spectrometer = false;
         s_.at_site = true;
+        s_.site_difficulty = m_->start_difficulty;
+        s_.failed_runs = 0;
+        s_.good_runs = 0;
+        s_.start_site = true;
         total_ = 0.0;
         steps_ = 0;
         done_ = false;
+        choosing_ = false;
     }
+
+    // Between depart() and drive_to(): the candidates are drawn, the rover
+    // has not moved.
+    bool choosing() const { return choosing_; }
+    int candidate_count() const { return m_->candidate_sites; }
+    const Candidate &candidate(int c) const { return cand_[c]; }
 
     // Non-short-circuit operators: both comparisons are cheap, and a branch
     // on data this unpredictable costs more than evaluating them.
@@ -95,18 +128,8 @@ public:
                     wait();
                     break;
                 }
-                double tau = m_->traverse_time_min + m_->traverse_time_span * rng_.uniform();
-                int importance = static_cast<int>(rng_.below(10));
-                int difficulty = static_cast<int>(rng_.below(3));
-                r = site_value();
-                s_.at_site = false;
-                if (advance(tau, m_->traverse_energy_rate * tau, 0.0)) {
-                    s_.at_site = true;
-                    s_.importance = importance;
-                    s_.difficulty = difficulty;
-                    s_.pictures = 0;
-                    s_.spectrometer = false;
-                }
+                draw_candidates();
+                r = drive(default_candidate());
                 break;
             }
             case Action::picture: {
@@ -128,14 +151,83 @@ public:
                     break;
                 }
                 double tau = m_->spectrometer_time_min + m_->spectrometer_time_span * rng_.uniform();
-                bool success = rng_.uniform() < m_->spectrometer_success[s_.difficulty];
-                if (advance(tau, m_->spectrometer_energy, 0.0) && success) s_.spectrometer = true;
+                bool success = rng_.uniform() < m_->spectrometer_success[s_.site_difficulty];
+                if (advance(tau, m_->spectrometer_energy, 0.0)) {
+                    if (success) s_.spectrometer = true;
+                    if (m_->hidden_difficulty) ++(success ? s_.good_runs : s_.failed_runs);
+                }
                 break;
             }
             case Action::wait:
                 wait();
                 break;
         }
+        return finish(r);
+    }
+
+    // Starts a leave with the choice of the candidate (rover_sim_depart):
+    // if the drive is affordable, draws the candidates and returns true with
+    // the rover choosing; otherwise takes the wait step(leave) would take.
+    // The caller guarantees !done() and !choosing().
+    bool depart(double *reward) {
+        if (!affordable(m_->traverse_energy_max)) {
+            *reward = step(Action::leave);
+            return false;
+        }
+        draw_candidates();
+        choosing_ = true;
+        *reward = 0.0;
+        return true;
+    }
+
+    // The drive of a departed leave to candidate c < candidate_count(): one
+    // primitive step. The caller guarantees choosing().
+    double drive_to(int c) {
+        ++steps_;
+        choosing_ = false;
+        return finish(drive(c));
+    }
+
+    // The most important candidate, the lowest index among equals.
+    int default_candidate() const {
+        int best = 0;
+        for (int c = 1; c < m_->candidate_sites; ++c) {
+            if (cand_[c].importance > cand_[best].importance) best = c;
+        }
+        return best;
+    }
+
+    // The posterior over the current site's difficulty (docs/model.md,
+    // "Hidden difficulty", to the letter).
+    std::array<double, 3> belief() const {
+        std::array<double, 3> w{0.0, 0.0, 0.0};
+        if (s_.start_site) {
+            w[static_cast<std::size_t>(s_.site_difficulty)] = 1.0;
+            return w;
+        }
+        const double q = m_->difficulty_indication_accuracy;
+        const double o = (1.0 - q) / 2.0;
+        for (int d = 0; d < 3; ++d) w[static_cast<std::size_t>(d)] = d == s_.difficulty ? q : o;
+        normalise(w);
+        for (std::uint32_t n = 0; n < s_.failed_runs; ++n) {
+            for (int d = 0; d < 3; ++d) w[static_cast<std::size_t>(d)] *= 1.0 - m_->spectrometer_success[d];
+            normalise(w);
+        }
+        for (std::uint32_t n = 0; n < s_.good_runs; ++n) {
+            for (int d = 0; d < 3; ++d) w[static_cast<std::size_t>(d)] *= m_->spectrometer_success[d];
+            normalise(w);
+        }
+        return w;
+    }
+
+private:
+    static void normalise(std::array<double, 3> &w) {
+        const double t = (w[0] + w[1]) + w[2];
+        for (double &x : w) x /= t;
+    }
+
+    // The reward of the day's end and the running total, after every step.
+    double finish(double r) {
         if (done_) {
             // The data of the site the rover is at when the day ends count,
             // as if it left: they are sent at the communication.
@@ -145,6 +237,50 @@ public:
         total_ += r;
         return r;
     }
+
+    // The candidates of a leave, in the order docs/model.md gives; with one
+    // candidate and no correlation, the base model's three draws.
+    void draw_candidates() {
+        const int k = m_->candidate_sites;
+        const double rho = m_->candidate_importance_correlation;
+        for (int c = 0; c < k; ++c) {
+            Candidate &n = cand_[c];
+            n.traverse_time = m_->traverse_time_min + m_->traverse_time_span * rng_.uniform();
+            n.importance = static_cast<int>(rng_.below(10));
+            n.difficulty = static_cast<int>(rng_.below(3));
+            if (rho > 0.0 && rng_.uniform() < rho) n.importance = s_.importance;
+        }
+    }
+
+    // The drive to candidate c (its reward: the site left); the caller has
+    // counted the step and finishes it.
+    double drive(int c) {
+        const Candidate n = cand_[c];
+        int seen = n.difficulty;
+        if (m_->hidden_difficulty) {
+            // Right with probability q, each wrong value with (1 - q) / 2.
+            const double q = m_->difficulty_indication_accuracy;
+            const double u = rng_.uniform();
+            if (u >= q) seen = (n.difficulty + (u < q + (1.0 - q) / 2.0 ? 1 : 2)) % 3;
+        }
+        const double tau = n.traverse_time;
+        double r = site_value();
+        s_.at_site = false;
+        if (advance(tau, m_->traverse_energy_rate * tau, 0.0)) {
+            s_.at_site = true;
+            s_.importance = n.importance;
+            s_.difficulty = seen;
+            s_.site_difficulty = n.difficulty;
+            s_.pictures = 0;
+            s_.spectrometer = false;
+            s_.failed_runs = 0;
+            s_.good_runs = 0;
+            s_.start_site = false;
+        }
+        return r;
+    }
+
+public:
 
     // Two pictures, then spectrometer runs until the data are satisfactory.
     double investigate(std::uint32_t *steps_taken = nullptr) {
@@ -196,6 +332,7 @@ public:
     // The caller validates the snapshot against this model first.
     void restore(const Snapshot &x) {
         s_ = x.state;
+        choosing_ = false;
         rng_.set_raw(x.rng);
         total_ = x.total;
         steps_ = x.steps;
@@ -246,6 +383,8 @@ private:
     std::uint64_t seed_ = 0;
     std::uint64_t episode_ = 0;
     bool done_ = false;
+    bool choosing_ = false;
+    std::array<Candidate, kMaxCandidates> cand_{};
 };
 
 }  // namespace rover

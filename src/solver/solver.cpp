@@ -170,6 +170,11 @@ void check_options(const Model &m, const SolverOptions &o) {
     if (o.actions != ActionSet::macro && o.actions != ActionSet::primitive) {
         fail(ROVER_E_INVALID_ARGUMENT, "unknown action set");
     }
+    if (m.candidate_sites != 1 || m.candidate_importance_correlation != 0.0 || m.hidden_difficulty != 0) {
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "the solver covers the base model only: candidate_sites = 1, candidate_importance_correlation = 0 and "
+             "hidden_difficulty = 0 (docs/model.md, \"What applies to the variants\")");
+    }
     if (o.actions == ActionSet::macro && m.max_spectrometer_runs != 0) {
         fail(ROVER_E_INVALID_ARGUMENT,
              "the macro solver needs investigate_max_spectrometer_runs = 0 (a run limit would add the run count to the "

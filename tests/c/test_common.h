@@ -160,6 +160,11 @@ static const test_kv TEST_BASE[] = {
     {"start_importance", 5.0},
     {"start_difficulty", 0.0},
     {"investigate_max_spectrometer_runs", 0.0},
+    /* The model variants (docs/model.md, "Variants"), at their defaults: off. */
+    {"candidate_sites", 1.0},
+    {"candidate_importance_correlation", 0.0},
+    {"hidden_difficulty", 0.0},
+    {"difficulty_indication_accuracy", 0.6},
 };
 #define TEST_BASE_COUNT (sizeof TEST_BASE / sizeof TEST_BASE[0])
 

@@ -12,12 +12,22 @@
  *       per episode, the return, the step count and the time and battery at
  *       every decision and at the end (%a): the continuous state, not only
  *       the (discrete) returns, must match the reference bit for bit
+ *   rover_reference_helper choose THRESHOLD EPISODES SEED [PARAMS.json]
+ *       the model variants through the experimental calls: per episode, at
+ *       every decision the time, battery, observed difficulty, importance
+ *       and (hidden difficulty) the belief; the threshold decides whether to
+ *       investigate; with candidate_sites > 1 the rover departs, reads the
+ *       candidates and drives to the one with the shortest traversal (not
+ *       the default candidate); one line per episode of space-separated
+ *       tokens, doubles in %a
  */
+#define ROVER_MDP_EXPERIMENTAL
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "rover-mdp/experimental.h"
 #include "rover-mdp/rover.h"
 
 static int die(const char *what, int rc) {
@@ -30,7 +40,8 @@ static int usage(void) {
             "usage: rover_reference_helper params [PARAMS.json]\n"
             "       rover_reference_helper returns THRESHOLD EPISODES SEED [PARAMS.json]\n"
             "       rover_reference_helper summary THRESHOLD EPISODES SEED [PARAMS.json]\n"
-            "       rover_reference_helper trace THRESHOLD EPISODES SEED [PARAMS.json]\n");
+            "       rover_reference_helper trace THRESHOLD EPISODES SEED [PARAMS.json]\n"
+            "       rover_reference_helper choose THRESHOLD EPISODES SEED [PARAMS.json]\n");
     return 2;
 }
 
@@ -82,6 +93,79 @@ int main(int argc, char **argv) {
             rover_sim_total_reward(sim, &g);
             rover_sim_step_count(sim, &steps);
             printf(" %a %" PRIu64 "\n", g, steps);
+        }
+        rover_sim_destroy(sim);
+        rover_model_destroy(model);
+        return 0;
+    }
+
+    if (strcmp(cmd, "choose") == 0) {
+        if (argc != 5 && argc != 6) return usage();
+        int threshold = atoi(argv[2]);
+        uint64_t episodes = strtoull(argv[3], NULL, 10);
+        uint64_t seed = strtoull(argv[4], NULL, 10);
+        if ((rc = make_model(&model, argc == 6 ? argv[5] : NULL)) != ROVER_OK) return die("model", rc);
+        double kd = 1, hd = 0;
+        rover_model_get(model, "candidate_sites", &kd);
+        rover_model_get(model, "hidden_difficulty", &hd);
+        const int k = (int)kd, hidden = hd != 0;
+        rover_sim *sim = NULL;
+        if ((rc = rover_sim_create(&sim, model, seed)) != ROVER_OK) return die("rover_sim_create", rc);
+        for (uint64_t e = 0; e < episodes; ++e) {
+            if ((rc = rover_sim_reset(sim, seed, e)) != ROVER_OK) return die("rover_sim_reset", rc);
+            int done = 0;
+            double obs[ROVER_OBS_SIZE], b[ROVER_BELIEF_SIZE], r, g;
+            double cand[ROVER_MAX_CANDIDATES * ROVER_CANDIDATE_SIZE];
+            uint32_t steps32;
+            uint64_t steps;
+            for (;;) {
+                if ((rc = rover_sim_observe(sim, obs, ROVER_OBS_SIZE)) != ROVER_OK) return die("rover_sim_observe", rc);
+                printf("%a %a %d %d ", obs[ROVER_OBS_TIME], obs[ROVER_OBS_BATTERY], (int)obs[ROVER_OBS_DIFFICULTY],
+                       (int)obs[ROVER_OBS_IMPORTANCE]);
+                if (hidden) {
+                    if ((rc = rover_sim_belief(sim, b, ROVER_BELIEF_SIZE)) != ROVER_OK) return die("rover_sim_belief", rc);
+                    printf("%a %a %a ", b[0], b[1], b[2]);
+                }
+                if (done) break;
+                if (obs[ROVER_OBS_IMPORTANCE] >= threshold) {
+                    if ((rc = rover_sim_investigate(sim, &r, &done, &steps32)) != ROVER_OK) return die("investigate", rc);
+                    printf("I %u ", (unsigned)steps32);
+                    if (hidden) {
+                        if ((rc = rover_sim_belief(sim, b, ROVER_BELIEF_SIZE)) != ROVER_OK) return die("belief", rc);
+                        printf("%a %a %a ", b[0], b[1], b[2]);
+                    }
+                    if (done) continue;
+                }
+                if (k > 1) {
+                    int departed = 0;
+                    do {
+                        if ((rc = rover_sim_depart(sim, &departed, &r, &done)) != ROVER_OK) return die("depart", rc);
+                        printf("D %d ", departed);
+                    } while (!departed && !done);
+                    if (done) continue;
+                    size_t n = 0;
+                    if ((rc = rover_sim_candidates(sim, cand, sizeof cand / sizeof cand[0], &n)) != ROVER_OK) {
+                        return die("rover_sim_candidates", rc);
+                    }
+                    size_t pick = 0;
+                    for (size_t c = 0; c < n; ++c) {
+                        const double *x = cand + c * ROVER_CANDIDATE_SIZE;
+                        printf("%d %d %a ", (int)x[ROVER_CANDIDATE_IMPORTANCE], (int)x[ROVER_CANDIDATE_DIFFICULTY],
+                               x[ROVER_CANDIDATE_TRAVERSE_TIME]);
+                        if (x[ROVER_CANDIDATE_TRAVERSE_TIME] < cand[pick * ROVER_CANDIDATE_SIZE + ROVER_CANDIDATE_TRAVERSE_TIME]) {
+                            pick = c;
+                        }
+                    }
+                    if ((rc = rover_sim_leave_to(sim, pick, &r, &done)) != ROVER_OK) return die("rover_sim_leave_to", rc);
+                    printf("L %d %a ", (int)pick, r);
+                } else {
+                    if ((rc = rover_sim_decide(sim, ROVER_CHOICE_LEAVE, &r, &done)) != ROVER_OK) return die("decide", rc);
+                    printf("L %a ", r);
+                }
+            }
+            rover_sim_total_reward(sim, &g);
+            rover_sim_step_count(sim, &steps);
+            printf("%a %" PRIu64 "\n", g, steps);
         }
         rover_sim_destroy(sim);
         rover_model_destroy(model);

@@ -104,6 +104,7 @@ PARAMETER_NAMES = (
     "reward_pictures0_spectrometer0", "reward_pictures1_spectrometer0", "reward_pictures2_spectrometer0",
     "reward_pictures0_spectrometer1", "reward_pictures1_spectrometer1", "reward_pictures2_spectrometer1",
     "start_importance", "start_difficulty", "investigate_max_spectrometer_runs",
+    "candidate_sites", "candidate_importance_correlation", "hidden_difficulty", "difficulty_indication_accuracy",
 )
 
 
@@ -162,6 +163,11 @@ class Model:
         self.start_importance = int(g("start_importance"))
         self.start_difficulty = int(g("start_difficulty"))
         self.max_spectrometer_runs = int(g("investigate_max_spectrometer_runs"))
+        # The variants (docs/model.md, "Variants").
+        self.candidate_sites = int(g("candidate_sites"))
+        self.candidate_importance_correlation = g("candidate_importance_correlation")
+        self.hidden_difficulty = int(g("hidden_difficulty"))
+        self.difficulty_indication_accuracy = g("difficulty_indication_accuracy")
 
 
 # ---------------------------------------------------------------------------
@@ -192,6 +198,11 @@ class Simulator:
         self.pictures = 0
         self.spectrometer = False
         self.at_site = True
+        self.site_difficulty = m.start_difficulty  # self.difficulty is what the rover sees
+        self.failed_runs = 0
+        self.good_runs = 0
+        self.start_site = True
+        self.candidates = []
         self.total = 0.0
         self.steps = 0
         self.done = False
@@ -242,17 +253,8 @@ class Simulator:
             if not self.affordable(m.traverse_energy_max):
                 self.wait()
             else:
-                tau = m.traverse_time_min + m.traverse_time_span * rng.uniform()
-                importance = rng.below(10)
-                difficulty = rng.below(3)
-                r = self.site_value()
-                self.at_site = False
-                if self.advance(tau, m.traverse_energy_rate * tau, 0.0):
-                    self.at_site = True
-                    self.importance = importance
-                    self.difficulty = difficulty
-                    self.pictures = 0
-                    self.spectrometer = False
+                self.draw_candidates()
+                r = self.drive(self.default_candidate())
         elif action == PICTURE:
             if self.storage == 0 or not self.affordable(m.picture_energy):
                 self.wait()
@@ -268,19 +270,107 @@ class Simulator:
                 self.wait()
             else:
                 tau = m.spectrometer_time_min + m.spectrometer_time_span * rng.uniform()
-                success = rng.uniform() < m.spectrometer_success[self.difficulty]
-                if self.advance(tau, m.spectrometer_energy, 0.0) and success:
-                    self.spectrometer = True
+                success = rng.uniform() < m.spectrometer_success[self.site_difficulty]
+                if self.advance(tau, m.spectrometer_energy, 0.0):
+                    if success:
+                        self.spectrometer = True
+                    if m.hidden_difficulty:
+                        if success:
+                            self.good_runs += 1
+                        else:
+                            self.failed_runs += 1
         elif action == WAIT:
             self.wait()
         else:
             raise ValueError(f"action {action} is not a primitive action")
+        return self.finish(r)
+
+    def finish(self, r):
         if self.done:
             # The data of the site the rover is at when the day ends count.
             r += self.site_value()
             self.at_site = False
         self.total += r
         return r
+
+    # The variants: docs/model.md, "Candidate sites" and "Hidden difficulty".
+
+    def draw_candidates(self):
+        m, rng = self.m, self.rng
+        self.candidates = []
+        for _ in range(m.candidate_sites):
+            tau = m.traverse_time_min + m.traverse_time_span * rng.uniform()
+            importance = rng.below(10)
+            difficulty = rng.below(3)
+            rho = m.candidate_importance_correlation
+            if rho > 0.0 and rng.uniform() < rho:
+                importance = self.importance
+            self.candidates.append((tau, importance, difficulty))
+
+    def default_candidate(self):
+        best = 0
+        for c in range(1, len(self.candidates)):
+            if self.candidates[c][1] > self.candidates[best][1]:
+                best = c
+        return best
+
+    def drive(self, c):
+        m = self.m
+        tau, importance, difficulty = self.candidates[c]
+        seen = difficulty
+        if m.hidden_difficulty:
+            q = m.difficulty_indication_accuracy
+            u = self.rng.uniform()
+            if u < q:
+                seen = difficulty
+            elif u < q + (1.0 - q) / 2.0:
+                seen = (difficulty + 1) % 3
+            else:
+                seen = (difficulty + 2) % 3
+        r = self.site_value()
+        self.at_site = False
+        if self.advance(tau, m.traverse_energy_rate * tau, 0.0):
+            self.at_site = True
+            self.importance = importance
+            self.difficulty = seen
+            self.site_difficulty = difficulty
+            self.pictures = 0
+            self.spectrometer = False
+            self.failed_runs = 0
+            self.good_runs = 0
+            self.start_site = False
+        return r
+
+    def depart(self):
+        """rover_sim_depart: (departed, reward)."""
+        if not self.affordable(self.m.traverse_energy_max):
+            return False, self.step(LEAVE)
+        self.draw_candidates()
+        return True, 0.0
+
+    def leave_to(self, c):
+        self.steps += 1
+        return self.finish(self.drive(c))
+
+    def belief(self):
+        if self.start_site:
+            w = [0.0, 0.0, 0.0]
+            w[self.site_difficulty] = 1.0
+            return w
+        q = self.m.difficulty_indication_accuracy
+        o = (1.0 - q) / 2.0
+        s = self.m.spectrometer_success
+
+        def normalise(w):
+            t = (w[0] + w[1]) + w[2]
+            return [x / t for x in w]
+
+        w = normalise([q if d == self.difficulty else o for d in range(3)])
+        for _ in range(self.failed_runs):
+            w = normalise([w[d] * (1.0 - s[d]) for d in range(3)])
+        for _ in range(self.good_runs):
+            w = normalise([w[d] * s[d] for d in range(3)])
+        return w
 
     def investigate(self):
         r = 0.0
@@ -330,6 +420,65 @@ def episode_trace(sim, threshold, seed, episode):
             break
         sim.decide(CHOICE_INVESTIGATE if sim.importance >= threshold else CHOICE_LEAVE)
     return "".join(points) + f" {sim.total.hex()} {sim.steps}"
+
+
+def episode_choose(sim, threshold, seed, episode):
+    """One episode as the helper's "choose" prints it (the variants through
+    rover_sim_depart / rover_sim_candidates / rover_sim_leave_to / rover_sim_belief)."""
+    m = sim.m
+    sim.reset(seed, episode)
+    out = []
+    h = lambda x: float(x).hex()
+    while True:
+        out += [h(sim.time), h(sim.battery), str(sim.difficulty), str(sim.importance)]
+        if m.hidden_difficulty:
+            out += [h(x) for x in sim.belief()]
+        if sim.done:
+            break
+        if sim.importance >= threshold:
+            steps0 = sim.steps
+            sim.investigate()
+            out += ["I", str(sim.steps - steps0)]
+            if m.hidden_difficulty:
+                out += [h(x) for x in sim.belief()]
+            if sim.done:
+                continue
+        if m.candidate_sites > 1:
+            while True:
+                departed, _ = sim.depart()
+                out += ["D", "1" if departed else "0"]
+                if departed or sim.done:
+                    break
+            if sim.done:
+                continue
+            pick = 0
+            for c, (tau, importance, difficulty) in enumerate(sim.candidates):
+                out += [str(importance), str(-1 if m.hidden_difficulty else difficulty), h(tau)]
+                if tau < sim.candidates[pick][0]:
+                    pick = c
+            r = sim.leave_to(pick)
+            out += ["L", str(pick), h(r)]
+        else:
+            r = sim.decide(CHOICE_LEAVE)
+            out += ["L", h(r)]
+    out += [h(sim.total), str(sim.steps)]
+    return " ".join(out)
+
+
+def canonical_tokens(line):
+    """Hexadecimal doubles through float.fromhex (C's %a and Python's hex() differ in form)."""
+    return " ".join(float.fromhex(t).hex() if "p" in t else t for t in line.split())
+
+
+# Variant models checked exactly (docs/model.md, "Variants"), each on top of
+# the model under test.
+VARIANTS = {
+    "candidates 4": {"candidate_sites": 4},
+    "candidates 3, correlation 0.5, hidden": {"candidate_sites": 3, "candidate_importance_correlation": 0.5,
+                                              "hidden_difficulty": 1, "difficulty_indication_accuracy": 0.7},
+    "hidden, accuracy 0.5": {"hidden_difficulty": 1, "difficulty_indication_accuracy": 0.5},
+    "candidates 8, correlation 1": {"candidate_sites": 8, "candidate_importance_correlation": 1.0},
+}
 
 
 def _canonical_trace_line(line):
@@ -511,6 +660,37 @@ def cmd_check(a):
         with open(stress_path, "w", encoding="utf-8") as f:
             json.dump({"format": "rover-mdp/params", "version": 1, **stress}, f, indent=2)
         exact("resource-starved variant", Model(stress), stress_path, max(200, a.episodes // 4), a.seed + 7)
+
+        # (c) Exact on the model variants: the threshold policy's returns
+        # (the default candidate), and the experimental calls (a chosen
+        # candidate, the belief) through the helper's "choose" trace.
+        for label, overrides in VARIANTS.items():
+            variant = dict(params)
+            variant.update(overrides)
+            vpath = os.path.join(tmp, "variant.json")
+            with open(vpath, "w", encoding="utf-8") as f:
+                json.dump({"format": "rover-mdp/params", "version": 1, **variant}, f, indent=2)
+            vmodel = Model(variant)
+            exact("variant: " + label, vmodel, vpath, max(200, a.episodes // 4), a.seed + 11)
+            n_choose = max(50, a.episodes // 20)
+            for t in (0, 5):
+                lib = [canonical_tokens(x) for x in _helper(a.helper, "choose", t, n_choose, a.seed, vpath).splitlines()]
+                sim = Simulator(vmodel, a.seed)
+                ref = [canonical_tokens(episode_choose(sim, t, a.seed, e)) for e in range(n_choose)]
+                bad = [e for e in range(min(len(lib), len(ref))) if lib[e] != ref[e]]
+                if bad or len(lib) != len(ref):
+                    e = bad[0] if bad else min(len(lib), len(ref))
+                    print(f"  variant {label}, choose trace, threshold {t}: {len(bad)} of {len(ref)} episodes differ; "
+                          f"first: episode {e}")
+                    if bad:
+                        x, y = lib[e].split(), ref[e].split()
+                        k = next((i for i in range(min(len(x), len(y))) if x[i] != y[i]), min(len(x), len(y)))
+                        print(f"    token {k}: library {' '.join(x[max(0, k - 4):k + 4])} | "
+                              f"reference {' '.join(y[max(0, k - 4):k + 4])}")
+                    failures += 1
+                else:
+                    print(f"  variant {label}, choose trace, threshold {t}: {len(ref)} episodes, "
+                          f"{sum(len(x.split()) for x in ref)} tokens bit-identical")
 
         # (b) Statistical: Table 2 means of the reference on another seed
         # against the library's, within 4 combined standard errors. With
