@@ -22,7 +22,13 @@ except ImportError as exc:  # the test-only stand-in has no env_checker
 
 
 @pytest.mark.parametrize(
-    "kwargs", [{}, {"actions": "macro"}, {"observation": "abstract"}, {"max_episode_steps": 5}]
+    "kwargs",
+    [{}, {"actions": "macro"}, {"observation": "abstract"}, {"max_episode_steps": 5}]
+    + [
+        dict(v, **m)
+        for v in ({"candidate_sites": 4}, {"hidden_difficulty": True}, {"candidate_sites": 4, "hidden_difficulty": True})
+        for m in ({}, {"actions": "macro"}, {"observation": "abstract"}, {"max_episode_steps": 5})
+    ],
 )
 def test_check_env_passes_without_warnings(kwargs):
     env = rm.RoverEnv(**kwargs)

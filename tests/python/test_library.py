@@ -50,9 +50,11 @@ def test_prototypes_cover_the_version_script():
         if line.strip().startswith("rover_") and line.strip().endswith(";")
     }
     from rover_mdp import solver as _solver  # the experimental solver family declares its own
+    from rover_mdp import variants as _variants  # and so does the variants family
 
     assert not set(_lib._PROTOTYPES) & set(_solver._PROTOTYPES)
-    assert names == set(_lib._PROTOTYPES) | set(_solver._PROTOTYPES)
+    assert not set(_lib._PROTOTYPES) & set(_variants._PROTOTYPES)
+    assert names == set(_lib._PROTOTYPES) | set(_solver._PROTOTYPES) | set(_variants._PROTOTYPES)
 
 
 def _run(code, **env):

@@ -123,7 +123,61 @@ def _make_model(model: ModelLike, params: Optional[Mapping[str, float]]) -> Mode
 def _obs_bounds(model: Model) -> Tuple[List[float], List[float]]:
     low = [0.0] * _lib.OBS_SIZE
     high = [model.day_length, model.battery_capacity, model.storage_capacity, 2.0, 9.0, 2.0, 1.0]
+    k = int(model.candidate_sites)
+    if int(model.hidden_difficulty):  # the belief over (easy, medium, hard)
+        low += [0.0] * 3
+        high += [1.0] * 3
+    if k > 1:  # choosing flag, then (importance, difficulty or -1, traverse time) per candidate
+        low += [0.0] + [0.0, -1.0, 0.0] * k
+        high += [1.0] + [9.0, 2.0, float(model.traverse_time_max)] * k
     return low, high
+
+
+def _apply_variants(model: Model, candidate_sites: Optional[int], hidden_difficulty: Optional[bool]) -> None:
+    """The variant keywords of the environments, over the model's parameters."""
+    if candidate_sites is not None:
+        model.update({"candidate_sites": operator.index(candidate_sites)})
+    if hidden_difficulty is not None:
+        model.update({"hidden_difficulty": 1 if hidden_difficulty else 0})
+
+
+def _variant_step(sim: Simulator, action: int, macro: bool) -> Tuple[float, bool]:
+    """One step of a variant model's environment (RoverEnv's class doc):
+    with candidate sites and primitive actions, 4 + k departs or drives to
+    candidate k, and 0..3 drive to the default candidate while choosing."""
+    from . import variants
+
+    if macro:
+        return sim.decide(action)
+    if variants.choosing(sim):
+        cands = variants.candidates(sim)
+        if action >= _lib.ACTION_COUNT:
+            pick = action - _lib.ACTION_COUNT
+        else:  # the default candidate: the most important, the lowest index among equals
+            pick = max(range(len(cands)), key=lambda c: (cands[c][0], -c))
+        return variants.leave_to(sim, pick)
+    if action >= _lib.ACTION_COUNT:
+        departed, reward, done = c_int(), c_double(), c_int()
+        _lib.check(_lib.lib.rover_sim_depart(sim._handle(), byref(departed), byref(reward), byref(done)))
+        return reward.value, done.value == 1
+    return sim.step(action)
+
+
+def _variant_obs(sim: Simulator, k: int, hidden: bool, out: np.ndarray) -> None:
+    """The full observation of a variant model (RoverEnv's class doc) into out."""
+    from . import variants
+
+    sim.observe_array(out[: _lib.OBS_SIZE])
+    j = _lib.OBS_SIZE
+    if hidden:
+        out[j : j + 3] = variants.belief(sim)
+        j += 3
+    if k > 1:
+        out[j:] = 0.0
+        if variants.choosing(sim):
+            out[j] = 1.0
+            flat = [x for c in variants.candidates(sim) for x in c]
+            out[j + 1 : j + 1 + len(flat)] = flat
 
 
 def _check_choice(name: str, value: Any, allowed: Tuple[str, ...]) -> None:
@@ -176,6 +230,22 @@ class RoverEnv(_EnvBase):
             difficulty [0, 2], importance [0, 9], pictures [0, 2],
             spectrometer [0, 1]) or "abstract" (Discrete(n_states): the
             abstract state under ``abstraction``).
+        candidate_sites: the model variant with K candidate next sites
+            (docs/model.md, "Candidate sites"; None: the model's value). With
+            K > 1 and primitive actions the action space is Discrete(4 + K):
+            at a site 0..3 are the primitive actions (0 drives to the default
+            candidate, the most important) and 4 + k departs, drawing the
+            candidates, which the next observation shows; while choosing,
+            4 + k drives to candidate k and 0..3 to the default candidate.
+            The full observation gains a choosing flag [0, 1] and K x
+            (importance [0, 9], difficulty [-1, 2] (-1 hidden), traverse time
+            [0, traverse_time_max]), zero while not choosing. Macro actions
+            stay Discrete(2) and leave to the default candidate.
+        hidden_difficulty: the variant in which the rover sees only a noisy
+            indication of the difficulty (docs/model.md, "Hidden difficulty";
+            None: the model's value). The difficulty entry then holds the
+            indication and the full observation gains the belief
+            (p_easy, p_medium, p_hard), each [0, 1], after the first 7.
         time_bins: time bins of the default abstraction (paper: 6).
         abstraction: for observation="abstract", an Abstraction whose bins
             the env uses (it builds its own over its model, so the caller's
@@ -202,6 +272,8 @@ class RoverEnv(_EnvBase):
         abstraction: Optional[Abstraction] = None,
         max_episode_steps: Optional[int] = None,
         render_mode: Optional[str] = None,
+        candidate_sites: Optional[int] = None,
+        hidden_difficulty: Optional[bool] = None,
     ) -> None:
         _check_choice("actions", actions, _ACTIONS)
         _check_choice("observation", observation, _OBSERVATIONS)
@@ -218,8 +290,14 @@ class RoverEnv(_EnvBase):
         self.observation = observation
         self.max_episode_steps = max_episode_steps
         self.model = _make_model(model, params)
+        _apply_variants(self.model, candidate_sites, hidden_difficulty)
+        self._k = int(self.model.candidate_sites)
+        self._hidden = bool(int(self.model.hidden_difficulty))
+        self._variant = self._k > 1 or self._hidden
         self._macro = actions == "macro"
         self._n_actions = _lib.CHOICE_COUNT if self._macro else _lib.ACTION_COUNT
+        if self._k > 1 and not self._macro:
+            self._n_actions += self._k
         self._abstract = observation == "abstract"
         self.abstraction: Optional[Abstraction] = None
         if self._abstract:
@@ -258,7 +336,7 @@ class RoverEnv(_EnvBase):
         self._c_act = lib_decide if self._macro else lib_step
         # A ctypes call costs about as much as the step itself, so the mode
         # that has a fused C call (primitive actions, full observation) uses it.
-        self._fused = not self._macro and not self._abstract
+        self._fused = not self._macro and not self._abstract and not self._variant
         self._c_step_observe = _lib.hot.rover_sim_step_observe
         self._c_observe = _lib.hot.rover_sim_observe
         self._c_index = _lib.hot.rover_abstraction_index_sim
@@ -311,7 +389,13 @@ class RoverEnv(_EnvBase):
         if type(action) is not int or not 0 <= action < self._n_actions:
             action = _action_index(action, self._n_actions)
         h = self._sim_h
-        if self._fused:
+        if self._variant:
+            if h is None:
+                raise StateError(None, "call reset() before step()")
+            r, d = _variant_step(self._sim, action, self._macro)
+            self._reward.value, self._done.value = r, 1 if d else 0
+            obs = self._observe()
+        elif self._fused:
             rc = self._c_step_observe(h, action, self._reward_p, self._done_p, self._obs_p, 7)
             if rc:
                 self._step_failed(rc)
@@ -346,6 +430,10 @@ class RoverEnv(_EnvBase):
         if self._abstract:
             _lib.check(self._c_index(self._abs_h, self._sim_h, self._index_p))
             return self._index.value
+        if self._variant:
+            out = np.zeros(self.observation_space.shape, dtype=np.float64)
+            _variant_obs(self._sim, self._k, self._hidden, out)
+            return out
         _lib.check(self._c_observe(self._sim_h, self._obs_p, 7))
         return self._obs_copy()
 
@@ -494,6 +582,8 @@ class RoverVectorEnv(_VectorBase):
         copy: bool = True,
         max_episode_steps: Optional[int] = None,
         render_mode: Optional[str] = None,
+        candidate_sites: Optional[int] = None,
+        hidden_difficulty: Optional[bool] = None,
     ) -> None:
         if render_mode is not None:
             raise ValueError("RoverVectorEnv does not render (render_mode must be None)")
@@ -516,6 +606,10 @@ class RoverVectorEnv(_VectorBase):
         self.render_mode = None
         self.spec = None
         self.model = _make_model(model, params)
+        _apply_variants(self.model, candidate_sites, hidden_difficulty)
+        self._k = int(self.model.candidate_sites)
+        self._hidden = bool(int(self.model.hidden_difficulty))
+        self._variant = self._k > 1 or self._hidden
         self._abstract = observation == "abstract"
         self.abstraction = None
         if self._abstract:
@@ -525,12 +619,14 @@ class RoverVectorEnv(_VectorBase):
             low, high = _obs_bounds(self.model)
             self.single_observation_space = make_box(low, high)
         self._n_actions = _lib.CHOICE_COUNT if actions == "macro" else _lib.ACTION_COUNT
+        if self._k > 1 and actions != "macro":
+            self._n_actions += self._k
         self.single_action_space = make_discrete(self._n_actions)
         self.observation_space = batch_space(self.single_observation_space, n)
         self.action_space = make_multi_discrete([self._n_actions] * n)
 
         self._sims: Optional[List[Simulator]] = None
-        if max_episode_steps is None:
+        if max_episode_steps is None and not self._variant:
             mode = _lib.BATCH_CHOICE if actions == "macro" else _lib.BATCH_PRIMITIVE
             h = c_void_p()
             _lib.check(
@@ -543,7 +639,9 @@ class RoverVectorEnv(_VectorBase):
             # The batch resets a sub-environment only when its day ends; a
             # time limit needs one reset per sub-environment, which the C batch
             # API does not have, so the limited vector env steps one simulator
-            # per sub-environment (same episodes, slower per step).
+            # per sub-environment (same episodes, slower per step). So do the
+            # model variants, whose choices and belief go through the
+            # experimental per-simulator calls.
             self._sims = [Simulator(self.model, 0) for _ in range(n)]
             self._h = self._sims[0]._h
         self.closed = False
@@ -552,7 +650,8 @@ class RoverVectorEnv(_VectorBase):
         self._pending_any = False
         self._episodes = np.zeros(n, dtype=np.uint64)
 
-        self._obs = np.zeros((n, _lib.OBS_SIZE), dtype=np.float64)
+        width = _lib.OBS_SIZE if self._abstract else self.single_observation_space.shape[0]
+        self._obs = np.zeros((n, width), dtype=np.float64)
         self._abs = np.zeros(n, dtype=np.int64)
         self._rew = np.zeros(n, dtype=np.float64)
         self._term = np.zeros(n, dtype=np.uint8)
@@ -630,6 +729,8 @@ class RoverVectorEnv(_VectorBase):
         sim = self._sims[i]  # type: ignore[index]
         if self._abstract:
             self._abs[i] = self.abstraction.index_sim(sim)  # type: ignore[union-attr]
+        elif self._variant:
+            _variant_obs(sim, self._k, self._hidden, self._obs[i])
         else:
             sim.observe_array(self._obs[i])
 
@@ -646,10 +747,13 @@ class RoverVectorEnv(_VectorBase):
                 self._trunc[i] = False
             else:
                 a = int(self._act[i])
-                r, d = sim.decide(a) if macro else sim.step(a)
+                if self._variant:
+                    r, d = _variant_step(sim, a, macro)
+                else:
+                    r, d = sim.decide(a) if macro else sim.step(a)
                 self._rew[i] = r
                 self._term[i] = 1 if d else 0
-                self._trunc[i] = self._len[i] + 1 >= limit  # type: ignore[operator]
+                self._trunc[i] = limit is not None and self._len[i] + 1 >= limit
                 if d or self._trunc[i]:
                     self._ret[i] = sim.total_reward
             self._observe_sim(i)
