@@ -26,6 +26,8 @@ void register_params(CLI::App &app, Action &action);
 void register_simulate(CLI::App &app, Action &action);
 void register_sweep(CLI::App &app, Action &action);
 void register_solve(CLI::App &app, Action &action);
+// Adds `variants` to the `experiment` group (cmd_experiment_variants.cpp).
+void register_experiment_variants(CLI::App &experiment, Action &action);
 #ifdef ROVER_CLI_HAVE_CALIBRATE
 void register_calibrate(CLI::App &app, Action &action);
 #endif

@@ -151,6 +151,9 @@ int run(int argc, char **argv) {
     register_simulate(app, action);
     register_solve(app, action);
     register_sweep(app, action);
+    CLI::App *experiment = app.add_subcommand("experiment", "Experiments over the model and its variants");
+    experiment->require_subcommand(1);
+    register_experiment_variants(*experiment, action);
 #ifdef ROVER_CLI_HAVE_CALIBRATE
     register_calibrate(app, action);
 #endif

@@ -8,7 +8,7 @@ endif()
 # Debian's interpreter: the tests need nothing beyond its standard library.
 set(ROVER_CLI_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter of the CLI tests")
 
-foreach(group help success json errors files simulate reproduce solve hardening)
+foreach(group help success json errors files simulate reproduce solve hardening variants)
   add_test(NAME cli.${group}
            COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                    $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-${group} ${group})

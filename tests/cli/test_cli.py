@@ -2,7 +2,7 @@
 """Tests of the rover-mdp command (run by CTest, see CMakeLists.txt).
 
 Usage: test_cli.py ROVER_MDP_BINARY WORK_DIR GROUP
-GROUP is one of: help, success, json, errors, files, simulate, reproduce, solve, hardening.
+GROUP is one of: help, success, json, errors, files, simulate, reproduce, solve, hardening, variants.
 
 No figure of the model is hard-coded (the defaults are being recalibrated):
 the tests check exit codes, messages, JSON shapes and the consistency of
@@ -789,9 +789,60 @@ def group_hardening():
           f"reproduce on a reward-free model: {out_r[-400:]!r}")
 
 
+def group_variants():
+    """experiment variants (a smoke run) and the variants through thresholds."""
+    small = ["experiment", "variants", "--candidates", "1,2", "--episodes", "500", "--learn-episodes", "3000",
+             "--time-step", "0.1", "--battery-step", "0.4"]
+    j = ok_json(*small)
+    keys(j, ["model_fingerprint", "cells", "value_of_choice", "value_of_information", "evaluation_seed"], "variants")
+    cells = j.get("cells", [])
+    check([(c.get("candidate_sites"), c.get("difficulty")) for c in cells]
+          == [(1, "observed"), (1, "hidden"), (2, "observed"), (2, "hidden")], f"variants cells: {cells}")
+    for c in cells:
+        where = f"variants K={c.get('candidate_sites')} {c.get('difficulty')}"
+        summary_ok(c.get("best_threshold", {}), where + " best_threshold")
+        summary_ok(c.get("mc_learner", {}), where + " mc_learner")
+        check(c.get("best_threshold", {}).get("threshold") in range(10), f"{where}: threshold")
+        solved = c.get("candidate_sites") == 1 and c.get("difficulty") == "observed"
+        check((c.get("solver") is not None) == solved, f"{where}: solver {c.get('solver')}")
+        if solved:
+            sv = c["solver"]
+            check(sv["upper"] >= sv["lower"]["mean"] - 3 * sv["lower"]["se"], f"{where}: upper below lower: {sv}")
+    # the differences are those of the best policies found in the cells
+    def found(k, d):
+        c = next(c for c in cells if c["candidate_sites"] == k and c["difficulty"] == d)
+        vals = [c["best_threshold"]["mean"], c["mc_learner"]["mean"]] + ([c["solver"]["lower"]["mean"]] if c["solver"] else [])
+        return max(vals)
+    for v in j.get("value_of_information", []):
+        k = v["candidate_sites"]
+        check(math.isclose(v["difference"], found(k, "observed") - found(k, "hidden"), abs_tol=1e-9),
+              f"value of information K={k}: {v}")
+        check(v["lower_bound"] >= 0 and (v["upper_bound"] is None) == (k != 1), f"value of information bounds: {v}")
+    for v in j.get("value_of_choice", []):
+        d = v["difficulty"]
+        check(math.isclose(v["difference"], found(2, d) - found(1, d), abs_tol=1e-9), f"value of choice: {v}")
+    # thread independence
+    j2 = ok_json(*small, "--threads", "2")
+    check(j2.get("cells") == cells, "experiment variants: 2 threads differ from the default")
+    table = ok(*small, "--no-solver")
+    check("value of choice" in table and "value of information" in table and "--no-solver" in table,
+          f"experiment variants table: {table!r}")
+    fails(2, ["experiment", "variants", "--candidates", "9"], "--candidates")
+    fails(2, ["experiment", "variants", "--candidates", "0,2"], "--candidates")
+    fails(2, ["experiment"], "experiment")
+    # thresholds on a variant model, and the fingerprint of a variant
+    path = write("k4.json", json.dumps({"candidate_sites": 4, "hidden_difficulty": 1}))
+    t = ok_json("thresholds", "--params", path, "--episodes", "500")
+    d = ok_json("thresholds", "--episodes", "500")
+    check(t.get("model_fingerprint") != d.get("model_fingerprint") and len(t.get("results", [])) == 10,
+          f"thresholds on a variant: {str(t)[:300]}")
+    best = lambda r: max(x["mean"] for x in r.get("results", [{"mean": 0}]))
+    check(best(t) > best(d), "four candidate sites earn more than one")
+
+
 GROUPS = {"help": group_help, "success": group_success, "json": group_json, "errors": group_errors,
           "files": group_files, "simulate": group_simulate, "reproduce": group_reproduce, "solve": group_solve,
-          "hardening": group_hardening}
+          "hardening": group_hardening, "variants": group_variants}
 
 if __name__ == "__main__":
     GROUPS[GROUP]()

@@ -1,0 +1,288 @@
+// experiment variants: the value of choice and the value of information
+// (docs/variants.md). Over candidate_sites K x {difficulty observed, hidden}:
+// the best threshold policy, the paper's Monte Carlo learner, and the
+// solver's bracket where the solver applies (K = 1, observed).
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "commands.hpp"
+
+namespace rover_cli {
+
+namespace {
+
+struct VariantsOptions {
+    std::string params;
+    std::string candidates = "1,2,4";
+    std::string episodes = "100000";
+    std::string learn_episodes = "1000000";
+    std::string seed = "1";
+    std::string threads = "0";
+    std::string time_step = "0.015625";
+    std::string battery_step = "0.05";
+    bool no_solver = false;
+    std::string format = "table";
+};
+
+struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
+
+struct Cell {
+    int k = 1;
+    bool hidden = false;
+    int best_threshold = 0;
+    rover_summary threshold{};  // the best threshold, re-evaluated on fresh episodes
+    std::vector<int> learned_thresholds;
+    rover_summary learner{};
+    bool solved = false;
+    double upper = 0;
+    rover_summary lower{};
+};
+
+// The evaluation of the chosen policies uses other episodes than the choice
+// of the threshold, so that the best threshold's figure is not biased upwards
+// by the selection.
+constexpr std::uint64_t kFreshSeedOffset = 1000003;
+
+Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episodes, std::uint64_t learn_episodes,
+              std::uint64_t seed, std::uint32_t threads, double time_step, double battery_step) {
+    Model model = load_model(o.params);
+    check(rover_model_set(model.get(), "candidate_sites", k), "cannot set candidate_sites");
+    check(rover_model_set(model.get(), "hidden_difficulty", hidden ? 1 : 0), "cannot set hidden_difficulty");
+    const std::uint64_t fresh = seed + kFreshSeedOffset;
+    const std::string label = strf("K = %d, difficulty %s", k, hidden ? "hidden" : "observed");
+    Cell c;
+    c.k = k;
+    c.hidden = hidden;
+    double best = -HUGE_VAL;
+    for (int t = 0; t <= 9; ++t) {
+        progress_line(label + strf(": threshold %d", t));
+        Policy p = make_threshold_policy(t);
+        rover_summary s = evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(t), threads);
+        if (s.mean > best) {
+            best = s.mean;
+            c.best_threshold = t;
+        }
+    }
+    Policy chosen = make_threshold_policy(c.best_threshold);
+    c.threshold = evaluate(model.get(), chosen.get(), episodes, fresh, threads);
+
+    // The paper's learner over time bins x importance, with the difficulty
+    // bins too: the observed difficulty, or with hidden_difficulty the
+    // indication, which on arrival carries the whole belief (docs/model.md).
+    progress_line(label + ": learning");
+    LearnSettings ls;
+    ls.episodes = learn_episodes;
+    ls.seed = seed;
+    ls.difficulty_bins = 3;
+    Learner learner = learn(model.get(), ls, nullptr, 0);
+    rover_policy *raw = nullptr;
+    check(rover_learner_policy(learner.get(), &raw), "cannot read the learned policy");
+    Policy learned(raw);
+    c.learned_thresholds = policy_thresholds(learned.get());
+    c.learner = evaluate(model.get(), learned.get(), episodes, fresh, threads);
+
+    if (!o.no_solver && k == 1 && !hidden) {
+        progress_line(label + ": solving");
+        rover_solver_options opts = ROVER_SOLVER_OPTIONS_INIT;
+        opts.actions = ROVER_SOLVER_MACRO;
+        opts.time_step = time_step;
+        opts.battery_step = battery_step;
+        opts.threads = threads;
+        rover_solver *sraw = nullptr;
+        check(rover_solver_create(&sraw, model.get(), &opts), "cannot create the solver");
+        std::unique_ptr<rover_solver, SolverDeleter> solver(sraw);
+        check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
+        check(rover_solver_upper(solver.get(), &c.upper), "cannot read the bound");
+        check(rover_solver_lower(solver.get(), episodes, fresh, threads, &c.lower), "cannot simulate the policy");
+        c.solved = true;
+    }
+    progress_done();
+    return c;
+}
+
+// The best of the policies found: a lower bound on the variant's optimum
+// (up to its standard error).
+const rover_summary &best_found(const Cell &c) {
+    const rover_summary *b = &c.threshold;
+    if (c.learner.mean > b->mean) b = &c.learner;
+    if (c.solved && c.lower.mean > b->mean) b = &c.lower;
+    return *b;
+}
+
+ojson summary_with_episodes(const rover_summary &s) {
+    ojson j = summary_json(s);
+    j["episodes"] = s.episodes;
+    return j;
+}
+
+// A certified upper bound on a cell's optimum, if one is known: the solver's
+// for the base model, and the same for the base model with the difficulty
+// hidden, since hiding it cannot raise the optimum (an observing rover can
+// draw the indication itself and ignore the rest). NaN when none is known.
+double upper_of(const Cell &c, const std::vector<Cell> &cells) {
+    for (const Cell &s : cells) {
+        if (s.solved && s.k == c.k) return s.upper;
+    }
+    return NAN;
+}
+
+// The difference of the optima of a and b, where a's optimum is known to be
+// at least b's (more candidates, or the difficulty observed): the
+// difference of the best policies found, and its bounds, lower
+// max(0, found(a) - upper(b)), upper upper(a) - found(b) (null when a bound
+// is not known); the found values are Monte Carlo estimates, with their se.
+ojson difference_json(const Cell &a, const Cell &b, const std::vector<Cell> &cells) {
+    const rover_summary &x = best_found(a), &y = best_found(b);
+    ojson j;
+    j["difference"] = x.mean - y.mean;
+    j["se"] = std::hypot(x.se, y.se);
+    const double ub = upper_of(b, cells), ua = upper_of(a, cells);
+    j["lower_bound"] = std::isnan(ub) ? 0.0 : std::max(0.0, x.mean - ub);
+    j["upper_bound"] = std::isnan(ua) ? ojson(nullptr) : ojson(ua - y.mean);
+    return j;
+}
+
+std::string bounds_text(const ojson &d) {
+    const double lo = d["lower_bound"].get<double>();
+    if (d["upper_bound"].is_null()) return strf("[%.2f, unknown]", lo);
+    return strf("[%.2f, %.2f]", lo, d["upper_bound"].get<double>());
+}
+
+int run_variants(const VariantsOptions &o) {
+    std::vector<int> ks;
+    for (const std::string &w : split_list(o.candidates)) {
+        ks.push_back(static_cast<int>(parse_uint("--candidates", w, 1, ROVER_MAX_CANDIDATES)));
+    }
+    if (ks.empty()) throw UsageError("--candidates: give at least one number of candidate sites");
+    const std::uint64_t episodes = parse_episodes(o.episodes);
+    const std::uint64_t learn_episodes = parse_episodes(o.learn_episodes);
+    const std::uint64_t seed = parse_seed(o.seed);
+    const std::uint32_t threads = parse_threads(o.threads);
+    const double time_step = parse_real("--time-step", o.time_step, 0.0, HUGE_VAL, true, false);
+    const double battery_step = parse_real("--battery-step", o.battery_step, 0.0, HUGE_VAL, true, false);
+    const std::string format = parse_format(o.format, {"table", "json"});
+    Model base = load_model(o.params);  // refuses a bad file before any work
+
+    std::vector<Cell> cells;
+    for (int k : ks) {
+        for (bool hidden : {false, true}) {
+            cells.push_back(run_cell(o, k, hidden, episodes, learn_episodes, seed, threads, time_step, battery_step));
+        }
+    }
+    auto find = [&](int k, bool hidden) -> const Cell & {
+        for (const Cell &c : cells) {
+            if (c.k == k && c.hidden == hidden) return c;
+        }
+        return cells.front();
+    };
+
+    if (format == "json") {
+        ojson j;
+        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
+        j["model_fingerprint"] = model_fingerprint_hex(base.get());
+        j["episodes"] = episodes;
+        j["learn_episodes"] = learn_episodes;
+        j["seed"] = seed;
+        j["evaluation_seed"] = seed + kFreshSeedOffset;
+        ojson rows = ojson::array();
+        for (const Cell &c : cells) {
+            ojson r;
+            r["candidate_sites"] = c.k;
+            r["difficulty"] = c.hidden ? "hidden" : "observed";
+            ojson t = summary_with_episodes(c.threshold);
+            t["threshold"] = c.best_threshold;
+            r["best_threshold"] = t;
+            ojson l = summary_with_episodes(c.learner);
+            l["thresholds_per_time_bin"] = c.learned_thresholds;
+            r["mc_learner"] = l;
+            if (c.solved) {
+                r["solver"] = {{"upper", c.upper}, {"lower", summary_with_episodes(c.lower)},
+                               {"time_step", time_step}, {"battery_step", battery_step}};
+            } else {
+                r["solver"] = nullptr;
+            }
+            rows.push_back(r);
+        }
+        j["cells"] = rows;
+        ojson choice = ojson::array(), information = ojson::array();
+        for (int k : ks) {
+            for (bool hidden : {false, true}) {
+                if (k != ks.front()) {
+                    ojson d = difference_json(find(k, hidden), find(ks.front(), hidden), cells);
+                    d["candidate_sites"] = k;
+                    d["against"] = ks.front();
+                    d["difficulty"] = hidden ? "hidden" : "observed";
+                    choice.push_back(d);
+                }
+            }
+            ojson d = difference_json(find(k, false), find(k, true), cells);
+            d["candidate_sites"] = k;
+            information.push_back(d);
+        }
+        j["value_of_choice"] = choice;
+        j["value_of_information"] = information;
+        out_json(j);
+        return kExitOk;
+    }
+
+    outf("Model variants on the %s (fingerprint %s): %llu evaluation episodes (seed %llu), learner %llu episodes\n",
+         o.params.empty() ? "built-in defaults" : ("'" + o.params + "'").c_str(), model_fingerprint_hex(base.get()).c_str(),
+         static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(seed + kFreshSeedOffset),
+         static_cast<unsigned long long>(learn_episodes));
+    outf("\n  K  difficulty   best threshold (se)    MC learner (se)        solver bracket\n");
+    for (const Cell &c : cells) {
+        std::string solver = "(solver: base model only)";
+        if (c.solved) solver = strf("[%.2f (%.2f), %.2f]", c.lower.mean, c.lower.se, c.upper);
+        if (!c.solved && !std::isnan(upper_of(c, cells))) {
+            solver = strf("[%.2f, %.2f] (found; observed upper)", best_found(c).mean, upper_of(c, cells));
+        }
+        if (o.no_solver && c.k == 1 && !c.hidden) solver = "(--no-solver)";
+        outf("%3d  %-10s  k=%d %8.2f (%.2f)   %8.2f (%.2f)        %s\n", c.k, c.hidden ? "hidden" : "observed",
+             c.best_threshold, c.threshold.mean, c.threshold.se, c.learner.mean, c.learner.se, solver.c_str());
+    }
+    outf("\nvalue of choice (best policy found with K candidates minus with %d):\n", ks.front());
+    for (int k : ks) {
+        if (k == ks.front()) continue;
+        for (bool hidden : {false, true}) {
+            ojson d = difference_json(find(k, hidden), find(ks.front(), hidden), cells);
+            outf("  K=%d, difficulty %-8s  %+8.2f (se %.2f)  bounds %s\n", k, hidden ? "hidden" : "observed",
+                 d["difference"].get<double>(), d["se"].get<double>(), bounds_text(d).c_str());
+        }
+    }
+    outf("value of information (observed minus hidden difficulty, best policy found):\n");
+    for (int k : ks) {
+        ojson d = difference_json(find(k, false), find(k, true), cells);
+        outf("  K=%d  %+8.2f (se %.2f)  bounds %s\n", k, d["difference"].get<double>(), d["se"].get<double>(),
+             bounds_text(d).c_str());
+    }
+    outf("bounds: certified by the solver's upper bound where one applies, up to the Monte Carlo error of the\n"
+         "policies found; the solver covers the base model only (docs/variants.md)\n");
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_experiment_variants(CLI::App &experiment, Action &action) {
+    auto o = std::make_shared<VariantsOptions>();
+    CLI::App *sub = experiment.add_subcommand(
+        "variants", "The value of choice and of information: candidate sites K x difficulty observed/hidden");
+    sub->add_option("--candidates", o->candidates, "Numbers of candidate sites, comma-separated, 1 to 8 (default: 1,2,4)")
+        ->type_name("LIST");
+    add_episodes_option(sub, o->episodes, "Evaluation episodes per policy and threshold");
+    sub->add_option("--learn-episodes", o->learn_episodes, "Learning episodes of the MC learner (default: 1000000)")
+        ->type_name("N");
+    add_seed_option(sub, o->seed, "; evaluations use seed + 1000003");
+    add_threads_option(sub, o->threads);
+    sub->add_option("--time-step", o->time_step, "Solver time cell in hours (default: 0.015625)")->type_name("H");
+    sub->add_option("--battery-step", o->battery_step, "Solver battery cell in Ah (default: 0.05)")->type_name("A");
+    sub->add_flag("--no-solver", o->no_solver, "Do not run the solver on the base model");
+    add_params_option(sub, o->params);
+    add_format_option(sub, o->format, {"table", "json"});
+    sub->callback([o, &action] { action = [o] { return run_variants(*o); }; });
+}
+
+}  // namespace rover_cli
