@@ -37,6 +37,14 @@ Summary summarize(const Moments &m) {
 }
 
 void check_fits(const Model &m, const Policy &p) {
+    if (std::holds_alternative<SolverPolicy>(p) &&
+        (m.candidate_sites != 1 || m.candidate_importance_correlation != 0.0 || m.hidden_difficulty != 0)) {
+        // The solver covers the base model only: its cells know nothing of
+        // candidates or of a hidden difficulty (docs/model.md, "Variants").
+        fail(ROVER_E_MISMATCH,
+             "a solver policy decides for the base model; this model has a variant (candidate_sites, "
+             "candidate_importance_correlation or hidden_difficulty not at its default)");
+    }
     const Abstraction *a = policy_abstraction(p);
     if (a && !a->fits(m)) {
         fail(ROVER_E_MISMATCH,

@@ -510,6 +510,42 @@ static void hidden_state_save_restore(void **state) {
     rover_model_destroy(m);
 }
 
+/* A solver policy decides for the base model: evaluation and rover_policy_act
+   refuse it on a variant. */
+static void solver_policy_refuses_the_variants(void **state) {
+    (void)state;
+    rover_model *base = NULL;
+    CHECK_OK(rover_model_create(&base));
+    rover_solver_options o;
+    CHECK_OK(rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION));
+    o.actions = ROVER_SOLVER_MACRO;
+    o.time_step = 0.1;
+    o.battery_step = 0.4;
+    rover_solver *s = NULL;
+    CHECK_OK(rover_solver_create(&s, base, &o));
+    CHECK_OK(rover_solver_run(s, NULL, NULL));
+    rover_policy *p = NULL;
+    CHECK_OK(rover_solver_policy(s, &p));
+    rover_summary sum;
+    CHECK_OK(rover_evaluate(base, p, 100, 1, 1, &sum, NULL, 0));
+    static const char *const variant[] = {"candidate_sites", "candidate_importance_correlation", "hidden_difficulty"};
+    static const double value[] = {2, 0.5, 1};
+    for (int i = 0; i < 3; ++i) {
+        rover_model *m = NULL;
+        CHECK_OK(rover_model_create(&m));
+        CHECK_OK(rover_model_set(m, variant[i], value[i]));
+        EXPECT_ERROR(rover_evaluate(m, p, 100, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "base model");
+        rover_sim *sim = new_sim(m, 1);
+        int a = -1;
+        EXPECT_ERROR(rover_policy_act(p, sim, &a), ROVER_E_MISMATCH, "base model");
+        rover_sim_destroy(sim);
+        rover_model_destroy(m);
+    }
+    rover_policy_destroy(p);
+    rover_solver_destroy(s);
+    rover_model_destroy(base);
+}
+
 /* Threshold policies and evaluation run on the variants (through the default
    candidate); with more candidates the threshold policy earns more. */
 static void threshold_policy_on_the_variants(void **state) {
@@ -553,6 +589,7 @@ int main(void) {
         cmocka_unit_test(belief_is_calibrated),
         cmocka_unit_test(hidden_state_save_restore),
         cmocka_unit_test(threshold_policy_on_the_variants),
+        cmocka_unit_test(solver_policy_refuses_the_variants),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
