@@ -19,6 +19,7 @@ Model::Model(const Params &p) : ParamFields(p.fields()), params(p) {
     reward[1][1] = reward_pictures1_spectrometer1;
     reward[2][1] = reward_pictures2_spectrometer1;
     max_spectrometer_runs = investigate_max_spectrometer_runs;
+    base_leave = candidate_sites == 1 && candidate_importance_correlation == 0.0 && hidden_difficulty == 0;
 }
 
 }  // namespace rover

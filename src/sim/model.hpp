@@ -24,6 +24,9 @@ struct Model : ParamFields {
     double traverse_time_span, traverse_energy_max;
     double reward[3][2];  // f(pictures, spectrometer)
     int max_spectrometer_runs;  // 0: unlimited
+    // One candidate, no correlation, difficulty observed: the leave of the
+    // base model, which the simulator takes by its own short path.
+    bool base_leave;
 };
 
 using ModelPtr = std::shared_ptr<const Model>;

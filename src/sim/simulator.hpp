@@ -35,9 +35,11 @@ struct State {
     bool at_site;    // false only after the day ended during a traversal
     // The site's true difficulty, which the spectrometer's success depends on.
     int site_difficulty;
-    // hidden_difficulty only (else zero and true): completed spectrometer
-    // runs at this site without / with satisfactory data, and whether this
-    // is the start site, whose difficulty the rover knows.
+    // The belief's inputs (docs/model.md, "Hidden difficulty"): completed
+    // spectrometer runs at this site without / with satisfactory data
+    // (counted only with hidden_difficulty, so that the base model's saved
+    // states stay as they were), and whether this is the start site, whose
+    // difficulty the rover knows.
     std::uint32_t failed_runs;
     std::uint32_t good_runs;
     bool start_site;
@@ -128,8 +130,27 @@ public:
                     wait();
                     break;
                 }
-                draw_candidates();
-                r = drive(default_candidate());
+                if (m_->base_leave) {
+                    // The base model's leave, which is draw_candidates() and
+                    // drive() with one candidate and no variant, written out:
+                    // the general path costs about a sixth more per episode.
+                    double tau = m_->traverse_time_min + m_->traverse_time_span * rng_.uniform();
+                    int importance = static_cast<int>(rng_.below(10));
+                    int difficulty = static_cast<int>(rng_.below(3));
+                    r = site_value();
+                    s_.at_site = false;
+                    if (advance(tau, m_->traverse_energy_rate * tau, 0.0)) {
+                        s_.at_site = true;
+                        s_.importance = importance;
+                        s_.difficulty = difficulty;
+                        s_.site_difficulty = difficulty;
+                        s_.pictures = 0;
+                        s_.spectrometer = false;
+                        s_.start_site = false;
+                    }
+                    break;
+                }
+                r = leave_variant();
                 break;
             }
             case Action::picture: {
@@ -154,7 +175,7 @@ public:
                 bool success = rng_.uniform() < m_->spectrometer_success[s_.site_difficulty];
                 if (advance(tau, m_->spectrometer_energy, 0.0)) {
                     if (success) s_.spectrometer = true;
-                    if (m_->hidden_difficulty) ++(success ? s_.good_runs : s_.failed_runs);
+                    if (__builtin_expect(m_->hidden_difficulty != 0, 0)) ++(success ? s_.good_runs : s_.failed_runs);
                 }
                 break;
             }
@@ -236,6 +257,13 @@ private:
         }
         total_ += r;
         return r;
+    }
+
+    // The leave of a model with a variant, out of line so that the base
+    // model's step loop stays as compact as it was.
+    [[gnu::noinline, gnu::cold]] double leave_variant() {
+        draw_candidates();
+        return drive(default_candidate());
     }
 
     // The candidates of a leave, in the order docs/model.md gives; with one
