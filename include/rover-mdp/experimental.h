@@ -28,5 +28,6 @@
    ROVER_MDP_EXPERIMENTAL; this umbrella includes them all. */
 #include "rover-mdp/solver.h"
 #include "rover-mdp/learners.h"
+#include "rover-mdp/variants.h"
 
 #endif /* ROVER_MDP_EXPERIMENTAL_H */

@@ -346,9 +346,8 @@ int run_experiment(const ExperimentOptions &o) {
 
 }  // namespace
 
-void register_experiment(CLI::App &app, Action &action) {
-    CLI::App *exp = app.add_subcommand("experiment", "Experiments that measure the library's learners (docs/learners.md)");
-    exp->require_subcommand(1);
+void register_experiment_learners(CLI::App &experiment, Action &action) {
+    CLI::App *exp = &experiment;
     auto o = std::make_shared<ExperimentOptions>();
     CLI::App *sub = exp->add_subcommand(
         "learners", "Learning curves of every learner against the solver's bounds, with Welch t-tests against mc");

@@ -151,7 +151,11 @@ int run(int argc, char **argv) {
     register_simulate(app, action);
     register_solve(app, action);
     register_sweep(app, action);
-    register_experiment(app, action);
+    CLI::App *experiment =
+        app.add_subcommand("experiment", "Experiments: the learners against the optimum, the model variants");
+    experiment->require_subcommand(1);
+    register_experiment_learners(*experiment, action);
+    register_experiment_variants(*experiment, action);
 #ifdef ROVER_CLI_HAVE_CALIBRATE
     register_calibrate(app, action);
 #endif

@@ -56,6 +56,10 @@ std::string params_to_json(const Params &p) {
     doc["version"] = 1;
     const auto &t = param_table();
     for (std::size_t i = 0; i < kParamCount; ++i) {
+        // As in the fingerprint: a parameter added after release 1.1 is
+        // written only when it is not at its default, so that a default
+        // model's file stays the one 1.1 wrote (and 1.1 can read it).
+        if (i >= kFingerprintCore && p.get(i) == t[i].default_value) continue;
         if (t[i].integer) doc[t[i].name] = static_cast<std::int64_t>(p.get(i));
         else doc[t[i].name] = p.get(i);
     }
