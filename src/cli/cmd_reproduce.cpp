@@ -7,7 +7,12 @@
 //   learning run j (1,000,000 episodes):         seed S + j
 //   learned policy j, 500 episodes:              seed S + 3000 + j
 //   learned policy j, 100000 episodes:           seed S + 4000 + j
+//   macro solver's greedy policy, 100000 ep.:    seed S + 5000
+//   primitive solver's greedy policy, 100000 ep.: seed S + 6000
 // N is at most 1000, so these streams never overlap (seeds wrap modulo 2^64).
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -37,6 +42,8 @@ constexpr std::uint64_t kThreshold500Offset = 1000;
 constexpr std::uint64_t kThresholdPreciseOffset = 2000;
 constexpr std::uint64_t kLearned500Offset = 3000;
 constexpr std::uint64_t kLearnedPreciseOffset = 4000;
+constexpr std::uint64_t kMacroOffset = 5000;
+constexpr std::uint64_t kPrimitiveOffset = 6000;
 constexpr std::uint64_t kMaxLearningSeeds = 1000;
 constexpr double kSignificance = 0.05;
 
@@ -59,6 +66,75 @@ struct SeedResult {
     double difference = 0.0;           // precise learned mean - precise best threshold mean
     std::vector<int> thresholds;
 };
+
+// One action set solved at the solver's default grid, and its greedy policy
+// simulated: the bracket [lower.mean, upper] on that set's optimum.
+struct Optimum {
+    const char *actions = "";
+    double upper = 0.0;
+    rover_summary lower{};
+    std::uint64_t seed = 0;
+    double seconds = 0.0;
+};
+
+// Against the optimum: both action sets at the library's default grid.
+// A model the solver refuses (rover_solver_create) is reported, not fatal,
+// so that the paper's part of the run is not lost.
+struct OptimumSection {
+    bool available = false;
+    std::string why;  // when not available
+    double time_step = 0.0, battery_step = 0.0;
+    Optimum macro, primitive;
+};
+
+struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
+
+int solve_progress(double fraction, void *label) {
+    progress_line(strf("Against the optimum: solving the %s set, %.0f%% of the time slices",
+                       static_cast<const char *>(label), 100.0 * fraction));
+    return 0;
+}
+
+OptimumSection solve_optimum(const rover_model *model, std::uint64_t seed, std::uint32_t threads) {
+    OptimumSection sec;
+    rover_solver_options opts;
+    check(rover_solver_options_init(&opts, ROVER_SOLVER_OPTIONS_VERSION), "cannot initialise the solver options");
+    opts.threads = threads;
+    sec.time_step = opts.time_step;
+    sec.battery_step = opts.battery_step;
+    const struct { Optimum *o; int actions; const char *name; std::uint64_t offset; } sets[2] = {
+        {&sec.macro, ROVER_SOLVER_MACRO, "macro", kMacroOffset},
+        {&sec.primitive, ROVER_SOLVER_PRIMITIVE, "primitive", kPrimitiveOffset}};
+    for (const auto &set : sets) {
+        opts.actions = set.actions;
+        rover_solver *raw = nullptr;
+        const int rc = rover_solver_create(&raw, model, &opts);
+        if (rc == ROVER_E_INVALID_ARGUMENT || rc == ROVER_E_LIMIT) {
+            sec.why = strf("the solver refuses this model (%s set): %s", set.name, rover_last_error());
+            return sec;
+        }
+        check(rc, strf("cannot create the %s solver", set.name));
+        std::unique_ptr<rover_solver, SolverDeleter> solver(raw);
+        check(rover_solver_run(solver.get(), stderr_is_tty() ? solve_progress : nullptr,
+                               const_cast<char *>(set.name)),
+              strf("the %s solve failed", set.name));
+        progress_line(strf("Against the optimum: simulating the %s solver's policy", set.name));
+        Optimum &o = *set.o;
+        o.actions = set.name;
+        o.seed = seed + set.offset;
+        check(rover_solver_upper(solver.get(), &o.upper), "cannot read the upper bound");
+        check(rover_solver_stats(solver.get(), &o.seconds, nullptr), "cannot read the solver");
+        check(rover_solver_lower(solver.get(), kPreciseEpisodes, o.seed, threads, &o.lower),
+              "cannot simulate the solver's policy");
+    }
+    progress_done();
+    sec.available = true;
+    return sec;
+}
+
+// A share of the primitive upper bound; NaN (null, "n/a") when the bound is
+// not positive (a reward-free model).
+double share(double value, double upper) { return upper > 0 ? value / upper : std::nan(""); }
 
 int argmax_mean(const std::vector<rover_summary> &v) {
     int best = 0;
@@ -169,6 +245,8 @@ int run_reproduce(const ReproduceOptions &o) {
     progress_done();
     const SeedResult &first = results.front();
     const std::string verdict = verdict_text(results, best_precise);
+    const OptimumSection optimum = solve_optimum(model.get(), seed, threads);
+    const rover_summary &best_summary = tprecise[static_cast<std::size_t>(best_precise)];
 
     std::vector<double> diffs;
     std::size_t p_below = 0, p_below_better = 0;
@@ -253,6 +331,36 @@ int run_reproduce(const ReproduceOptions &o) {
                           {"fraction_p_below_0_05_learned_better",
                            static_cast<double>(p_below_better) / static_cast<double>(nseeds)}};
         }
+        ojson opt;
+        if (!optimum.available) {
+            opt["available"] = false;
+            opt["reason"] = optimum.why;
+        } else {
+            const double ref = optimum.primitive.upper;
+            const auto entry = [&](const rover_summary &s, std::uint64_t sd) {
+                ojson e = summary_json(s);
+                e["seed"] = sd;
+                const double f = share(s.mean, ref);
+                e["fraction_of_primitive_upper"] = std::isnan(f) ? ojson(nullptr) : ojson(f);
+                return e;
+            };
+            const auto bound = [&](const Optimum &x) {
+                const double f = share(x.upper, ref);
+                return ojson{{"lower", entry(x.lower, x.seed)},
+                             {"upper", x.upper},
+                             {"upper_fraction_of_primitive_upper", std::isnan(f) ? ojson(nullptr) : ojson(f)},
+                             {"seconds", x.seconds}};
+            };
+            opt["available"] = true;
+            opt["grid"] = {{"time_step", optimum.time_step}, {"battery_step", optimum.battery_step}};
+            opt["episodes"] = kPreciseEpisodes;
+            opt["best_threshold"] = entry(best_summary, seed + kThresholdPreciseOffset + static_cast<std::uint64_t>(best_precise));
+            opt["best_threshold"]["threshold"] = best_precise;
+            opt["learned"] = entry(first.precise, seed + kLearnedPreciseOffset);
+            opt["macro"] = bound(optimum.macro);
+            opt["primitive"] = bound(optimum.primitive);
+        }
+        j["optimum"] = opt;
         j["verdict"] = verdict;
         if (degenerate) j["note"] = kDegenerateNote;
         out_json(j);
@@ -319,6 +427,30 @@ int run_reproduce(const ReproduceOptions &o) {
              "better in %zu of them\n",
              median(diffs), *std::min_element(diffs.begin(), diffs.end()), p_below, ull(nseeds),
              100.0 * static_cast<double>(p_below) / static_cast<double>(nseeds), p_below_better);
+    }
+    outf("\nAgainst the optimum (solver, docs/solver.md)\n");
+    if (!optimum.available) {
+        outf("not available: %s\n", optimum.why.c_str());
+    } else {
+        const double ref = optimum.primitive.upper;
+        const auto pct = [&](double v) {
+            const double f = share(v, ref);
+            return std::isnan(f) ? std::string("n/a") : strf("%.1f%%", 100.0 * f);
+        };
+        outf("default grid %g h x %g Ah; %llu episodes per mean; %% of the primitive upper bound\n", optimum.time_step,
+             optimum.battery_step, ull(kPreciseEpisodes));
+        outf("%-42s %8s %7s %7s  %s\n", "policy", "mean", "se", "%", "seed");
+        const auto row = [&](const std::string &label, const rover_summary &s, std::uint64_t sd) {
+            outf("%-42s %8.2f %7.3f %7s  %llu\n", label.c_str(), s.mean, s.se, pct(s.mean).c_str(), ull(sd));
+        };
+        row(strf("best threshold policy (threshold %d)", best_precise), best_summary,
+            seed + kThresholdPreciseOffset + static_cast<std::uint64_t>(best_precise));
+        row(strf("learned policy (learning seed %llu)", ull(first.seed)), first.precise, seed + kLearnedPreciseOffset);
+        row("macro optimum, lower bound (greedy policy)", optimum.macro.lower, optimum.macro.seed);
+        row("primitive optimum, lower bound", optimum.primitive.lower, optimum.primitive.seed);
+        outf("upper bounds: macro %.3f (%s), primitive %.3f (%s); solves %.1f s + %.1f s\n", optimum.macro.upper,
+             pct(optimum.macro.upper).c_str(), optimum.primitive.upper, pct(optimum.primitive.upper).c_str(),
+             optimum.macro.seconds, optimum.primitive.seconds);
     }
     if (degenerate) outf("\nnote: %s\n", kDegenerateNote);
     outf("\nverdict: %s\n", verdict.c_str());

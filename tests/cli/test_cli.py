@@ -516,9 +516,33 @@ def group_reproduce():
         p = ok_json("policy", "show", path)
         check(len(res) == 2 and p.get("thresholds_per_time_bin") == res[1]["thresholds_per_time_bin"],
               "reproduce: thresholds per time bin differ from learn + policy show")
+    # against the optimum: the figures are those of the other parts and of solve (seeds S+5000, S+6000)
+    opt = j.get("optimum", {})
+    keys(opt, ["available", "grid", "episodes", "best_threshold", "learned", "macro", "primitive"], "reproduce optimum")
+    if opt.get("available") and len(rows) == 10:
+        bp = th["best_threshold_precise"]
+        check(opt["best_threshold"].get("threshold") == bp and opt["best_threshold"].get("mean") == rows[bp]["precise"]["mean"],
+              "reproduce optimum: best threshold is not the precise column's best")
+        check(opt["learned"].get("mean") == j["learned"]["precise"]["mean"], "reproduce optimum: learned figure differs")
+        ref = opt["primitive"].get("upper", 0)
+        for part, seed in (("macro", 5 + 5000), ("primitive", 5 + 6000)):
+            b = opt[part]
+            keys(b, ["lower", "upper", "upper_fraction_of_primitive_upper", "seconds"], f"reproduce optimum {part}")
+            summary_ok(b.get("lower", {}), f"reproduce optimum {part} lower")
+            check(b["lower"].get("seed") == seed, f"reproduce optimum {part}: seed {b['lower'].get('seed')}, expected {seed}")
+            check(is_num(b.get("upper")) and b["lower"].get("mean", 1e9) <= b["upper"],
+                  f"reproduce optimum {part}: lower above upper: {b}")
+            check(abs(b["lower"].get("fraction_of_primitive_upper", -1) - b["lower"]["mean"] / ref) < 1e-12,
+                  f"reproduce optimum {part}: fraction is not mean / primitive upper")
+        s = ok_json("solve", "--actions", "macro", "--episodes", "100000", "--seed", str(5 + 5000))
+        check(s.get("upper") == opt["macro"]["upper"] and s.get("lower", {}).get("mean") == opt["macro"]["lower"]["mean"],
+              "reproduce optimum: macro bracket differs from solve --actions macro --seed S+5000")
+    else:
+        check(False, f"reproduce optimum not available: {opt}")
     # the table output, and the verdict as its last line
     out = ok("reproduce")
     check("Table 2" in out and "verdict: learned policy" in out.splitlines()[-1], "reproduce table: no Table 2 or verdict")
+    check("Against the optimum" in out and "primitive optimum, lower bound" in out, "reproduce table: no optimum section")
 
 
 def group_solve():
