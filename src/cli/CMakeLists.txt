@@ -11,7 +11,9 @@ set(ROVER_CLI_SOURCES
   cmd_inspect.cpp
   cmd_simulate.cpp
   cmd_sweep.cpp
-  cmd_solve.cpp)
+  cmd_solve.cpp
+  output.cpp
+  options.cpp)
 
 # `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cpp)

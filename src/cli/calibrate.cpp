@@ -4,6 +4,7 @@
 // fit on every machine. Uses only the public C API.
 #include "calibrate.hpp"
 #include "common.hpp"
+#include "output.hpp"
 
 #include <rover-mdp/rover.h>
 
@@ -343,35 +344,43 @@ int run_calibrate(const CalibrateOptions &o) {
         if (!o.out_file.empty() && rover_model_save(fitted.get(), o.out_file.c_str()) != ROVER_OK) {
             library_error("saving the fitted parameters");
         }
+        Table table({{"threshold", "", "%9d"},
+                     {"paper_mean", "paper mean", "%10.1f"},
+                     {"mean", "fitted mean", "%11.1f"},
+                     {"paper_sd", "paper sd", "%9.1f"},
+                     {"sd", "fitted sd", "%9.1f"},
+                     {"se", "", "", kJson}});
+        for (int k = 0; k < 10; ++k) table.row({k, kPaperMean[k], fit.mean[k], kPaperSd[k], fit.sd[k], fit.se[k]});
+        const bool room = !std::isnan(fit.room_mean);
         if (o.format == "json") {
-            std::printf("{\"episodes\": %llu, \"seed\": %llu, \"candidates\": %llu, \"loss\": %.17g, \"best_threshold\": %d,\n",
-                        static_cast<unsigned long long>(o.episodes), static_cast<unsigned long long>(o.seed),
-                        static_cast<unsigned long long>(o.iterations), fit.loss, fit.best);
-            std::printf(" \"results\": [");
-            for (int k = 0; k < 10; ++k) {
-                std::printf("%s{\"threshold\": %d, \"mean\": %.17g, \"sd\": %.17g, \"se\": %.17g, \"paper_mean\": %.1f, \"paper_sd\": %.1f}",
-                            k ? ", " : "", k, fit.mean[k], fit.sd[k], fit.se[k], kPaperMean[k], kPaperSd[k]);
+            Record r;
+            r.add("episodes", o.episodes)
+                .add("seed", o.seed)
+                .add("candidates", o.iterations)
+                .add("loss", fit.loss)
+                .add("best_threshold", fit.best)
+                .add_json("results", table.json());
+            if (room) {
+                r.add_json("room", Record()
+                                       .add_json("thresholds", o.room_thresholds)
+                                       .add("mean", fit.room_mean)
+                                       .add("edge", fit.room_mean - fit.mean[fit.best])
+                                       .add("required", o.room_min)
+                                       .json());
             }
-            std::printf("],\n");
-            if (!std::isnan(fit.room_mean)) {
-                std::printf(" \"room\": {\"thresholds\": [%s], \"mean\": %.17g, \"edge\": %.17g, \"required\": %.17g},\n",
-                            pr.room_text().c_str(), fit.room_mean, fit.room_mean - fit.mean[fit.best], o.room_min);
-            }
-            std::printf(" \"params\": %s}\n", json.c_str());
+            r.add_json("params", ojson::parse(json));
+            out_json(r.json());
         } else {
-            std::printf("calibration: %llu candidates, %llu episodes per threshold, seed %llu; loss %.2f\n",
-                        static_cast<unsigned long long>(o.iterations), static_cast<unsigned long long>(o.episodes),
-                        static_cast<unsigned long long>(o.seed), fit.loss);
-            std::printf("threshold  paper mean  fitted mean   paper sd  fitted sd\n");
-            for (int k = 0; k < 10; ++k) {
-                std::printf("%9d  %10.1f  %11.1f  %9.1f  %9.1f\n", k, kPaperMean[k], fit.mean[k], kPaperSd[k], fit.sd[k]);
+            outf("calibration: %llu candidates, %llu episodes per threshold, seed %llu; loss %.2f\n",
+                 static_cast<unsigned long long>(o.iterations), static_cast<unsigned long long>(o.episodes),
+                 static_cast<unsigned long long>(o.seed), fit.loss);
+            out(table.text());
+            outf("best threshold: %d\n", fit.best);
+            if (room) {
+                outf("time-varying thresholds %s: mean %.1f, %+.2f over the best threshold (required: %+.2f)\n",
+                     pr.room_text().c_str(), fit.room_mean, fit.room_mean - fit.mean[fit.best], o.room_min);
             }
-            std::printf("best threshold: %d\n", fit.best);
-            if (!std::isnan(fit.room_mean)) {
-                std::printf("time-varying thresholds %s: mean %.1f, %+.2f over the best threshold (required: %+.2f)\n",
-                            pr.room_text().c_str(), fit.room_mean, fit.room_mean - fit.mean[fit.best], o.room_min);
-            }
-            std::printf("\nfitted parameters:\n%s\n", json.c_str());
+            outf("\nfitted parameters:\n%s\n", json.c_str());
         }
         return 0;
     } catch (const std::exception &e) {

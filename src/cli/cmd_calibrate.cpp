@@ -1,4 +1,5 @@
-// calibrate: option parsing for the lead's run_calibrate (calibrate.cpp).
+// calibrate: the options of run_calibrate (calibrate.cpp), typed and bound to
+// CalibrateOptions, whose members are the defaults --help shows.
 // Compiled only when calibrate.cpp exists (ROVER_CLI_HAVE_CALIBRATE).
 #include <memory>
 
@@ -9,38 +10,25 @@ namespace rover_cli {
 
 namespace {
 
-struct CalibrateText {
-    std::string params;
-    std::string out;
-    std::string episodes;
-    std::string iterations;
-    std::string seed;
-    std::string threads = "0";
-    std::string format;
-    std::string free;
-    std::string room_thresholds;
-    std::string room_min;
-};
+constexpr std::size_t kRoomBins = 6;  // the paper's 2-hour time bins
 
-int run(const CalibrateText &t) {
-    CalibrateOptions o;
-    o.params_file = t.params;
-    o.out_file = t.out;
-    o.episodes = parse_episodes(t.episodes);
-    o.iterations = parse_uint("--iterations", t.iterations, 1, 1000000000ULL);
-    o.seed = parse_seed(t.seed);
-    o.threads = parse_threads(t.threads);
-    o.format = parse_format(t.format, {"table", "json"});
-    o.free_parameters = t.free;
-    o.room_thresholds.clear();
-    for (const std::string &item : split_list(t.room_thresholds)) {
-        o.room_thresholds.push_back(static_cast<int>(parse_uint("--room-thresholds", item, 0, 10)));
+// --room-thresholds: exactly 6 comma-separated thresholds 0..10.
+std::vector<int> parse_room_thresholds(const std::string &text) {
+    std::vector<int> v;
+    for (const std::string &item : split_list(text)) {
+        std::uint64_t k = 0;
+        const std::string problem = uint_problem(item, 0, 10, k);
+        if (!problem.empty()) throw CLI::ValidationError("--room-thresholds", problem);
+        v.push_back(static_cast<int>(k));
     }
-    if (o.room_thresholds.size() != 6) {
-        throw UsageError("--room-thresholds: expected 6 thresholds (one per 2-hour time bin), got " +
-                         std::to_string(o.room_thresholds.size()));
+    if (v.size() != kRoomBins) {
+        throw CLI::ValidationError("--room-thresholds", "expected 6 thresholds (one per 2-hour time bin), got " +
+                                                            std::to_string(v.size()));
     }
-    o.room_min = parse_real("--room-min", t.room_min, 0.0, 1000.0);
+    return v;
+}
+
+int run(const CalibrateOptions &o) {
     if (!o.out_file.empty()) check_writable("--out", o.out_file);
     return run_calibrate(o);
 }
@@ -48,41 +36,40 @@ int run(const CalibrateText &t) {
 }  // namespace
 
 void register_calibrate(CLI::App &app, Action &action) {
-    auto t = std::make_shared<CalibrateText>();
-    const CalibrateOptions defaults;
-    t->episodes = std::to_string(defaults.episodes);
-    t->iterations = std::to_string(defaults.iterations);
-    t->seed = std::to_string(defaults.seed);
-    t->format = defaults.format;
-    for (int v : defaults.room_thresholds) t->room_thresholds += (t->room_thresholds.empty() ? "" : ",") + std::to_string(v);
-    t->room_min = "6";  // CalibrateOptions::room_min
+    auto o = std::make_shared<CalibrateOptions>();
+    std::string room;
+    for (int v : o->room_thresholds) room += (room.empty() ? "" : ",") + std::to_string(v);
     CLI::App *sub = app.add_subcommand("calibrate", "Fit the model's parameters to the paper's Table 2");
-    sub->add_option("--params", t->params, "Starting parameter file (JSON); default: the built-in defaults")
+    sub->add_option("--params", o->params_file, "Starting parameter file (JSON); default: the built-in defaults")
         ->type_name("FILE")
         ->check(NonEmptyFile);
-    sub->add_option("--out", t->out, "Where to write the fitted parameters; default: print only")
+    sub->add_option("--out", o->out_file, "Where to write the fitted parameters; default: print only")
         ->type_name("FILE")
         ->check(NonEmptyFile);
-    add_episodes_option(sub, t->episodes, "Episodes per threshold per candidate, 1 to " +
+    add_episodes_option(sub, o->episodes, "Episodes per threshold per candidate, 1 to " +
                                               std::to_string(ROVER_MAX_EPISODES));
-    sub->add_option("--iterations", t->iterations, "Candidates tried, 1 to 1000000000 (default: " + t->iterations + ")")
-        ->type_name("N");
-    sub->add_option("--free", t->free,
+    sub->add_option("--iterations", o->iterations,
+                    "Candidates tried, 1 to 1000000000 (default: " + shown(o->iterations) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(1, 1000000000ULL));
+    sub->add_option("--free", o->free_parameters,
                     "Comma-separated parameters the search moves (reward_per_picture and reward_spectrometer set the "
                     "additive reward table); default: the documented set")
         ->type_name("LIST");
-    sub->add_option("--room-thresholds", t->room_thresholds,
-                    "Thresholds per time bin (6 bins, comma-separated, 0 to 10) of the time-varying policy that must "
-                    "beat every constant threshold (default: " + t->room_thresholds + ")")
+    sub->add_option_function<std::string>(
+           "--room-thresholds", [o](const std::string &text) { o->room_thresholds = parse_room_thresholds(text); },
+           "Thresholds per time bin (6 bins, comma-separated, 0 to 10) of the time-varying policy that must "
+           "beat every constant threshold (default: " + room + ")")
         ->type_name("LIST");
-    sub->add_option("--room-min", t->room_min,
+    sub->add_option("--room-min", o->room_min,
                     "How much that policy must beat the best threshold by, 0 to 1000; 0 turns the requirement off "
-                    "(default: " + t->room_min + ")")
-        ->type_name("X");
-    add_seed_option(sub, t->seed);
-    add_threads_option(sub, t->threads);
-    add_format_option(sub, t->format, {"table", "json"});
-    sub->callback([t, &action] { action = [t] { return run(*t); }; });
+                    "(default: " + shown(o->room_min) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1000.0));
+    add_seed_option(sub, o->seed);
+    add_threads_option(sub, o->threads);
+    add_format_option(sub, o->format, {"table", "json"});
+    sub->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 
 }  // namespace rover_cli

@@ -8,33 +8,22 @@ namespace rover_cli {
 
 namespace {
 
-std::string csv_field(const std::string &s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) {
-        if (c == '"') q += '"';
-        q += c;
-    }
-    return q + "\"";
-}
-
 std::string params_label(const std::string &params) { return params.empty() ? "built-in defaults" : quoted(params); }
 
 // --- thresholds -------------------------------------------------------------
 
 struct ThresholdsOptions {
     std::string params;
-    std::string seed = "1";
-    std::string episodes = "100000";
-    std::string threads = "0";
+    std::uint64_t seed = kDefaultSeed;
+    std::uint64_t episodes = kDefaultEpisodes;
+    std::uint32_t threads = 0;
     std::string format = "table";
 };
 
 int run_thresholds(const ThresholdsOptions &o) {
-    const std::uint64_t seed = parse_seed(o.seed);
-    const std::uint64_t episodes = parse_episodes(o.episodes);
-    const std::uint32_t threads = parse_threads(o.threads);
-    const std::string format = parse_format(o.format, {"table", "csv", "json"});
+    const std::uint64_t seed = o.seed, episodes = o.episodes;
+    const std::uint32_t threads = o.threads;
+    const std::string &format = o.format;
     Model model = load_model(o.params);
 
     std::vector<rover_summary> results;
@@ -47,38 +36,33 @@ int run_thresholds(const ThresholdsOptions &o) {
     }
     progress_done();
 
+    Table table({{"threshold", "", "%9d"},
+                 {"seed", "", "", kCsv | kJson},
+                 {"episodes", "", "", kCsv},
+                 {"mean", "", "%10.2f"},
+                 {"sd", "", "%9.2f"},
+                 {"se", "", "%8.3f"}});
+    for (int k = 0; k <= 9; ++k) {
+        const rover_summary &s = results[static_cast<std::size_t>(k)];
+        table.row({k, seed + static_cast<std::uint64_t>(k), episodes, s.mean, s.sd, s.se}, k == best ? "  <- best" : "");
+    }
     if (format == "json") {
-        ojson j;
-        j["episodes"] = episodes;
-        j["seed"] = seed;
-        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(name(o.params));
-        j["model_fingerprint"] = model_fingerprint_hex(model.get());
-        ojson arr = ojson::array();
-        for (int k = 0; k <= 9; ++k) {
-            const rover_summary &s = results[static_cast<std::size_t>(k)];
-            arr.push_back({{"threshold", k}, {"seed", seed + static_cast<std::uint64_t>(k)}, {"mean", s.mean},
-                           {"sd", s.sd}, {"se", s.se}});
-        }
-        j["results"] = arr;
-        j["best_threshold"] = best;
-        out_json(j);
+        Record r;
+        r.add("episodes", episodes)
+            .add("seed", seed)
+            .add("params", o.params.empty() ? Cell() : Cell(name(o.params)))
+            .add("model_fingerprint", model_fingerprint_hex(model.get()))
+            .add_json("results", table.json())
+            .add("best_threshold", best);
+        out_json(r.json());
     } else if (format == "csv") {
-        out("threshold,seed,episodes,mean,sd,se\n");
-        for (int k = 0; k <= 9; ++k) {
-            const rover_summary &s = results[static_cast<std::size_t>(k)];
-            outf("%d,%llu,%llu,%.17g,%.17g,%.17g\n", k, static_cast<unsigned long long>(seed + static_cast<std::uint64_t>(k)),
-                 static_cast<unsigned long long>(episodes), s.mean, s.sd, s.se);
-        }
+        out(table.csv());
     } else {
         outf("Threshold policies on the %s (fingerprint %s)\n", params_label(o.params).c_str(),
              model_fingerprint_hex(model.get()).c_str());
         outf("%llu episodes each; threshold k uses seed %llu + k\n\n", static_cast<unsigned long long>(episodes),
              static_cast<unsigned long long>(seed));
-        outf("%9s  %10s  %9s  %8s\n", "threshold", "mean", "sd", "se");
-        for (int k = 0; k <= 9; ++k) {
-            const rover_summary &s = results[static_cast<std::size_t>(k)];
-            outf("%9d  %10.2f  %9.2f  %8.3f%s\n", k, s.mean, s.sd, s.se, k == best ? "  <- best" : "");
-        }
+        out(table.text());
         outf("\nbest threshold: %d\n", best);
     }
     return kExitOk;
@@ -89,26 +73,25 @@ int run_thresholds(const ThresholdsOptions &o) {
 struct EvaluateOptions {
     std::string params;
     std::string policy;
-    std::string threshold;
-    std::string seed = "1";
-    std::string episodes = "100000";
-    std::string threads = "0";
+    int threshold = -1;  // -1: not given
+    std::uint64_t seed = kDefaultSeed;
+    std::uint64_t episodes = kDefaultEpisodes;
+    std::uint32_t threads = 0;
     std::string format = "table";
     bool allow_mismatch = false;
 };
 
 int run_evaluate(const EvaluateOptions &o) {
-    const std::uint64_t seed = parse_seed(o.seed);
-    const std::uint64_t episodes = parse_episodes(o.episodes);
-    const std::uint32_t threads = parse_threads(o.threads);
-    const std::string format = parse_format(o.format, {"table", "csv", "json"});
-    if (o.policy.empty() == o.threshold.empty()) {
+    const std::uint64_t seed = o.seed, episodes = o.episodes;
+    const std::uint32_t threads = o.threads;
+    const std::string &format = o.format;
+    if (o.policy.empty() == (o.threshold < 0)) {
         throw UsageError("give exactly one of --policy FILE and --threshold K");
     }
     PolicySpec spec;
-    if (!o.threshold.empty()) {
+    if (o.threshold >= 0) {
         spec.is_threshold = true;
-        spec.threshold = static_cast<int>(parse_uint("--threshold", o.threshold, 0, 10));
+        spec.threshold = o.threshold;
         spec.text = "threshold:" + std::to_string(spec.threshold);
     } else {
         spec.path = o.policy;
@@ -120,22 +103,19 @@ int run_evaluate(const EvaluateOptions &o) {
     rover_summary s = evaluate(model.get(), policy.get(), episodes, seed, threads);
     progress_done();
 
+    Record r;
+    r.add("policy", spec.text)
+        .add("episodes", episodes)
+        .add("seed", seed)
+        .add("mean", s.mean)
+        .add("sd", s.sd)
+        .add("se", s.se)
+        .add("min", s.min)
+        .add("max", s.max);
     if (format == "json") {
-        ojson j;
-        j["policy"] = spec.text;
-        j["episodes"] = episodes;
-        j["seed"] = seed;
-        j["mean"] = s.mean;
-        j["sd"] = s.sd;
-        j["se"] = s.se;
-        j["min"] = s.min;
-        j["max"] = s.max;
-        out_json(j);
+        out_json(r.json());
     } else if (format == "csv") {
-        out("policy,episodes,seed,mean,sd,se,min,max\n");
-        outf("%s,%llu,%llu,%.17g,%.17g,%.17g,%.17g,%.17g\n", csv_field(spec.text).c_str(),
-             static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(seed), s.mean, s.sd, s.se, s.min,
-             s.max);
+        out(r.csv());
     } else {
         outf("policy:   %s\n", spec.text.c_str());
         outf("episodes: %llu (seed %llu, episodes 0..%llu)\n", static_cast<unsigned long long>(episodes),
@@ -159,29 +139,28 @@ struct CompareOptions {
     std::string params;
     std::string a;
     std::string b;
-    std::string seed = "1";
-    std::string episodes = "500";
-    std::string threads = "0";
+    std::uint64_t seed = kDefaultSeed;
+    std::uint64_t episodes = 500;  // the paper's protocol
+    std::uint32_t threads = 0;
     std::string format = "table";
-    std::string confidence = "0.95";
+    double confidence = library_compare_defaults().confidence;
     bool welch = false;
     bool paired = false;
     bool allow_mismatch = false;
 };
 
 int run_compare(const CompareOptions &o) {
-    const std::uint64_t seed = parse_seed(o.seed);
-    const std::uint64_t episodes = parse_episodes(o.episodes, 2);
-    const std::uint32_t threads = parse_threads(o.threads);
-    const std::string format = parse_format(o.format, {"table", "csv", "json"});
+    const std::uint64_t seed = o.seed, episodes = o.episodes;
+    const std::uint32_t threads = o.threads;
+    const std::string &format = o.format;
     PolicySpec sa = parse_policy_spec("--a", o.a), sb = parse_policy_spec("--b", o.b);
     Model model = load_model(o.params);
     Policy pa = make_policy(model.get(), sa, o.allow_mismatch);
     Policy pb = make_policy(model.get(), sb, o.allow_mismatch);
     if (o.welch && o.paired) throw UsageError("--welch and --paired are different tests: give one of them");
-    rover_compare_options copts = ROVER_COMPARE_OPTIONS_INIT;
+    rover_compare_options copts = library_compare_defaults();
     copts.kind = o.paired ? ROVER_TTEST_PAIRED : o.welch ? ROVER_TTEST_WELCH : ROVER_TTEST_STUDENT;
-    copts.confidence = parse_real("--confidence", o.confidence, 0.0, 1.0, true, true);
+    copts.confidence = o.confidence;
     copts.seed = seed;
     copts.threads = threads;
     const char *test = o.paired ? "paired" : o.welch ? "welch" : "student";
@@ -219,27 +198,46 @@ int run_compare(const CompareOptions &o) {
 
     if (format == "json") {
         auto side = [&](const PolicySpec &spec, const rover_summary &s, std::uint64_t sd) {
-            return ojson{{"policy", spec.text}, {"seed", sd}, {"n", s.episodes}, {"mean", s.mean}, {"sd", s.sd}, {"se", s.se}};
+            return Record()
+                .add("policy", spec.text)
+                .add("seed", sd)
+                .add("n", s.episodes)
+                .add("mean", s.mean)
+                .add("sd", s.sd)
+                .add("se", s.se)
+                .json();
         };
-        ojson j;
-        j["episodes"] = episodes;
-        j["seed"] = seed;
-        j["test"] = test;
-        j["a"] = side(sa, r.a, seed);
-        j["b"] = side(sb, r.b, seed_b);
-        j["difference"] = r.difference;
-        j["t"] = r.t;
-        j["df"] = r.df;
-        j["p_value"] = r.p_value;
-        j["ci"] = {{"confidence", r.confidence}, {"low", r.ci_low}, {"high", r.ci_high}};
-        if (degenerate) j["note"] = kDegenerateNote;
-        out_json(j);
+        Record j;
+        j.add("episodes", episodes)
+            .add("seed", seed)
+            .add("test", test)
+            .add_json("a", side(sa, r.a, seed))
+            .add_json("b", side(sb, r.b, seed_b))
+            .add("difference", r.difference)
+            .add("t", r.t)
+            .add("df", r.df)
+            .add("p_value", r.p_value)
+            .add_json("ci", Record().add("confidence", r.confidence).add("low", r.ci_low).add("high", r.ci_high).json());
+        if (degenerate) j.add("note", kDegenerateNote);
+        out_json(j.json());
     } else if (format == "csv") {
-        out("a,b,test,n_a,mean_a,sd_a,n_b,mean_b,sd_b,difference,t,df,p_value,ci_low,ci_high\n");
-        outf("%s,%s,%s,%llu,%.17g,%.17g,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", csv_field(sa.text).c_str(),
-             csv_field(sb.text).c_str(), test, static_cast<unsigned long long>(r.a.episodes), r.a.mean, r.a.sd,
-             static_cast<unsigned long long>(r.b.episodes), r.b.mean, r.b.sd, r.difference, r.t, r.df, r.p_value,
-             r.ci_low, r.ci_high);
+        out(Record()
+                .add("a", sa.text)
+                .add("b", sb.text)
+                .add("test", test)
+                .add("n_a", r.a.episodes)
+                .add("mean_a", r.a.mean)
+                .add("sd_a", r.a.sd)
+                .add("n_b", r.b.episodes)
+                .add("mean_b", r.b.mean)
+                .add("sd_b", r.b.sd)
+                .add("difference", r.difference)
+                .add("t", r.t)
+                .add("df", r.df)
+                .add("p_value", r.p_value)
+                .add("ci_low", r.ci_low)
+                .add("ci_high", r.ci_high)
+                .csv());
     } else {
         outf("A: %-28s mean %9.3f  sd %8.3f  n %llu  (seed %llu)\n", sa.text.c_str(), r.a.mean, r.a.sd,
              static_cast<unsigned long long>(r.a.episodes), static_cast<unsigned long long>(seed));
@@ -270,7 +268,9 @@ void register_evaluate(CLI::App &app, Action &action) {
     auto o = std::make_shared<EvaluateOptions>();
     CLI::App *sub = app.add_subcommand("evaluate", "Evaluate one policy by Monte Carlo simulation");
     sub->add_option("--policy", o->policy, "Policy or learner file to evaluate")->type_name("FILE")->check(NonEmptyFile);
-    sub->add_option("--threshold", o->threshold, "Evaluate the threshold policy K (0..10) instead")->type_name("K");
+    sub->add_option("--threshold", o->threshold, "Evaluate the threshold policy K (0..10) instead")
+        ->type_name("K")
+        ->transform(WholeNumber(0, 10));
     add_params_option(sub, o->params);
     add_episodes_option(sub, o->episodes, "Episodes, 1 to " + std::to_string(ROVER_MAX_EPISODES));
     add_seed_option(sub, o->seed, "; episode i uses the stream (seed, i)");
@@ -286,8 +286,9 @@ void register_compare(CLI::App &app, Action &action) {
     sub->add_option("--a", o->a, "Policy A: a policy or learner file, or threshold:K")->type_name("POLICY")->required();
     sub->add_option("--b", o->b, "Policy B: a policy or learner file, or threshold:K")->type_name("POLICY")->required();
     add_params_option(sub, o->params);
-    add_episodes_option(sub, o->episodes, "Episodes per policy, 2 to " + std::to_string(ROVER_MAX_EPISODES) +
-                                              "; 500 is the paper's protocol");
+    add_episodes_option(sub, o->episodes,
+                        "Episodes per policy, 2 to " + std::to_string(ROVER_MAX_EPISODES) + "; 500 is the paper's protocol",
+                        2);
     add_seed_option(sub, o->seed, "; A uses seed, B uses seed + 1 (independent samples), or seed too with --paired");
     add_threads_option(sub, o->threads);
     sub->add_flag("--welch", o->welch, "Welch's unequal-variance t-test instead of Student's pooled test");
@@ -295,8 +296,9 @@ void register_compare(CLI::App &app, Action &action) {
                   "Both policies on the same episodes (common random numbers) and a paired t-test of the "
                   "per-episode differences");
     sub->add_option("--confidence", o->confidence,
-                    "Confidence level of the interval of the difference, in (0, 1) (default: " + o->confidence + ")")
-        ->type_name("X");
+                    "Confidence level of the interval of the difference, in (0, 1) (default: " + shown(o->confidence) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0, true, true));
     add_format_option(sub, o->format, {"table", "csv", "json"});
     add_allow_mismatch_flag(sub, o->allow_mismatch);
     sub->callback([o, &action] { action = [o] { return run_compare(*o); }; });

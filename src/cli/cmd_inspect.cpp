@@ -20,7 +20,7 @@ struct PolicyShowOptions {
 };
 
 int run_policy_show(const PolicyShowOptions &o) {
-    const std::string format = parse_format(o.format, {"table", "json"});
+    const std::string &format = o.format;
     Model model = load_model(o.params);
     Policy policy = load_policy_file(model.get(), o.file, o.allow_mismatch);
     int kind = 0;
@@ -179,7 +179,7 @@ struct ParamsValidateOptions {
 };
 
 int run_params_show(const ParamsShowOptions &o) {
-    const std::string format = parse_format(o.format, {"json", "table"});
+    const std::string &format = o.format;
     Model model = load_model(o.file);
     if (format == "json") {
         std::size_t needed = 0;

@@ -126,15 +126,10 @@ namespace {
 struct LearnOptions {
     std::string params;
     std::string out;
-    std::string episodes = "1000000";
-    std::string alpha = "0.01";
-    std::string epsilon = "0.3";
-    std::string time_bins = "6";
+    LearnSettings settings;  // the typed options bind to it
     bool time_bins_given = false;
-    std::string abstraction;
+    std::string abstraction;  // needs the model (storage capacity): parsed in run_learn
     bool abstraction_given = false;
-    std::string initial_q = "0";
-    std::string seed = "1";
     std::string format = "table";
 };
 
@@ -178,14 +173,8 @@ void parse_abstraction(const std::string &text, bool time_bins_given, const rove
 }
 
 int run_learn(const LearnOptions &o) {
-    LearnSettings s;
-    s.episodes = parse_episodes(o.episodes);
-    s.alpha = parse_real("--alpha", o.alpha, 0.0, 1.0, true, false);
-    s.epsilon = parse_real("--epsilon", o.epsilon, 0.0, 1.0);
-    s.time_bins = static_cast<std::uint32_t>(parse_uint("--time-bins", o.time_bins, 1, ROVER_MAX_BINS));
-    s.initial_q = parse_real("--initial-q", o.initial_q, -HUGE_VAL, HUGE_VAL);
-    s.seed = parse_seed(o.seed);
-    const std::string format = parse_format(o.format, {"table", "json"});
+    LearnSettings s = o.settings;
+    const std::string &format = o.format;
     if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
     Model model = load_model(o.params);
     if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
@@ -250,22 +239,29 @@ void register_learn(CLI::App &app, Action &action) {
         ->required()
         ->check(NonEmptyFile);
     add_params_option(sub, o->params);
-    add_episodes_option(sub, o->episodes, "Learning episodes, 1 to " + std::to_string(ROVER_MAX_EPISODES));
-    sub->add_option("--alpha", o->alpha, "Learning rate, in (0, 1] (default: " + o->alpha + ")")->type_name("X");
-    sub->add_option("--epsilon", o->epsilon, "Exploration probability, in [0, 1] (default: " + o->epsilon + ")")
-        ->type_name("X");
-    CLI::Option *time_bins = sub->add_option("--time-bins", o->time_bins,
+    LearnSettings &ls = o->settings;
+    add_episodes_option(sub, ls.episodes, "Learning episodes, 1 to " + std::to_string(ROVER_MAX_EPISODES));
+    sub->add_option("--alpha", ls.alpha, "Learning rate, in (0, 1] (default: " + shown(ls.alpha) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0, true, false));
+    sub->add_option("--epsilon", ls.epsilon, "Exploration probability, in [0, 1] (default: " + shown(ls.epsilon) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0));
+    const std::string time_bins_default = std::to_string(ls.time_bins);
+    CLI::Option *time_bins = sub->add_option("--time-bins", ls.time_bins,
                                              "Time bins of the abstraction, 1 to " + std::to_string(ROVER_MAX_BINS) +
-                                                 " (default: " + o->time_bins + "; x 10 importance values)")
-                                 ->type_name("N");
+                                                 " (default: " + time_bins_default + "; x 10 importance values)")
+                                 ->type_name("N")
+                                 ->transform(WholeNumber(1, ROVER_MAX_BINS));
     CLI::Option *abstraction =
         sub->add_option("--abstraction", o->abstraction,
                         "Abstraction bins, any subset of time=T,battery=B,storage=S,difficulty=D (default: time=" +
-                            o->time_bins + " or --time-bins, the others 1: not binned; difficulty 1 or 3)")
+                            time_bins_default + " or --time-bins, the others 1: not binned; difficulty 1 or 3)")
             ->type_name("SPEC");
-    sub->add_option("--initial-q", o->initial_q, "Initial value of every Q entry, finite (default: " + o->initial_q + ")")
-        ->type_name("X");
-    add_seed_option(sub, o->seed, "; learning episode k uses the stream (seed, k)");
+    sub->add_option("--initial-q", ls.initial_q, "Initial value of every Q entry, finite (default: " + shown(ls.initial_q) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(-HUGE_VAL, HUGE_VAL));
+    add_seed_option(sub, ls.seed, "; learning episode k uses the stream (seed, k)");
     add_format_option(sub, o->format, {"table", "json"});
     sub->callback([o, time_bins, abstraction, &action] {
         o->time_bins_given = time_bins->count() > 0;

@@ -49,12 +49,12 @@ constexpr double kSignificance = 0.05;
 
 struct ReproduceOptions {
     std::string params;
-    std::string seed = "1";
-    std::string threads = "0";
+    std::uint64_t seed = kDefaultSeed;
+    std::uint32_t threads = 0;
     std::string format = "table";
-    std::string learning_seeds = "1";
-    std::string alpha = "0.01";
-    std::string epsilon = "0.3";
+    std::uint64_t learning_seeds = 1;
+    double alpha = library_learner_defaults().alpha;
+    double epsilon = library_learner_defaults().epsilon;
 };
 
 struct SeedResult {
@@ -190,14 +190,13 @@ std::string verdict_text(const std::vector<SeedResult> &seeds, int best_precise)
 }
 
 int run_reproduce(const ReproduceOptions &o) {
-    const std::uint64_t seed = parse_seed(o.seed);
-    const std::uint32_t threads = parse_threads(o.threads);
-    const std::string format = parse_format(o.format, {"table", "json"});
-    const std::uint64_t nseeds = parse_uint("--learning-seeds", o.learning_seeds, 1, kMaxLearningSeeds);
+    const std::uint64_t seed = o.seed, nseeds = o.learning_seeds;
+    const std::uint32_t threads = o.threads;
+    const std::string &format = o.format;
     LearnSettings ls;
     ls.episodes = kPaperLearningEpisodes;
-    ls.alpha = parse_real("--alpha", o.alpha, 0.0, 1.0, true, false);
-    ls.epsilon = parse_real("--epsilon", o.epsilon, 0.0, 1.0);
+    ls.alpha = o.alpha;
+    ls.epsilon = o.epsilon;
     ls.time_bins = kPaperTimeBins;
     ls.initial_q = 0.0;
     Model model = load_model(o.params);
@@ -466,11 +465,16 @@ void register_reproduce(CLI::App &app, Action &action) {
     add_seed_option(sub, o->seed, "; see docs/cli.md for the seed of each part");
     sub->add_option("--learning-seeds", o->learning_seeds,
                     "Repeat the learning for N seeds (seed, seed+1, ...), 1 to " + std::to_string(kMaxLearningSeeds) +
-                        " (default: " + o->learning_seeds + ")")
-        ->type_name("N");
-    sub->add_option("--alpha", o->alpha, "Learning rate, in (0, 1] (default: " + o->alpha + ", the paper's)")->type_name("X");
-    sub->add_option("--epsilon", o->epsilon, "Exploration probability, in [0, 1] (default: " + o->epsilon + ", the paper's)")
-        ->type_name("X");
+                        " (default: " + shown(o->learning_seeds) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(1, kMaxLearningSeeds));
+    sub->add_option("--alpha", o->alpha, "Learning rate, in (0, 1] (default: " + shown(o->alpha) + ", the paper's)")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0, true, false));
+    sub->add_option("--epsilon", o->epsilon,
+                    "Exploration probability, in [0, 1] (default: " + shown(o->epsilon) + ", the paper's)")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0));
     add_threads_option(sub, o->threads);
     add_format_option(sub, o->format, {"table", "json"});
     sub->callback([o, &action] { action = [o] { return run_reproduce(*o); }; });

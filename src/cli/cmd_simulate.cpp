@@ -29,9 +29,9 @@ namespace {
 struct SimulateOptions {
     std::string params;
     std::string policy;
-    std::string threshold;
-    std::string seed = "1";
-    std::string episode = "0";
+    int threshold = -1;  // -1: not given
+    std::uint64_t seed = kDefaultSeed;
+    std::uint64_t episode = 0;
     std::string format = "table";
     bool primitive = false;
     bool allow_mismatch = false;
@@ -146,14 +146,13 @@ std::string json_field(std::size_t indent, const char *key, const ojson &v) {
 }
 
 int run_simulate(const SimulateOptions &o) {
-    const std::uint64_t seed = parse_seed(o.seed);
-    const std::uint64_t episode = parse_uint("--episode", o.episode, 0, UINT64_MAX);
-    const std::string format = parse_format(o.format, {"table", "json"});
-    if (o.policy.empty() == o.threshold.empty()) throw UsageError("give exactly one of --policy FILE and --threshold K");
+    const std::uint64_t seed = o.seed, episode = o.episode;
+    const std::string &format = o.format;
+    if (o.policy.empty() == (o.threshold < 0)) throw UsageError("give exactly one of --policy FILE and --threshold K");
     PolicySpec spec;
-    if (!o.threshold.empty()) {
+    if (o.threshold >= 0) {
         spec.is_threshold = true;
-        spec.threshold = static_cast<int>(parse_uint("--threshold", o.threshold, 0, 10));
+        spec.threshold = o.threshold;
         spec.text = "threshold:" + std::to_string(spec.threshold);
     } else {
         spec.path = o.policy;
@@ -393,13 +392,18 @@ int run_simulate(const SimulateOptions &o) {
 void register_simulate(CLI::App &app, Action &action) {
     auto o = std::make_shared<SimulateOptions>();
     CLI::App *sub = app.add_subcommand("simulate", "Trace one episode: states, decisions and rewards");
-    sub->add_option("--threshold", o->threshold, "Follow the threshold policy K (0..10)")->type_name("K");
+    sub->add_option("--threshold", o->threshold, "Follow the threshold policy K (0..10)")
+        ->type_name("K")
+        ->transform(WholeNumber(0, 10));
     sub->add_option("--policy", o->policy, "Follow the policy of a policy or learner file")
         ->type_name("FILE")
         ->check(NonEmptyFile);
     add_params_option(sub, o->params);
     add_seed_option(sub, o->seed);
-    sub->add_option("--episode", o->episode, "Episode index within the seed, 0 to 2^64-1 (default: 0)")->type_name("N");
+    sub->add_option("--episode", o->episode,
+                    "Episode index within the seed, 0 to 2^64-1 (default: " + shown(o->episode) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(0, UINT64_MAX));
     sub->add_flag("--primitive", o->primitive,
                   "Trace every primitive step (rover_sim_step), with the investigate and leave macro logic visible");
     add_format_option(sub, o->format, {"table", "json"});

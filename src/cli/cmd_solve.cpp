@@ -13,15 +13,32 @@ namespace rover_cli {
 
 namespace {
 
+// The solver's defaults (rover_solver_options_init()), the action set as its name.
+rover_solver_options solver_defaults() {
+    rover_solver_options o;
+    check(rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION), "cannot read the solver defaults");
+    return o;
+}
+
+const char *actions_name(int actions) { return actions == ROVER_SOLVER_MACRO ? "macro" : "primitive"; }
+
 struct SolveOptions {
+    SolveOptions() {
+        const rover_solver_options d = solver_defaults();
+        actions = actions_name(d.actions);
+        time_step = d.time_step;
+        battery_step = d.battery_step;
+        threads = d.threads;
+        memory_mb = d.memory_limit / 1000000u;
+    }
     std::string params;
-    std::string actions = "primitive";
-    std::string time_step = "0.03125";
-    std::string battery_step = "0.1";
-    std::string threads = "0";
-    std::string episodes = "100000";
-    std::string seed = "1";
-    std::string memory = "2000";
+    std::string actions;
+    double time_step = 0.0;
+    double battery_step = 0.0;
+    std::uint32_t threads = 0;
+    std::uint64_t episodes = kDefaultEpisodes;
+    std::uint64_t seed = kDefaultSeed;
+    std::uint64_t memory_mb = 0;
     std::string out;
     std::string export_path;
     std::string format = "table";
@@ -36,19 +53,14 @@ int progress_cb(double fraction, void *) {
 
 int run_solve(const SolveOptions &o) {
     const std::string &actions = o.actions;
-    if (actions != "macro" && actions != "primitive") {
-        throw UsageError("--actions: '" + actions + "' is not one of macro, primitive");
-    }
-    const double inf = HUGE_VAL;
-    rover_solver_options opts = ROVER_SOLVER_OPTIONS_INIT;
+    rover_solver_options opts = solver_defaults();
     opts.actions = actions == "macro" ? ROVER_SOLVER_MACRO : ROVER_SOLVER_PRIMITIVE;
-    opts.time_step = parse_real("--time-step", o.time_step, 0.0, inf, true, false);
-    opts.battery_step = parse_real("--battery-step", o.battery_step, 0.0, inf, true, false);
-    opts.threads = parse_threads(o.threads);
-    const std::uint64_t episodes = parse_episodes(o.episodes);
-    const std::uint64_t seed = parse_seed(o.seed);
-    opts.memory_limit = parse_uint("--memory-limit", o.memory, 1, 1000000) * 1000000ull;
-    const std::string format = parse_format(o.format, {"table", "json"});
+    opts.time_step = o.time_step;
+    opts.battery_step = o.battery_step;
+    opts.threads = o.threads;
+    const std::uint64_t episodes = o.episodes, seed = o.seed;
+    opts.memory_limit = o.memory_mb * 1000000ull;
+    const std::string &format = o.format;
     Model model = load_model(o.params);
 
     rover_solver *raw = nullptr;
@@ -119,14 +131,23 @@ int run_solve(const SolveOptions &o) {
 void register_solve(CLI::App &app, Action &action) {
     auto o = std::make_shared<SolveOptions>();
     CLI::App *sub = app.add_subcommand("solve", "Solve the full model on a grid: certified upper bound, greedy policy, lower bound");
-    sub->add_option("--actions", o->actions, "Action set: macro|primitive (default: primitive)")->type_name("SET");
-    sub->add_option("--time-step", o->time_step, "Time cell width in hours, positive (default: 0.03125)")->type_name("H");
-    sub->add_option("--battery-step", o->battery_step, "Battery cell width in Ah, positive (default: 0.1)")->type_name("A");
+    sub->add_option("--actions", o->actions, "Action set: macro|primitive (default: " + o->actions + ")")
+        ->type_name("SET")
+        ->check(OneOf({"macro", "primitive"}));
+    sub->add_option("--time-step", o->time_step, "Time cell width in hours, positive (default: " + shown(o->time_step) + ")")
+        ->type_name("H")
+        ->transform(RealNumber(0.0, HUGE_VAL, true, false));
+    sub->add_option("--battery-step", o->battery_step,
+                    "Battery cell width in Ah, positive (default: " + shown(o->battery_step) + ")")
+        ->type_name("A")
+        ->transform(RealNumber(0.0, HUGE_VAL, true, false));
     add_threads_option(sub, o->threads);
     add_episodes_option(sub, o->episodes, "Episodes simulated for the lower bound");
     add_seed_option(sub, o->seed, " of the lower bound's episodes");
-    sub->add_option("--memory-limit", o->memory, "Refuse a grid whose estimate exceeds this many MB (default: 2000)")
-        ->type_name("MB");
+    sub->add_option("--memory-limit", o->memory_mb,
+                    "Refuse a grid whose estimate exceeds this many MB (default: " + shown(o->memory_mb) + ")")
+        ->type_name("MB")
+        ->transform(WholeNumber(1, 1000000));
     sub->add_option("--out", o->out, "Save the greedy policy to FILE (a solver-policy file)")
         ->type_name("FILE")
         ->check(NonEmptyFile);

@@ -19,7 +19,7 @@ namespace {
 struct SweepOptions {
     std::string spec;
     std::string out;
-    std::string threads = "0";
+    std::uint32_t threads = library_evaluate_defaults().threads;
     bool force = false;
     std::string status;
     std::string plot;
@@ -66,7 +66,7 @@ int run_sweep(const SweepOptions &o) {
     }
     if (!o.plot.empty()) return run_plot(o.plot);
     if (o.out.empty()) throw UsageError("--out DIR is required with SPEC");
-    const std::uint32_t threads = parse_threads(o.threads);
+    const std::uint32_t threads = o.threads;
     try {
         rover_sweep::Spec spec = rover_sweep::load_spec(o.spec);
         rover_sweep::ResultDir dir(o.out);
@@ -105,8 +105,9 @@ void register_sweep(CLI::App &app, Action &action) {
         ->check(NonEmptyFile);
     sub->add_option("--threads", o->threads,
                     "Cells run at once, 0 to " + std::to_string(ROVER_MAX_THREADS) +
-                        "; 0 = one per core (default: 0). Results do not depend on it")
-        ->type_name("N");
+                        "; 0 = one per core (default: " + std::to_string(o->threads) + "). Results do not depend on it")
+        ->type_name("N")
+        ->transform(WholeNumber(0, ROVER_MAX_THREADS));
     sub->add_flag("--force", o->force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
     sub->add_option("--status", o->status, "Print done/total of a result folder and exit")
         ->type_name("DIR")

@@ -11,6 +11,8 @@
 #include <CLI/CLI.hpp>
 
 #include "common.hpp"
+#include "options.hpp"
+#include "output.hpp"
 
 namespace rover_cli {
 
@@ -30,30 +32,18 @@ void register_solve(CLI::App &app, Action &action);
 void register_calibrate(CLI::App &app, Action &action);
 #endif
 
-// --- options shared by several subcommands (text as given; parsed later) ---
-
-CLI::Option *add_params_option(CLI::App *sub, std::string &target);
-CLI::Option *add_seed_option(CLI::App *sub, std::string &target, const std::string &extra = "");
-CLI::Option *add_episodes_option(CLI::App *sub, std::string &target, const std::string &what);
-CLI::Option *add_threads_option(CLI::App *sub, std::string &target);
-CLI::Option *add_format_option(CLI::App *sub, std::string &target, const std::vector<std::string> &allowed);
-CLI::Option *add_allow_mismatch_flag(CLI::App *sub, bool &target);
-
-// Refuses an empty file name.
-extern const CLI::Validator NonEmptyFile;
-
-std::uint64_t parse_seed(const std::string &text);
-std::uint64_t parse_episodes(const std::string &text, std::uint64_t min = 1);
-
 // --- learning, shared by learn and reproduce -------------------------------
 
+// The learner's settings; alpha, epsilon and initial_q default to the
+// library's (rover_learner_options_init(): the paper's), the episode count
+// and the seed to the command's (the library has no episode count).
 struct LearnSettings {
     std::uint64_t episodes = 1000000;
-    double alpha = 0.01;
-    double epsilon = 0.3;
-    double initial_q = 0.0;
+    double alpha = library_learner_defaults().alpha;
+    double epsilon = library_learner_defaults().epsilon;
+    double initial_q = library_learner_defaults().initial_q;
     std::uint32_t time_bins = 6;
-    std::uint64_t seed = 1;
+    std::uint64_t seed = kDefaultSeed;
     // The other factors of the abstraction (rover_abstraction_create); 1: not binned.
     std::uint32_t battery_bins = 1, storage_bins = 1, difficulty_bins = 1;
 };

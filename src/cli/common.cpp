@@ -87,22 +87,18 @@ void check(int rc, const std::string &what) {
 
 // --- parsing ----------------------------------------------------------------
 
-std::uint64_t parse_uint(const std::string &option, const std::string &text, std::uint64_t lo, std::uint64_t hi) {
+std::string uint_problem(const std::string &text, std::uint64_t lo, std::uint64_t hi, std::uint64_t &value) {
     const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    auto malformed = [&]() -> UsageError {
-        return UsageError(option + ": " + quoted(text) + " is not a whole number (expected one in " + range + ")");
-    };
-    auto out_of_range = [&]() -> UsageError {
-        return UsageError(option + ": " + name(text) + " is outside the allowed range " + range);
-    };
+    const std::string malformed = quoted(text) + " is not a whole number (expected one in " + range + ")";
+    const std::string out_of_range = name(text) + " is outside the allowed range " + range;
     std::size_t i = 0;
-    if (text.empty()) throw malformed();
+    if (text.empty()) return malformed;
     if (text[0] == '-') {
         // A negative whole number is well formed but out of range.
         std::size_t j = 1;
         while (j < text.size() && text[j] >= '0' && text[j] <= '9') ++j;
-        if (j > 1 && j == text.size()) throw out_of_range();
-        throw malformed();
+        if (j > 1 && j == text.size()) return out_of_range;
+        return malformed;
     }
     bool overflow = false;
     std::uint64_t v = 0;
@@ -113,68 +109,86 @@ std::uint64_t parse_uint(const std::string &option, const std::string &text, std
         if (v > (max - d) / 10) overflow = true;
         else v = v * 10 + d;
     }
-    if (digits == 0) throw malformed();
+    if (digits == 0) return malformed;
     if (i < text.size()) {
-        if (text[i] != 'e' && text[i] != 'E') throw malformed();
+        if (text[i] != 'e' && text[i] != 'E') return malformed;
         ++i;
         std::size_t exp_digits = 0;
         std::uint64_t e = 0;
         for (; i < text.size() && text[i] >= '0' && text[i] <= '9'; ++i, ++exp_digits) {
             if (e < 1000) e = e * 10 + static_cast<unsigned>(text[i] - '0');
         }
-        if (exp_digits == 0 || i < text.size()) throw malformed();
+        if (exp_digits == 0 || i < text.size()) return malformed;
         for (std::uint64_t k = 0; k < e && v != 0 && !overflow; ++k) {
             if (v > max / 10) overflow = true;
             else v *= 10;
         }
     }
-    if (overflow || v < lo || v > hi) throw out_of_range();
-    return v;
+    if (overflow || v < lo || v > hi) return out_of_range;
+    value = v;
+    return std::string();
 }
 
-std::int64_t parse_int(const std::string &option, const std::string &text, std::int64_t lo, std::int64_t hi) {
+std::string int_problem(const std::string &text, std::int64_t lo, std::int64_t hi, std::int64_t &value) {
     const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     std::size_t i = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
-    if (i == text.size()) throw UsageError(option + ": " + quoted(text) + " is not a whole number (expected one in " + range + ")");
+    if (i == text.size()) return quoted(text) + " is not a whole number (expected one in " + range + ")";
     for (std::size_t j = i; j < text.size(); ++j) {
         if (text[j] < '0' || text[j] > '9') {
-            throw UsageError(option + ": " + quoted(text) + " is not a whole number (expected one in " + range + ")");
+            return quoted(text) + " is not a whole number (expected one in " + range + ")";
         }
     }
     errno = 0;
     long long v = std::strtoll(text.c_str(), nullptr, 10);
-    if (errno == ERANGE || v < lo || v > hi) throw UsageError(option + ": " + name(text) + " is outside the allowed range " + range);
+    if (errno == ERANGE || v < lo || v > hi) return name(text) + " is outside the allowed range " + range;
+    value = v;
+    return std::string();
+}
+
+std::string real_problem(const std::string &text, double lo, double hi, bool lo_open, bool hi_open, double &value) {
+    auto fmt = [](double x) { return strf("%.17g", x); };
+    std::string range;
+    if (!(std::isinf(lo) && std::isinf(hi))) {
+        range = std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+    }
+    const std::string expected = range.empty() ? "" : " (expected one in " + range + ")";
+    if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return quoted(text) + " is not a number" + expected;
+    char *end = nullptr;
+    errno = 0;
+    double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0') return quoted(text) + " is not a number" + expected;
+    // ERANGE also reports an underflow (1e-320 reads as a subnormal, 1e-400
+    // as 0): the value is then exact enough and checked against the range;
+    // only an overflow (HUGE_VAL) is "not finite".
+    if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) == HUGE_VAL)) {
+        return name(text) + " is not a finite number" + expected;
+    }
+    bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok) return name(text) + " is outside the allowed range " + range;
+    value = v;
+    return std::string();
+}
+
+std::uint64_t parse_uint(const std::string &option, const std::string &text, std::uint64_t lo, std::uint64_t hi) {
+    std::uint64_t v = 0;
+    const std::string problem = uint_problem(text, lo, hi, v);
+    if (!problem.empty()) throw UsageError(option + ": " + problem);
+    return v;
+}
+
+std::int64_t parse_int(const std::string &option, const std::string &text, std::int64_t lo, std::int64_t hi) {
+    std::int64_t v = 0;
+    const std::string problem = int_problem(text, lo, hi, v);
+    if (!problem.empty()) throw UsageError(option + ": " + problem);
     return v;
 }
 
 double parse_real(const std::string &option, const std::string &text, double lo, double hi, bool lo_open,
                   bool hi_open) {
-    auto fmt = [](double x) { return strf("%.17g", x); };
-    std::string range;
-    if (std::isinf(lo) && std::isinf(hi)) range = "";
-    else range = std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
-    if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) {
-        throw UsageError(option + ": " + quoted(text) + " is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
-    }
-    char *end = nullptr;
-    errno = 0;
-    double v = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0') {
-        throw UsageError(option + ": " + quoted(text) + " is not a number" + (range.empty() ? "" : " (expected one in " + range + ")"));
-    }
-    // ERANGE also reports an underflow (1e-320 reads as a subnormal, 1e-400
-    // as 0): the value is then exact enough and checked against the range;
-    // only an overflow (HUGE_VAL) is "not finite".
-    if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) == HUGE_VAL)) {
-        throw UsageError(option + ": " + name(text) + " is not a finite number" + (range.empty() ? "" : " (expected one in " + range + ")"));
-    }
-    bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-    if (!ok) throw UsageError(option + ": " + name(text) + " is outside the allowed range " + range);
+    double v = 0.0;
+    const std::string problem = real_problem(text, lo, hi, lo_open, hi_open, v);
+    if (!problem.empty()) throw UsageError(option + ": " + problem);
     return v;
-}
-
-std::uint32_t parse_threads(const std::string &text) {
-    return static_cast<std::uint32_t>(parse_uint("--threads", text, 0, ROVER_MAX_THREADS));
 }
 
 std::vector<std::string> split_list(const std::string &text) {
@@ -186,15 +200,6 @@ std::vector<std::string> split_list(const std::string &text) {
         if (end == std::string::npos) return out;
         start = end + 1;
     }
-}
-
-std::string parse_format(const std::string &text, const std::vector<std::string> &allowed) {
-    std::string list;
-    for (const auto &a : allowed) {
-        if (a == text) return text;
-        list += (list.empty() ? "" : ", ") + a;
-    }
-    throw UsageError("--format: " + quoted(text) + " is not one of " + list);
 }
 
 // --- handles ----------------------------------------------------------------

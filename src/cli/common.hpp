@@ -54,28 +54,29 @@ void check_writable(const std::string &option, const std::string &path);
 // Throws RuntimeError("<what>: <rover_last_error()>") when rc is not ROVER_OK.
 void check(int rc, const std::string &what);
 
-// --- strict option parsing (all throw UsageError naming the option) -------
+// --- strict number parsing ----------------------------------------------
 
+// The checks behind the typed options (options.hpp) and the list items some
+// options hold: each returns an empty string and sets `value`, or returns
+// the problem (without the option's name) and leaves `value` alone.
 // A whole number in [lo, hi]: decimal digits, optionally with a decimal
 // exponent ("1e6"). Anything else ("-5", "1.5", "12x", "") is malformed.
-std::uint64_t parse_uint(const std::string &option, const std::string &text, std::uint64_t lo, std::uint64_t hi);
-
+std::string uint_problem(const std::string &text, std::uint64_t lo, std::uint64_t hi, std::uint64_t &value);
 // A signed whole number in [lo, hi].
-std::int64_t parse_int(const std::string &option, const std::string &text, std::int64_t lo, std::int64_t hi);
-
+std::string int_problem(const std::string &text, std::int64_t lo, std::int64_t hi, std::int64_t &value);
 // A finite real number in the given interval; open ends excluded.
+std::string real_problem(const std::string &text, double lo, double hi, bool lo_open, bool hi_open, double &value);
+
+// The same, throwing UsageError("<option>: <problem>"): for the items of a
+// list option (--abstraction, --room-thresholds).
+std::uint64_t parse_uint(const std::string &option, const std::string &text, std::uint64_t lo, std::uint64_t hi);
+std::int64_t parse_int(const std::string &option, const std::string &text, std::int64_t lo, std::int64_t hi);
 double parse_real(const std::string &option, const std::string &text, double lo, double hi, bool lo_open = false,
                   bool hi_open = false);
-
-// --threads: 0 (one per core) .. ROVER_MAX_THREADS.
-std::uint32_t parse_threads(const std::string &text);
 
 // The comma-separated items of a list option, empty items included (so that
 // a caller can refuse "1,,2" or a trailing comma).
 std::vector<std::string> split_list(const std::string &text);
-
-// --format: one of the allowed names.
-std::string parse_format(const std::string &text, const std::vector<std::string> &allowed);
 
 // --- RAII handles ---------------------------------------------------------
 

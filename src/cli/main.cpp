@@ -4,58 +4,10 @@
 #include <cstring>
 #include <iostream>
 #include <new>
-#include <regex>
-#include <sstream>
 
 #include "commands.hpp"
 
 namespace rover_cli {
-
-const CLI::Validator NonEmptyFile(
-    [](std::string &s) { return s.empty() ? std::string("expected a file name, got an empty string") : std::string(); },
-    "", "non-empty file name");
-
-CLI::Option *add_params_option(CLI::App *sub, std::string &target) {
-    return sub->add_option("--params", target, "Model parameter file (JSON); default: the built-in defaults")
-        ->type_name("FILE")
-        ->check(NonEmptyFile);
-}
-
-CLI::Option *add_seed_option(CLI::App *sub, std::string &target, const std::string &extra) {
-    return sub->add_option("--seed", target, "Random seed, 0 to 2^64-1 (default: " + target + ")" + extra)
-        ->type_name("N");
-}
-
-CLI::Option *add_episodes_option(CLI::App *sub, std::string &target, const std::string &what) {
-    return sub->add_option("--episodes", target, what + " (default: " + target + ")")->type_name("N");
-}
-
-CLI::Option *add_threads_option(CLI::App *sub, std::string &target) {
-    return sub->add_option("--threads", target,
-                           "Evaluation threads, 0 to " + std::to_string(ROVER_MAX_THREADS) +
-                               "; 0 = one per core (default: 0). Results do not depend on it")
-        ->type_name("N");
-}
-
-CLI::Option *add_format_option(CLI::App *sub, std::string &target, const std::vector<std::string> &allowed) {
-    std::string list;
-    for (const auto &a : allowed) list += (list.empty() ? "" : "|") + a;
-    return sub->add_option("--format", target, "Output format: " + list + " (default: " + target + ")")
-        ->type_name("FMT");
-}
-
-CLI::Option *add_allow_mismatch_flag(CLI::App *sub, bool &target) {
-    return sub->add_flag("--allow-model-mismatch", target,
-                         "Accept a policy file made for a model with another fingerprint (prints a warning)");
-}
-
-std::uint64_t parse_seed(const std::string &text) {
-    return parse_uint("--seed", text, 0, UINT64_MAX);
-}
-
-std::uint64_t parse_episodes(const std::string &text, std::uint64_t min) {
-    return parse_uint("--episodes", text, min, ROVER_MAX_EPISODES);
-}
 
 namespace {
 
@@ -75,25 +27,29 @@ std::string selected_path(const CLI::App *app) {
     return path;
 }
 
-// CLI11's failure message, made to fit the one-line contract.
-std::string failure_formatter(const CLI::App *app, const CLI::Error &e) {
+// The one line of a parse error. Two of CLI11's errors get plainer words,
+// found from the exception's type and the parser's state (the words left
+// over, the option given more than once); every other error keeps CLI11's
+// own message, which names the option ("--b is required", "--episodes: 1
+// required N missing", a validator's "--episodes: ..." message).
+std::string parse_error_line(const CLI::App *app, const CLI::ParseError &e) {
     std::string msg = e.what();
-    // CLI11's wordings, made plainer.
-    std::smatch m;
-    if (std::regex_match(msg, m, std::regex("(\\S+): 1 required (\\S+) missing"))) {
-        msg = m[1].str() + ": a value (" + m[2].str() + ") is missing";
-    } else if (std::regex_match(msg, m, std::regex("(\\S+): At Most 1 required but received \\d+"))) {
-        msg = m[1].str() + ": given more than once";
-    } else if (std::regex_match(msg, m, std::regex("The following arguments? (was|were) not expected: (.*)"))) {
-        msg = "unknown option or unexpected argument: " + m[2].str();
+    const CLI::App *leaf = app;
+    while (!leaf->get_subcommands().empty()) leaf = leaf->get_subcommands().front();
+    if (dynamic_cast<const CLI::ExtrasError *>(&e) != nullptr) {
+        std::string words;
+        for (const std::string &w : app->remaining(true)) words += (words.empty() ? "" : " ") + w;
+        if (!words.empty()) msg = "unknown option or unexpected argument: " + words;
+    } else if (dynamic_cast<const CLI::ArgumentMismatch *>(&e) != nullptr) {
+        for (const CLI::Option *opt : leaf->get_options()) {
+            if (opt->get_items_expected_max() == 1 && opt->count() > 1) {
+                msg = opt->get_name() + ": given more than once";
+                break;
+            }
+        }
     }
-    std::string sub = selected_path(app);
-    std::string line = (sub.empty() ? "" : sub + ": ") + msg + " (see 'rover-mdp " + (sub.empty() ? "" : sub + " ") +
-                       "--help')";
-    for (char &c : line) {
-        if (c == '\n') c = ' ';
-    }
-    return "rover-mdp: error: " + line + "\n";
+    const std::string sub = selected_path(app);
+    return (sub.empty() ? "" : sub + ": ") + msg + " (see 'rover-mdp " + (sub.empty() ? "" : sub + " ") + "--help')";
 }
 
 bool is_subcommand(const CLI::App &app, const std::string &name) {
@@ -135,7 +91,6 @@ int run(int argc, char **argv) {
                  "rover-mdp");
     app.set_version_flag("--version", [] { return std::string("rover-mdp ") + rover_version_string(); },
                          "Print the library version and exit");
-    app.failure_message(failure_formatter);
     app.require_subcommand(1);
     app.footer("Documentation: " ROVER_CLI_DOCDIR " (package rover-mdp-doc), docs/ in the source tree;\n"
                "'rover-mdp SUBCOMMAND --help' for a subcommand's options.");
@@ -168,18 +123,8 @@ int run(int argc, char **argv) {
             if (!std::cout) throw RuntimeError("cannot write to standard output");
             return kExitOk;
         }
-        std::ostringstream err;
-        app.exit(e, std::cout, err);
-        std::string text = err.str();
-        if (text.empty()) text = failure_formatter(&app, e);
-        // CLI11 quotes the offending argument: escape it, line by line.
-        std::size_t start = 0;
-        while (start < text.size()) {
-            std::size_t end = text.find('\n', start);
-            if (end == std::string::npos) end = text.size();
-            std::fputs((sanitized(text.substr(start, end - start)) + "\n").c_str(), stderr);
-            start = end + 1;
-        }
+        // print_error() escapes the words CLI11 quotes and keeps one line.
+        print_error(parse_error_line(&app, e));
         return kExitUsage;
     }
     if (!action) throw UsageError("no subcommand given (see 'rover-mdp --help')");

@@ -179,6 +179,12 @@ def group_success():
 
 
 def group_json():
+    # a whole number is decimal ("010" is ten) and may have an exponent; a real keeps every bit
+    a = ok_json("evaluate", "--threshold", "3", "--episodes", "1e3", "--seed", "010")
+    b = ok_json("evaluate", "--threshold", "3", "--episodes", "1000", "--seed", "10")
+    check(a == b and a.get("seed") == 10 and a.get("episodes") == 1000, f"'1e3' / '010' read differently: {a} {b}")
+    c = ok_json("compare", "--a", "threshold:3", "--b", "threshold:4", "--confidence", "0.1234567890123456789")
+    check(c.get("ci", {}).get("confidence") == 0.1234567890123456789, f"--confidence lost bits: {c.get('ci')}")
     t = ok_json("thresholds", "--episodes", "2000", "--seed", "7")
     keys(t, ["episodes", "seed", "results", "best_threshold"], "thresholds json")
     check(t.get("episodes") == 2000 and t.get("seed") == 7, f"thresholds json: episodes/seed {t.get('episodes')}/{t.get('seed')}")
@@ -352,7 +358,13 @@ def group_errors():
         fails(2, ["thresholds", "--episodes", bad], "--episodes")
     fails(2, ["thresholds", "--episodes=-5"], "--episodes")
     fails(2, ["thresholds", "--episodes"], "--episodes")
-    fails(2, ["thresholds", "--episodes", "5", "--episodes", "6"], "--episodes")
+    fails(2, ["thresholds", "--episodes", "5", "--episodes", "6"], "--episodes", "more than once")
+    fails(2, ["thresholds", "extra", "more"], "unexpected argument: extra more")
+    # typed options: CLI11's own readings (octal "010", hexadecimal "0x3", "1_000") are not ours
+    for bad in ("0x3", "0b1", "1_0", " 3", "3 "):
+        fails(2, ["evaluate", "--threshold", bad], "--threshold")
+    fails(2, ["solve", "--actions", "frob"], "--actions", "macro, primitive")
+    fails(2, ["sweep", "--threads", "300"], "--threads")
     fails(2, ["thresholds", "--threads", "100000"], "--threads")
     fails(2, ["thresholds", "--threads", "257"], "--threads")
     fails(2, ["thresholds", "--threads", "-1"], "--threads")
