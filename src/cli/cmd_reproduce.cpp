@@ -438,15 +438,16 @@ int run_reproduce(const ReproduceOptions &o) {
         };
         outf("default grid %g h x %g Ah; %llu episodes per mean; %% of the primitive upper bound\n", optimum.time_step,
              optimum.battery_step, ull(kPreciseEpisodes));
-        outf("%-42s %8s %7s %7s  %s\n", "policy", "mean", "se", "%", "seed");
+        Table table({{"policy", "", "%-42s"}, {"mean", "", "%8.2f"}, {"se", "", "%7.3f"}, {"%", "", "%7s"}, {"seed", "", "%u"}});
         const auto row = [&](const std::string &label, const rover_summary &s, std::uint64_t sd) {
-            outf("%-42s %8.2f %7.3f %7s  %llu\n", label.c_str(), s.mean, s.se, pct(s.mean).c_str(), ull(sd));
+            table.row({label, s.mean, s.se, pct(s.mean), sd});
         };
         row(strf("best threshold policy (threshold %d)", best_precise), best_summary,
             seed + kThresholdPreciseOffset + static_cast<std::uint64_t>(best_precise));
         row(strf("learned policy (learning seed %llu)", ull(first.seed)), first.precise, seed + kLearnedPreciseOffset);
         row("macro optimum, lower bound (greedy policy)", optimum.macro.lower, optimum.macro.seed);
         row("primitive optimum, lower bound", optimum.primitive.lower, optimum.primitive.seed);
+        out(table.text());
         outf("upper bounds: macro %.3f (%s), primitive %.3f (%s); solves %.1f s + %.1f s\n", optimum.macro.upper,
              pct(optimum.macro.upper).c_str(), optimum.primitive.upper, pct(optimum.primitive.upper).c_str(),
              optimum.macro.seconds, optimum.primitive.seconds);

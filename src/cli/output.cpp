@@ -121,8 +121,10 @@ std::string Table::text(const std::string &separator) const {
     bool first = true;
     for (const Column &c : columns_) {
         if (!shown(c.show, kText)) continue;
-        line += (first ? "" : separator) +
-                strf("%*s", conversion_width(c.conversion), (c.header.empty() ? c.key : c.header).c_str());
+        // A left-aligned column ("%-20s") gets a left-aligned header.
+        const bool left = c.conversion.size() > 1 && c.conversion[1] == '-';
+        line += (first ? "" : separator) + strf(left ? "%-*s" : "%*s", conversion_width(c.conversion),
+                                                (c.header.empty() ? c.key : c.header).c_str());
         first = false;
     }
     s = line + "\n";

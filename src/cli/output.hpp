@@ -68,8 +68,9 @@ public:
     ojson json() const;
     // A header line of keys, then one line per row.
     std::string csv() const;
-    // A header line (each header right-aligned to its column's width, as
-    // printf pads), then the rows; columns separated by `separator`.
+    // A header line (each header aligned to its column's width as printf
+    // pads: right, or left for a "%-..." conversion), then the rows; columns
+    // separated by `separator`.
     std::string text(const std::string &separator = "  ") const;
 
 private:
