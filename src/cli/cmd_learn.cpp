@@ -196,21 +196,21 @@ int run_learn(const LearnOptions &o) {
     check(rover_learner_state_count(learner.get(), &states), "cannot read the learner");
 
     if (format == "json") {
-        ojson j;
-        j["out"] = name(o.out);
-        j["episodes"] = s.episodes;
-        j["seed"] = s.seed;
-        j["alpha"] = s.alpha;
-        j["epsilon"] = s.epsilon;
-        j["initial_q"] = s.initial_q;
-        j["time_bins"] = s.time_bins;
-        j["battery_bins"] = s.battery_bins;
-        j["storage_bins"] = s.storage_bins;
-        j["difficulty_bins"] = s.difficulty_bins;
-        j["states"] = states;
-        j["model_fingerprint"] = model_fingerprint_hex(model.get());
-        j["thresholds_per_time_bin"] = th;
-        out_json(j);
+        Record r;
+        r.add("out", name(o.out))
+            .add("episodes", s.episodes)
+            .add("seed", s.seed)
+            .add("alpha", s.alpha)
+            .add("epsilon", s.epsilon)
+            .add("initial_q", s.initial_q)
+            .add("time_bins", s.time_bins)
+            .add("battery_bins", s.battery_bins)
+            .add("storage_bins", s.storage_bins)
+            .add("difficulty_bins", s.difficulty_bins)
+            .add("states", states)
+            .add("model_fingerprint", model_fingerprint_hex(model.get()))
+            .add_json("thresholds_per_time_bin", th);
+        out_json(r.json());
     } else {
         outf("learned %llu episodes (seed %llu, alpha %g, epsilon %g, initial Q %g)\n",
              static_cast<unsigned long long>(s.episodes), static_cast<unsigned long long>(s.seed), s.alpha, s.epsilon,

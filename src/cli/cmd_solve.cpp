@@ -89,25 +89,30 @@ int run_solve(const SolveOptions &o) {
     }
     const double gap = upper - lower.mean;
     if (format == "json") {
-        ojson j;
-        j["actions"] = actions;
-        j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
-        j["model_fingerprint"] = model_fingerprint_hex(model.get());
-        j["grid"] = {{"time_step", opts.time_step}, {"battery_step", opts.battery_step}, {"time_cells", dims[0]},
-                     {"battery_cells", dims[1]}, {"storage_levels", dims[2]}};
-        j["upper"] = upper;
         ojson lo = summary_json(lower);
         lo["episodes"] = lower.episodes;
         lo["seed"] = seed;
-        j["lower"] = lo;
-        j["gap"] = gap;
-        j["gap_fraction"] = upper > 0 ? gap / upper : 0.0;
-        j["seconds"] = seconds;
-        j["memory_bytes"] = memory;
-        j["threads"] = opts.threads;
-        j["out"] = o.out.empty() ? ojson(nullptr) : ojson(o.out);
-        j["export"] = o.export_path.empty() ? ojson(nullptr) : ojson(o.export_path);
-        out_json(j);
+        Record r;
+        r.add("actions", actions)
+            .add("params", o.params.empty() ? Cell() : Cell(o.params))
+            .add("model_fingerprint", model_fingerprint_hex(model.get()))
+            .add_json("grid", Record()
+                                  .add("time_step", opts.time_step)
+                                  .add("battery_step", opts.battery_step)
+                                  .add("time_cells", dims[0])
+                                  .add("battery_cells", dims[1])
+                                  .add("storage_levels", dims[2])
+                                  .json())
+            .add("upper", upper)
+            .add_json("lower", lo)
+            .add("gap", gap)
+            .add("gap_fraction", upper > 0 ? gap / upper : 0.0)
+            .add("seconds", seconds)
+            .add("memory_bytes", memory)
+            .add("threads", opts.threads)
+            .add("out", o.out.empty() ? Cell() : Cell(o.out))
+            .add("export", o.export_path.empty() ? Cell() : Cell(o.export_path));
+        out_json(r.json());
     } else {
         outf("Solver of the %s action set on the %s (fingerprint %s)\n",
              actions == "macro" ? "macro (leave/investigate on arrival)" : "primitive (four actions)",
