@@ -329,17 +329,6 @@ void flush_stdout() {
 
 // Names are escaped where they are put in (name()); replace is the last line
 // so that a missed one can never turn finished work into a type_error.
-void out_json(const ojson &j) { out(j.dump(2, ' ', false, ojson::error_handler_t::replace) + "\n"); }
-
-ojson summary_json(const rover_summary &s) {
-    ojson j;
-    j["episodes"] = s.episodes;
-    j["mean"] = s.mean;
-    j["sd"] = s.sd;
-    j["se"] = s.se;
-    return j;
-}
-
 std::string join(const std::vector<int> &v, const char *sep) {
     std::string s;
     for (std::size_t i = 0; i < v.size(); ++i) {

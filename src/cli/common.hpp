@@ -142,12 +142,6 @@ void outf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string strf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 void flush_stdout();  // throws RuntimeError if standard output could not be written
 
-// Pretty JSON on standard output, two-space indent, trailing newline.
-void out_json(const ojson &j);
-
-// Summary statistics as a JSON object {"mean", "sd", "se"} (plus episodes/seed when asked).
-ojson summary_json(const rover_summary &s);
-
 // Joins integers with a separator.
 std::string join(const std::vector<int> &v, const char *sep = " ");
 

@@ -31,6 +31,17 @@ bool shown(unsigned show, unsigned where) { return (show & where) != 0; }
 
 }  // namespace
 
+void out_json(const ojson &j) { out(j.dump(2, ' ', false, ojson::error_handler_t::replace) + "\n"); }
+
+ojson summary_json(const rover_summary &s) {
+    ojson j;
+    j["episodes"] = s.episodes;
+    j["mean"] = s.mean;
+    j["sd"] = s.sd;
+    j["se"] = s.se;
+    return j;
+}
+
 std::string csv_field(const std::string &s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string q = "\"";

@@ -100,6 +100,14 @@ private:
     std::vector<Field> fields_;
 };
 
+// Pretty JSON on standard output, two-space indent, trailing newline; bytes
+// that are not UTF-8 replaced (names are escaped before they get here).
+// Every JSON output of the command ends here.
+void out_json(const ojson &j);
+
+// Summary statistics as a JSON object {"episodes", "mean", "sd", "se"}.
+ojson summary_json(const rover_summary &s);
+
 // A CSV field, quoted when it holds a comma, a quote or a newline.
 std::string csv_field(const std::string &s);
 
