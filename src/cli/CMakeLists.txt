@@ -13,7 +13,9 @@ set(ROVER_CLI_SOURCES
   cmd_sweep.cpp
   cmd_solve.cpp
   cmd_experiment.cpp
-  cmd_experiment_variants.cpp)
+  cmd_experiment_variants.cpp
+  output.cpp
+  options.cpp)
 
 # `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cpp)

@@ -22,19 +22,19 @@ struct ExperimentOptions {
     std::string params;
     std::string learners = "mc,mc-every,q,sarsa";
     std::string actions = "both";
-    std::string seeds = "5";
-    std::string seed = "1";
-    std::string episodes = "1000000";
-    std::string first = "1000";
-    std::string per_decade = "2";
-    std::string eval_episodes = "10000";
-    std::string final_episodes = "100000";
-    std::string eval_seed = "1000003";
-    std::string time_bins = "6";
-    std::string alpha = "0.01";
-    std::string epsilon = "0.3";
-    std::string lambda = "0.8";
-    std::string threads = "0";
+    std::uint64_t seeds = 5;
+    std::uint64_t seed = kDefaultSeed;
+    std::uint64_t episodes = 1000000;
+    std::uint64_t first = 1000;
+    std::uint64_t per_decade = 2;
+    std::uint64_t eval_episodes = 10000;
+    std::uint64_t final_episodes = 100000;
+    std::uint64_t eval_seed = 1000003;
+    std::uint64_t time_bins = 6;
+    double alpha = library_learner_defaults().alpha;
+    double epsilon = library_learner_defaults().epsilon;
+    double lambda = 0.8;
+    std::uint32_t threads = 0;
     std::string format = "table";
 };
 
@@ -195,21 +195,19 @@ int run_experiment(const ExperimentOptions &o) {
     Plan plan{};
     plan.model = model.get();
     plan.arms = parse_arms(o.learners, o.actions);
-    plan.seeds = parse_uint("--seeds", o.seeds, 1, 10000);
-    plan.seed = parse_seed(o.seed);
-    const std::uint64_t episodes = parse_episodes(o.episodes);
-    const std::uint64_t first = parse_uint("--first", o.first, 1, ROVER_MAX_EPISODES);
-    const std::uint64_t per_decade = parse_uint("--per-decade", o.per_decade, 1, 100);
-    plan.points = checkpoints(std::min(first, episodes), episodes, per_decade);
-    plan.eval_episodes = parse_uint("--eval-episodes", o.eval_episodes, 1, ROVER_MAX_EPISODES);
-    plan.final_episodes = parse_uint("--final-episodes", o.final_episodes, 2, ROVER_MAX_EPISODES);
-    plan.eval_seed = parse_seed(o.eval_seed);
-    plan.time_bins = static_cast<std::uint32_t>(parse_uint("--time-bins", o.time_bins, 1, ROVER_MAX_BINS));
-    plan.alpha = parse_real("--alpha", o.alpha, 0.0, 1.0, true, false);
-    plan.epsilon = parse_real("--epsilon", o.epsilon, 0.0, 1.0);
-    plan.lambda = parse_real("--lambda", o.lambda, 0.0, 1.0);
-    const std::uint32_t threads = parse_threads(o.threads);
-    const std::string format = parse_format(o.format, {"table", "json"});
+    plan.seeds = o.seeds;
+    plan.seed = o.seed;
+    const std::uint64_t episodes = o.episodes;
+    plan.points = checkpoints(std::min(o.first, episodes), episodes, o.per_decade);
+    plan.eval_episodes = o.eval_episodes;
+    plan.final_episodes = o.final_episodes;
+    plan.eval_seed = o.eval_seed;
+    plan.time_bins = static_cast<std::uint32_t>(o.time_bins);
+    plan.alpha = o.alpha;
+    plan.epsilon = o.epsilon;
+    plan.lambda = o.lambda;
+    const std::uint32_t threads = o.threads;
+    const std::string &format = o.format;
 
     // The optimum's bracket for each action set in the experiment, at the solver's default grid.
     struct Bound {
@@ -356,26 +354,45 @@ void register_experiment_learners(CLI::App &experiment, Action &action) {
         ->type_name("LIST");
     sub->add_option("--actions", o->actions, "Action sets: macro, primitive or both (default: " + o->actions + ")")
         ->type_name("SET");
-    sub->add_option("--seeds", o->seeds, "Learning runs per learner, seeds SEED..SEED+K-1 (default: " + o->seeds + ")")
-        ->type_name("K");
+    sub->add_option("--seeds", o->seeds, "Learning runs per learner, seeds SEED..SEED+K-1, 1 to 10000 (default: " +
+                                             shown(o->seeds) + ")")
+        ->type_name("K")
+        ->transform(WholeNumber(1, 10000));
     add_seed_option(sub, o->seed, "; the first learning seed");
-    add_episodes_option(sub, o->episodes, "Learning episodes of each run (default: " + o->episodes + ")");
-    sub->add_option("--first", o->first, "First checkpoint, in episodes (default: " + o->first + ")")->type_name("N");
-    sub->add_option("--per-decade", o->per_decade, "Checkpoints per factor of 10 (default: " + o->per_decade + ")")
-        ->type_name("N");
+    add_episodes_option(sub, o->episodes, "Learning episodes of each run");
+    sub->add_option("--first", o->first, "First checkpoint, in episodes (default: " + shown(o->first) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(1, ROVER_MAX_EPISODES));
+    sub->add_option("--per-decade", o->per_decade,
+                    "Checkpoints per factor of 10, 1 to 100 (default: " + shown(o->per_decade) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(1, 100));
     sub->add_option("--eval-episodes", o->eval_episodes,
-                    "Evaluation episodes at each checkpoint (default: " + o->eval_episodes + ")")
-        ->type_name("N");
+                    "Evaluation episodes at each checkpoint (default: " + shown(o->eval_episodes) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(1, ROVER_MAX_EPISODES));
     sub->add_option("--final-episodes", o->final_episodes,
-                    "Evaluation episodes of the final policies and of the solver's (default: " + o->final_episodes + ")")
-        ->type_name("N");
-    sub->add_option("--eval-seed", o->eval_seed, "Seed of every evaluation: common random numbers (default: " + o->eval_seed + ")")
-        ->type_name("S");
-    sub->add_option("--time-bins", o->time_bins, "Time bins of the abstraction (x 10 importance; default: " + o->time_bins + ")")
-        ->type_name("N");
-    sub->add_option("--alpha", o->alpha, "Learning rate (default: " + o->alpha + ")")->type_name("X");
-    sub->add_option("--epsilon", o->epsilon, "Exploration probability (default: " + o->epsilon + ")")->type_name("X");
-    sub->add_option("--lambda", o->lambda, "Trace decay of sarsa (default: " + o->lambda + ")")->type_name("X");
+                    "Evaluation episodes of the final policies and of the solver's (default: " +
+                        shown(o->final_episodes) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(2, ROVER_MAX_EPISODES));
+    sub->add_option("--eval-seed", o->eval_seed,
+                    "Seed of every evaluation: common random numbers (default: " + shown(o->eval_seed) + ")")
+        ->type_name("S")
+        ->transform(WholeNumber(0, UINT64_MAX));
+    sub->add_option("--time-bins", o->time_bins,
+                    "Time bins of the abstraction (x 10 importance; default: " + shown(o->time_bins) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(1, ROVER_MAX_BINS));
+    sub->add_option("--alpha", o->alpha, "Learning rate, in (0, 1] (default: " + shown(o->alpha) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0, true, false));
+    sub->add_option("--epsilon", o->epsilon, "Exploration probability, in [0, 1] (default: " + shown(o->epsilon) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0));
+    sub->add_option("--lambda", o->lambda, "Trace decay of sarsa, in [0, 1] (default: " + shown(o->lambda) + ")")
+        ->type_name("X")
+        ->transform(RealNumber(0.0, 1.0));
     add_threads_option(sub, o->threads);
     add_format_option(sub, o->format, {"table", "json"});
     sub->callback([o, &action] { action = [o] { return run_experiment(*o); }; });

@@ -17,13 +17,16 @@ namespace {
 
 struct VariantsOptions {
     std::string params;
-    std::string candidates = "1,2,4";
-    std::string episodes = "100000";
-    std::string learn_episodes = "1000000";
-    std::string seed = "1";
-    std::string threads = "0";
-    std::string time_step = "0.015625";
-    std::string battery_step = "0.05";
+    std::string candidates = "1,2,4";  // a list: checked item by item (an empty item is an error)
+    std::vector<int> ks;               // --candidates, read while the command line is parsed
+    std::uint64_t episodes = kDefaultEpisodes;
+    std::uint64_t learn_episodes = 1000000;
+    std::uint64_t seed = kDefaultSeed;
+    std::uint32_t threads = 0;
+    // The experiment's solver grid, finer than the solver's default
+    // (docs/variants.md states it).
+    double time_step = 0.015625;
+    double battery_step = 0.05;
     bool no_solver = false;
     std::string format = "table";
 };
@@ -153,18 +156,14 @@ std::string bounds_text(const ojson &d) {
 }
 
 int run_variants(const VariantsOptions &o) {
-    std::vector<int> ks;
-    for (const std::string &w : split_list(o.candidates)) {
-        ks.push_back(static_cast<int>(parse_uint("--candidates", w, 1, ROVER_MAX_CANDIDATES)));
-    }
-    if (ks.empty()) throw UsageError("--candidates: give at least one number of candidate sites");
-    const std::uint64_t episodes = parse_episodes(o.episodes);
-    const std::uint64_t learn_episodes = parse_episodes(o.learn_episodes);
-    const std::uint64_t seed = parse_seed(o.seed);
-    const std::uint32_t threads = parse_threads(o.threads);
-    const double time_step = parse_real("--time-step", o.time_step, 0.0, HUGE_VAL, true, false);
-    const double battery_step = parse_real("--battery-step", o.battery_step, 0.0, HUGE_VAL, true, false);
-    const std::string format = parse_format(o.format, {"table", "json"});
+    const std::vector<int> &ks = o.ks;
+    const std::uint64_t episodes = o.episodes;
+    const std::uint64_t learn_episodes = o.learn_episodes;
+    const std::uint64_t seed = o.seed;
+    const std::uint32_t threads = o.threads;
+    const double time_step = o.time_step;
+    const double battery_step = o.battery_step;
+    const std::string &format = o.format;
     Model base = load_model(o.params);  // refuses a bad file before any work
 
     std::vector<Cell> cells;
@@ -270,19 +269,37 @@ void register_experiment_variants(CLI::App &experiment, Action &action) {
     auto o = std::make_shared<VariantsOptions>();
     CLI::App *sub = experiment.add_subcommand(
         "variants", "The value of choice and of information: candidate sites K x difficulty observed/hidden");
-    sub->add_option("--candidates", o->candidates, "Numbers of candidate sites, comma-separated, 1 to 8 (default: 1,2,4)")
+    sub->add_option("--candidates", o->candidates,
+                    "Numbers of candidate sites, comma-separated, 1 to " + std::to_string(ROVER_MAX_CANDIDATES) +
+                        " (default: " + o->candidates + ")")
         ->type_name("LIST");
     add_episodes_option(sub, o->episodes, "Evaluation episodes per policy and threshold");
-    sub->add_option("--learn-episodes", o->learn_episodes, "Learning episodes of the MC learner (default: 1000000)")
-        ->type_name("N");
+    sub->add_option("--learn-episodes", o->learn_episodes,
+                    "Learning episodes of the MC learner (default: " + shown(o->learn_episodes) + ")")
+        ->type_name("N")
+        ->transform(WholeNumber(1, ROVER_MAX_EPISODES));
     add_seed_option(sub, o->seed, "; evaluations use seed + 1000003");
     add_threads_option(sub, o->threads);
-    sub->add_option("--time-step", o->time_step, "Solver time cell in hours (default: 0.015625)")->type_name("H");
-    sub->add_option("--battery-step", o->battery_step, "Solver battery cell in Ah (default: 0.05)")->type_name("A");
+    sub->add_option("--time-step", o->time_step, "Solver time cell in hours (default: " + shown(o->time_step) + ")")
+        ->type_name("H")
+        ->transform(RealNumber(0.0, HUGE_VAL, true, false));
+    sub->add_option("--battery-step", o->battery_step,
+                    "Solver battery cell in Ah (default: " + shown(o->battery_step) + ")")
+        ->type_name("A")
+        ->transform(RealNumber(0.0, HUGE_VAL, true, false));
     sub->add_flag("--no-solver", o->no_solver, "Do not run the solver on the base model");
     add_params_option(sub, o->params);
     add_format_option(sub, o->format, {"table", "json"});
-    sub->callback([o, &action] { action = [o] { return run_variants(*o); }; });
+    sub->callback([o, &action] {
+        o->ks.clear();
+        for (const std::string &item : split_list(o->candidates)) {
+            std::uint64_t k = 0;
+            const std::string problem = uint_problem(item, 1, ROVER_MAX_CANDIDATES, k);
+            if (!problem.empty()) throw CLI::ValidationError("--candidates", problem);
+            o->ks.push_back(static_cast<int>(k));
+        }
+        action = [o] { return run_variants(*o); };
+    });
 }
 
 }  // namespace rover_cli

@@ -179,6 +179,12 @@ def group_success():
 
 
 def group_json():
+    # a whole number is decimal ("010" is ten) and may have an exponent; a real keeps every bit
+    a = ok_json("evaluate", "--threshold", "3", "--episodes", "1e3", "--seed", "010")
+    b = ok_json("evaluate", "--threshold", "3", "--episodes", "1000", "--seed", "10")
+    check(a == b and a.get("seed") == 10 and a.get("episodes") == 1000, f"'1e3' / '010' read differently: {a} {b}")
+    c = ok_json("compare", "--a", "threshold:3", "--b", "threshold:4", "--confidence", "0.1234567890123456789")
+    check(c.get("ci", {}).get("confidence") == 0.1234567890123456789, f"--confidence lost bits: {c.get('ci')}")
     t = ok_json("thresholds", "--episodes", "2000", "--seed", "7")
     keys(t, ["episodes", "seed", "results", "best_threshold"], "thresholds json")
     check(t.get("episodes") == 2000 and t.get("seed") == 7, f"thresholds json: episodes/seed {t.get('episodes')}/{t.get('seed')}")
@@ -352,7 +358,13 @@ def group_errors():
         fails(2, ["thresholds", "--episodes", bad], "--episodes")
     fails(2, ["thresholds", "--episodes=-5"], "--episodes")
     fails(2, ["thresholds", "--episodes"], "--episodes")
-    fails(2, ["thresholds", "--episodes", "5", "--episodes", "6"], "--episodes")
+    fails(2, ["thresholds", "--episodes", "5", "--episodes", "6"], "--episodes", "more than once")
+    fails(2, ["thresholds", "extra", "more"], "unexpected argument: extra more")
+    # typed options: CLI11's own readings (octal "010", hexadecimal "0x3", "1_000") are not ours
+    for bad in ("0x3", "0b1", "1_0", " 3", "3 "):
+        fails(2, ["evaluate", "--threshold", bad], "--threshold")
+    fails(2, ["solve", "--actions", "frob"], "--actions", "macro, primitive")
+    fails(2, ["sweep", "--threads", "300"], "--threads")
     fails(2, ["thresholds", "--threads", "100000"], "--threads")
     fails(2, ["thresholds", "--threads", "257"], "--threads")
     fails(2, ["thresholds", "--threads", "-1"], "--threads")
@@ -516,9 +528,33 @@ def group_reproduce():
         p = ok_json("policy", "show", path)
         check(len(res) == 2 and p.get("thresholds_per_time_bin") == res[1]["thresholds_per_time_bin"],
               "reproduce: thresholds per time bin differ from learn + policy show")
+    # against the optimum: the figures are those of the other parts and of solve (seeds S+5000, S+6000)
+    opt = j.get("optimum", {})
+    keys(opt, ["available", "grid", "episodes", "best_threshold", "learned", "macro", "primitive"], "reproduce optimum")
+    if opt.get("available") and len(rows) == 10:
+        bp = th["best_threshold_precise"]
+        check(opt["best_threshold"].get("threshold") == bp and opt["best_threshold"].get("mean") == rows[bp]["precise"]["mean"],
+              "reproduce optimum: best threshold is not the precise column's best")
+        check(opt["learned"].get("mean") == j["learned"]["precise"]["mean"], "reproduce optimum: learned figure differs")
+        ref = opt["primitive"].get("upper", 0)
+        for part, seed in (("macro", 5 + 5000), ("primitive", 5 + 6000)):
+            b = opt[part]
+            keys(b, ["lower", "upper", "upper_fraction_of_primitive_upper", "seconds"], f"reproduce optimum {part}")
+            summary_ok(b.get("lower", {}), f"reproduce optimum {part} lower")
+            check(b["lower"].get("seed") == seed, f"reproduce optimum {part}: seed {b['lower'].get('seed')}, expected {seed}")
+            check(is_num(b.get("upper")) and b["lower"].get("mean", 1e9) <= b["upper"],
+                  f"reproduce optimum {part}: lower above upper: {b}")
+            check(abs(b["lower"].get("fraction_of_primitive_upper", -1) - b["lower"]["mean"] / ref) < 1e-12,
+                  f"reproduce optimum {part}: fraction is not mean / primitive upper")
+        s = ok_json("solve", "--actions", "macro", "--episodes", "100000", "--seed", str(5 + 5000))
+        check(s.get("upper") == opt["macro"]["upper"] and s.get("lower", {}).get("mean") == opt["macro"]["lower"]["mean"],
+              "reproduce optimum: macro bracket differs from solve --actions macro --seed S+5000")
+    else:
+        check(False, f"reproduce optimum not available: {opt}")
     # the table output, and the verdict as its last line
     out = ok("reproduce")
     check("Table 2" in out and "verdict: learned policy" in out.splitlines()[-1], "reproduce table: no Table 2 or verdict")
+    check("Against the optimum" in out and "primitive optimum, lower bound" in out, "reproduce table: no optimum section")
 
 
 def group_solve():

@@ -108,12 +108,22 @@ PARAMETER_NAMES = (
 )
 
 
+# The parameters added after release 1.1, with their defaults from
+# docs/model.md: a written parameter file leaves them out when they are at
+# their default (docs/formats.md, "Written form").
+LATER_PARAMETER_DEFAULTS = {
+    "candidate_sites": 1, "candidate_importance_correlation": 0.0, "hidden_difficulty": 0,
+    "difficulty_indication_accuracy": 0.6,
+}
+
+
 def load_params(path):
     """Reads a parameter file as written by rover_model_to_json().
 
-    The file must name every parameter this reference knows: the reference
-    has no defaults of its own, so that it can never silently run a model
-    other than the library's.
+    The file must name every parameter of release 1.1 this reference knows:
+    the reference has no defaults of its own for those, so that it can never
+    silently run a model other than the library's. A later parameter that
+    is absent takes its documented default, as in the library.
     """
     with open(path, "r", encoding="utf-8") as f:
         doc = json.load(f)
@@ -122,6 +132,8 @@ def load_params(path):
     if doc.get("version", 1) != 1:
         raise ValueError(f"{path}: version {doc.get('version')} is not 1")
     params = {k: v for k, v in doc.items() if k not in ("format", "version")}
+    for k, v in LATER_PARAMETER_DEFAULTS.items():
+        params.setdefault(k, v)
     missing = [n for n in PARAMETER_NAMES if n not in params]
     unknown = [n for n in params if n not in PARAMETER_NAMES]
     if missing or unknown:
