@@ -217,16 +217,19 @@ int run_params_show(const ParamsShowOptions &o) {
     }
     outf("%s (fingerprint %s)\n", o.file.empty() ? "built-in defaults" : quoted(o.file).c_str(),
          model_fingerprint_hex(model.get()).c_str());
-    outf("%-36s %14s  %-5s %s\n", "parameter", "value", "unit", "allowed range");
+    Table table({{"parameter", "", "%-36s"},
+                 {"value", "", "%14.6g"},
+                 {"unit", "", "%-5s", kAll, "  "},
+                 {"range", "allowed range", "%s"}});
     const std::size_t n = rover_model_param_count();
     for (std::size_t i = 0; i < n; ++i) {
         const char *name = nullptr, *unit = nullptr;
         double lo = 0, hi = 0;
         int integer = 0;
         check(rover_model_param_info(i, &name, &unit, &lo, &hi, &integer), "cannot describe a parameter");
-        outf("%-36s %14.6g  %-5s [%g, %g]%s\n", name, model_param(model.get(), name), unit, lo, hi,
-             integer ? " integer" : "");
+        table.row({name, model_param(model.get(), name), unit, strf("[%g, %g]%s", lo, hi, integer ? " integer" : "")});
     }
+    out(table.text(" "));
     return kExitOk;
 }
 

@@ -29,6 +29,8 @@ std::string with_length(const std::string &conversion, const char *length) {
 
 bool shown(unsigned show, unsigned where) { return (show & where) != 0; }
 
+const std::string &gap(const Column &c, const std::string &separator) { return c.gap.empty() ? separator : c.gap; }
+
 }  // namespace
 
 void out_json(const ojson &j) { out(j.dump(2, ' ', false, ojson::error_handler_t::replace) + "\n"); }
@@ -127,24 +129,24 @@ std::string Table::csv() const {
     return s;
 }
 
-std::string Table::text(const std::string &separator) const {
+std::string Table::text(const std::string &separator, bool header) const {
     std::string s, line;
     bool first = true;
     for (const Column &c : columns_) {
         if (!shown(c.show, kText)) continue;
         // A left-aligned column ("%-20s") gets a left-aligned header.
         const bool left = c.conversion.size() > 1 && c.conversion[1] == '-';
-        line += (first ? "" : separator) + strf(left ? "%-*s" : "%*s", conversion_width(c.conversion),
+        line += (first ? "" : gap(c, separator)) + strf(left ? "%-*s" : "%*s", conversion_width(c.conversion),
                                                 (c.header.empty() ? c.key : c.header).c_str());
         first = false;
     }
-    s = line + "\n";
+    s = header ? line + "\n" : "";
     for (std::size_t r = 0; r < rows_.size(); ++r) {
         line.clear();
         first = true;
         for (std::size_t c = 0; c < columns_.size(); ++c) {
             if (!shown(columns_[c].show, kText)) continue;
-            line += (first ? "" : separator) + rows_[r][c].text(columns_[c].conversion);
+            line += (first ? "" : gap(columns_[c], separator)) + rows_[r][c].text(columns_[c].conversion);
             first = false;
         }
         s += line + notes_[r] + "\n";

@@ -55,6 +55,9 @@ struct Column {
     std::string header;      // header of the text table (empty: the key)
     std::string conversion;  // printf conversion of the text table, as Cell::text()
     unsigned show = kAll;
+    // Text before this column in the text table (empty: the table's
+    // separator), for layouts whose gaps are not all the same.
+    std::string gap = "";
 };
 
 // Rows of values under named columns.
@@ -70,8 +73,9 @@ public:
     std::string csv() const;
     // A header line (each header aligned to its column's width as printf
     // pads: right, or left for a "%-..." conversion), then the rows; columns
-    // separated by `separator`.
-    std::string text(const std::string &separator = "  ") const;
+    // separated by `separator`. Without `header`, the rows only: for a
+    // heading that spans several lines, which the command prints itself.
+    std::string text(const std::string &separator = "  ", bool header = true) const;
 
 private:
     std::vector<Column> columns_;
