@@ -159,30 +159,39 @@ int run_policy_show(const PolicyShowOptions &o) {
              static_cast<unsigned long long>(episodes), alpha, epsilon);
     }
     outf("I = investigate, . = leave; time bin 0 is the start of the day\n");
+    std::vector<Column> grid_columns{{"time_bin", "time bin", "%-8u"}, {"elapsed", "elapsed (h)", "%-15s"}};
+    for (int i = 0; i < ROVER_IMPORTANCE_LEVELS; ++i) {
+        grid_columns.push_back({std::to_string(i), "", "%s", kAll, i == 0 ? "  " : ""});
+    }
+    grid_columns.push_back({"threshold", "", "%d", kAll, "   "});
     bool irregular = false;
     for (uint32_t b = 0; b < B; ++b) {
         for (uint32_t s = 0; s < S; ++s) {
             for (uint32_t d = 0; d < D; ++d) {
                 out("\n");
                 if (B > 1 || S > 1 || D > 1) outf("battery bin %u, storage bin %u, difficulty bin %u\n", b, s, d);
+                // The heading spans two lines (the importance axis over its
+                // columns), so the grid prints it and the table its rows.
                 outf("%-8s %-15s  importance %-10s %s\n", "time bin", "elapsed (h)", "", "threshold");
                 outf("%-8s %-15s ", "", "");
                 for (int i = 0; i < ROVER_IMPORTANCE_LEVELS; ++i) outf(" %d", i);
                 out("\n");
+                Table grid(grid_columns);
                 for (uint32_t t = 0; t < T; ++t) {
-                    std::string range = strf("%.3g-%.3g", day * t / T, day * (t + 1) / T);
-                    outf("%-8u %-15s ", t, range.c_str());
+                    std::vector<Cell> cells{t, strf("%.3g-%.3g", day * t / T, day * (t + 1) / T)};
                     int lowest = ROVER_IMPORTANCE_LEVELS;
                     bool monotone = true;
                     for (int i = 0; i < ROVER_IMPORTANCE_LEVELS; ++i) {
                         bool inv = table[index(t, b, s, d, i)] == ROVER_CHOICE_INVESTIGATE;
                         if (inv && lowest == ROVER_IMPORTANCE_LEVELS) lowest = i;
                         if (!inv && lowest != ROVER_IMPORTANCE_LEVELS) monotone = false;
-                        outf(" %c", inv ? 'I' : '.');
+                        cells.emplace_back(inv ? "I" : ".");
                     }
-                    outf("   %d%s\n", lowest, monotone ? "" : " *");
+                    cells.emplace_back(lowest);
+                    grid.row(std::move(cells), monotone ? "" : " *");
                     if (!monotone) irregular = true;
                 }
+                out(grid.text(" ", false));
             }
         }
     }
