@@ -387,12 +387,20 @@ int run_reproduce(const ReproduceOptions &o) {
                          centre(strf("%llu episodes", ull(kPreciseEpisodes)), 26);
     while (!groups.empty() && groups.back() == ' ') groups.pop_back();
     out(groups + "\n");
-    outf("threshold  %8s %8s   %8s %8s   %8s %8s %8s\n", "mean", "sd", "mean", "sd", "mean", "sd", "se");
+    Table table2({{"threshold", "", "%9d"},
+                  {"paper_mean", "mean", "%8.1f", kAll, "  "},
+                  {"paper_sd", "sd", "%8.1f"},
+                  {"mean_500", "mean", "%8.1f", kAll, "   "},
+                  {"sd_500", "sd", "%8.1f"},
+                  {"mean", "", "%8.2f", kAll, "   "},
+                  {"sd", "", "%8.2f"},
+                  {"se", "", "%8.3f"}});
     for (int k = 0; k <= 9; ++k) {
         const std::size_t uk = static_cast<std::size_t>(k);
-        outf("%9d  %8.1f %8.1f   %8.1f %8.1f   %8.2f %8.2f %8.3f\n", k, kPaperMean[k], kPaperSd[k], t500[uk].mean,
-             t500[uk].sd, tprecise[uk].mean, tprecise[uk].sd, tprecise[uk].se);
+        table2.row({k, kPaperMean[k], kPaperSd[k], t500[uk].mean, t500[uk].sd, tprecise[uk].mean, tprecise[uk].sd,
+                    tprecise[uk].se});
     }
+    out(table2.text(" "));
     outf("best       %8d %8s   %8d %8s   %8d\n\n", kPaperBestThreshold, "", best500, "", best_precise);
 
     outf("Monte Carlo learning: %llu episodes, alpha %g, epsilon %g, %u time bins x %d importance = %u abstract states\n",
