@@ -425,11 +425,15 @@ int run_reproduce(const ReproduceOptions &o) {
              ull(nseeds), best_precise, ull(kPreciseEpisodes));
         int w = 4;
         for (const SeedResult &r : results) w = std::max(w, static_cast<int>(std::to_string(r.seed).size()));
-        outf("%*s  %12s  %11s  %9s  %s\n", w, "seed", "learned mean", "difference", "p (500)", "thresholds per time bin");
+        Table seeds({{"seed", "", strf("%%%du", w)},
+                     {"learned_mean", "learned mean", "%12.2f"},
+                     {"difference", "", "%+11.2f"},
+                     {"p_500", "p (500)", "%9.3g"},
+                     {"thresholds", "thresholds per time bin", "%s"}});
         for (const SeedResult &r : results) {
-            outf("%*llu  %12.2f  %+11.2f  %9.3g  %s\n", w, ull(r.seed), r.precise.mean, r.difference, r.test500.p_value,
-                 join(r.thresholds).c_str());
+            seeds.row({ull(r.seed), r.precise.mean, r.difference, r.test500.p_value, join(r.thresholds)});
         }
+        out(seeds.text());
         outf("median difference %+.2f, min %+.2f; p < 0.05 in %zu of %llu seeds (%.0f%%), with the learned policy "
              "better in %zu of them\n",
              median(diffs), *std::min_element(diffs.begin(), diffs.end()), p_below, ull(nseeds),
