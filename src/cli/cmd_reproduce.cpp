@@ -387,12 +387,20 @@ int run_reproduce(const ReproduceOptions &o) {
                          centre(strf("%llu episodes", ull(kPreciseEpisodes)), 26);
     while (!groups.empty() && groups.back() == ' ') groups.pop_back();
     out(groups + "\n");
-    outf("threshold  %8s %8s   %8s %8s   %8s %8s %8s\n", "mean", "sd", "mean", "sd", "mean", "sd", "se");
+    Table table2({{"threshold", "", "%9d"},
+                  {"paper_mean", "mean", "%8.1f", kAll, "  "},
+                  {"paper_sd", "sd", "%8.1f"},
+                  {"mean_500", "mean", "%8.1f", kAll, "   "},
+                  {"sd_500", "sd", "%8.1f"},
+                  {"mean", "", "%8.2f", kAll, "   "},
+                  {"sd", "", "%8.2f"},
+                  {"se", "", "%8.3f"}});
     for (int k = 0; k <= 9; ++k) {
         const std::size_t uk = static_cast<std::size_t>(k);
-        outf("%9d  %8.1f %8.1f   %8.1f %8.1f   %8.2f %8.2f %8.3f\n", k, kPaperMean[k], kPaperSd[k], t500[uk].mean,
-             t500[uk].sd, tprecise[uk].mean, tprecise[uk].sd, tprecise[uk].se);
+        table2.row({k, kPaperMean[k], kPaperSd[k], t500[uk].mean, t500[uk].sd, tprecise[uk].mean, tprecise[uk].sd,
+                    tprecise[uk].se});
     }
+    out(table2.text(" "));
     outf("best       %8d %8s   %8d %8s   %8d\n\n", kPaperBestThreshold, "", best500, "", best_precise);
 
     outf("Monte Carlo learning: %llu episodes, alpha %g, epsilon %g, %u time bins x %d importance = %u abstract states\n",
@@ -417,11 +425,15 @@ int run_reproduce(const ReproduceOptions &o) {
              ull(nseeds), best_precise, ull(kPreciseEpisodes));
         int w = 4;
         for (const SeedResult &r : results) w = std::max(w, static_cast<int>(std::to_string(r.seed).size()));
-        outf("%*s  %12s  %11s  %9s  %s\n", w, "seed", "learned mean", "difference", "p (500)", "thresholds per time bin");
+        Table seeds({{"seed", "", strf("%%%du", w)},
+                     {"learned_mean", "learned mean", "%12.2f"},
+                     {"difference", "", "%+11.2f"},
+                     {"p_500", "p (500)", "%9.3g"},
+                     {"thresholds", "thresholds per time bin", "%s"}});
         for (const SeedResult &r : results) {
-            outf("%*llu  %12.2f  %+11.2f  %9.3g  %s\n", w, ull(r.seed), r.precise.mean, r.difference, r.test500.p_value,
-                 join(r.thresholds).c_str());
+            seeds.row({ull(r.seed), r.precise.mean, r.difference, r.test500.p_value, join(r.thresholds)});
         }
+        out(seeds.text());
         outf("median difference %+.2f, min %+.2f; p < 0.05 in %zu of %llu seeds (%.0f%%), with the learned policy "
              "better in %zu of them\n",
              median(diffs), *std::min_element(diffs.begin(), diffs.end()), p_below, ull(nseeds),
