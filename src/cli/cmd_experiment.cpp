@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace rover_cli {
 
@@ -327,7 +328,12 @@ int run_experiment(const ExperimentOptions &o) {
         out(line + "\n");
     }
     out("\nfinal: mean over seeds of each greedy policy's mean on the final episodes\n");
-    outf("%-20s %10s %8s %10s %10s %10s\n", "learner", "mean", "se", "% upper", "vs mc", "p (Welch)");
+    Table final({{"learner", "", "%-20s"},
+                 {"mean", "", "%10.3f", kAll, " "},
+                 {"se", "", "%8.3f", kAll, " "},
+                 {"% upper", "", "%10s", kAll, " "},
+                 {"vs mc", "", "%10s", kAll, " "},
+                 {"p (Welch)", "", "%10s", kAll, " "}});
     for (const ojson &j : js) {
         const ojson &f = j["final"];
         std::string vs = "", p = "";
@@ -335,9 +341,10 @@ int run_experiment(const ExperimentOptions &o) {
             vs = strf("%+.2f", j["vs_mc"]["difference"].get<double>());
             p = strf("%.3g", j["vs_mc"]["p"].get<double>());
         }
-        outf("%-20s %10.3f %8.3f %9.2f%% %10s %10s\n", j["name"].get<std::string>().c_str(), f["mean"].get<double>(),
-             f["se"].get<double>(), f["percent_of_upper"].get<double>(), vs.c_str(), p.c_str());
+        final.row({j["name"].get<std::string>(), f["mean"].get<double>(), f["se"].get<double>(),
+                   strf("%.2f%%", f["percent_of_upper"].get<double>()), vs, p});
     }
+    out(final.text());
     out("(% upper: of the solver's upper bound of the learner's own action set)\n");
     return kExitOk;
 }

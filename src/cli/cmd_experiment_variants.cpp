@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace rover_cli {
 
@@ -232,7 +233,15 @@ int run_variants(const VariantsOptions &o) {
          o.params.empty() ? "built-in defaults" : ("'" + o.params + "'").c_str(), model_fingerprint_hex(base.get()).c_str(),
          static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(seed + kFreshSeedOffset),
          static_cast<unsigned long long>(learn_episodes));
-    outf("\n  K  difficulty   best threshold (se)    MC learner (se)        solver bracket\n");
+    out("\n");
+    Table table({{"K", "", "%3d"},
+                 {"difficulty", "", "%-10s", kAll, "  "},
+                 {"threshold", "best", "%-4s", kAll, "  "},
+                 {"threshold_mean", "mean", "%8.2f", kAll, " "},
+                 {"threshold_se", "se", "%6.2f", kAll, " "},
+                 {"learner_mean", "MC learner", "%10.2f", kAll, "   "},
+                 {"learner_se", "se", "%6.2f", kAll, " "},
+                 {"solver bracket", "", "%-s", kAll, "    "}});
     for (const Cell &c : cells) {
         std::string solver = "(solver: base model only)";
         if (c.solved) solver = strf("[%.2f (%.2f), %.2f]", c.lower.mean, c.lower.se, c.upper);
@@ -240,9 +249,10 @@ int run_variants(const VariantsOptions &o) {
             solver = strf("[%.2f, %.2f] (found; observed upper)", best_found(c).mean, upper_of(c, cells));
         }
         if (o.no_solver && c.k == 1 && !c.hidden) solver = "(--no-solver)";
-        outf("%3d  %-10s  k=%d %8.2f (%.2f)   %8.2f (%.2f)        %s\n", c.k, c.hidden ? "hidden" : "observed",
-             c.best_threshold, c.threshold.mean, c.threshold.se, c.learner.mean, c.learner.se, solver.c_str());
+        table.row({c.k, c.hidden ? "hidden" : "observed", strf("k=%d", c.best_threshold), c.threshold.mean,
+                   c.threshold.se, c.learner.mean, c.learner.se, solver});
     }
+    out(table.text());
     outf("\nvalue of choice (best policy found with K candidates minus with %d):\n", ks.front());
     for (int k : ks) {
         if (k == ks.front()) continue;
