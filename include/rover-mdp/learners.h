@@ -72,6 +72,29 @@ ROVER_API int rover_learner_algorithm_name(int algorithm, const char **out);
  */
 ROVER_API int rover_learner_algorithm_parse(const char *name, int *out);
 
+/**
+ * @brief Warm start: the constrained-to-relaxed transfer the paper proposes
+ *        (learn with the macro, then continue over the primitive actions).
+ *
+ * Sets the Q table of @p learner, a primitive-action learner that has not
+ * learned yet, from the macro-action learner @p from. For every abstract
+ * state i, with L = Q_from[i][leave], I = Q_from[i][investigate] and
+ * m = min(L, I), and every local state (pictures p, spectrometer g):
+ * Q[x][leave] = L, Q[x][picture] = I if p < 2 else m,
+ * Q[x][spectrometer] = I if g = 0 else m, Q[x][wait] = m, with
+ * x = (i * 3 + p) * 2 + g (docs/learners.md, "Warm start"). The visit counts
+ * stay zero, the episode count at 0, the settings and seed as they are;
+ * @p from is not changed.
+ *
+ * @param learner The primitive-action learner to set (episode count 0).
+ * @param from The macro-action learner to copy from.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (a null handle, @p learner
+ *         not primitive or already learning, @p from not macro);
+ *         ROVER_E_MISMATCH (other models or other abstractions). On failure
+ *         @p learner is unchanged.
+ */
+ROVER_API int rover_learner_warm_start(rover_learner *learner, const rover_learner *from);
+
 #ifdef __cplusplus
 }
 #endif

@@ -327,6 +327,14 @@ int rover_learner_algorithm_name(int algorithm, const char **out) {
     });
 }
 
+int rover_learner_warm_start(rover_learner *learner, const rover_learner *from) {
+    return guard(__func__, [&] {
+        Learner &l = learner_of(learner);
+        const Learner &f = *require(from, "from").learner;
+        l.warm_start(f);
+    });
+}
+
 int rover_learner_algorithm_parse(const char *name, int *out) {
     return guard(__func__, [&] {
         require(name, "name");

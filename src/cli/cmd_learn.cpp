@@ -2,12 +2,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <exception>
 #include <memory>
 #include <mutex>
 #include <new>
 #include <system_error>
 #include <thread>
+
+#include <signal.h>
 
 #include "commands.hpp"
 #define ROVER_MDP_EXPERIMENTAL
@@ -61,7 +64,10 @@ unsigned worker_count(std::uint32_t threads) {
     return hw == 0 ? 1u : hw;
 }
 
-Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index) {
+namespace {
+
+// A new learner with the settings applied, before any episode.
+Learner create_learner(const rover_model *model, const LearnSettings &s) {
     rover_abstraction *a = nullptr;
     check(rover_abstraction_create(&a, model, s.time_bins, s.battery_bins, s.storage_bins, s.difficulty_bins),
           "cannot create the abstraction");
@@ -82,6 +88,13 @@ Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *p
     check(rover_learner_set(learner.get(), "alpha", s.alpha), "cannot set alpha");
     check(rover_learner_set(learner.get(), "epsilon", s.epsilon), "cannot set epsilon");
     check(rover_learner_set(learner.get(), "initial_q", s.initial_q), "cannot set initial_q");
+    return learner;
+}
+
+}  // namespace
+
+Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index) {
+    Learner learner = create_learner(model, s);
     ProgressSlot slot{progress, index};
     if (progress && stderr_is_tty()) {
         std::uint64_t every = std::max<std::uint64_t>(s.episodes / 100, 1000);
@@ -145,7 +158,149 @@ struct LearnOptions {
     std::string format = "table";
     std::string algorithm = "mc";
     std::string actions = "macro";
+    std::uint64_t checkpoint_every = 0;  // 0: no checkpoints, signals not caught
+    std::string resume;                  // a learner file to continue
+    std::string warm_start;              // a macro learner file to start a primitive learner from
 };
+
+// --- checkpoints and signals (docs/cli.md, "learn") -------------------------
+
+// Set by the handler, read at each episode boundary by the progress
+// callback: the handler does nothing else (async-signal-safe).
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+// Catches SIGINT and SIGTERM while it lives. SA_RESETHAND: a second signal
+// kills the command at once (the files are written atomically, so a
+// checkpoint already written stays whole).
+class StopSignals {
+public:
+    explicit StopSignals(bool active) : active_(active) {
+        if (!active_) return;
+        g_stop_signal = 0;
+        struct sigaction sa {};
+        sa.sa_handler = on_stop_signal;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESETHAND;
+        sigaction(SIGINT, &sa, &old_int_);
+        sigaction(SIGTERM, &sa, &old_term_);
+    }
+    ~StopSignals() {
+        if (!active_) return;
+        sigaction(SIGINT, &old_int_, nullptr);
+        sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    StopSignals(const StopSignals &) = delete;
+    StopSignals &operator=(const StopSignals &) = delete;
+
+private:
+    bool active_;
+    struct sigaction old_int_ {}, old_term_ {};
+};
+
+struct DriveProgress {
+    bool show = false;
+    std::uint64_t print_every = 1;
+    std::uint64_t target = 0;
+    double sum = 0.0;
+    std::uint64_t since = 0;
+};
+
+// Called after every episode when signals are caught, so that a stop is
+// seen at the next episode boundary; prints on a terminal only.
+int on_drive_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) noexcept try {
+    if (g_stop_signal != 0) return 1;
+    auto *p = static_cast<DriveProgress *>(user_data);
+    p->sum += mean_return;
+    ++p->since;
+    if (p->show && (episodes_done % p->print_every == 0 || episodes_done == p->target)) {
+        progress_line(strf("learning: %llu / %llu episodes (%.0f%%), recent mean return %.1f",
+                           static_cast<unsigned long long>(episodes_done), static_cast<unsigned long long>(p->target),
+                           p->target ? 100.0 * static_cast<double>(episodes_done) / static_cast<double>(p->target) : 100.0,
+                           p->sum / static_cast<double>(p->since)));
+        p->sum = 0.0;
+        p->since = 0;
+    }
+    return 0;
+} catch (...) {
+    return 0;
+}
+
+std::uint64_t episodes_of(const rover_learner *l) {
+    std::uint64_t n = 0;
+    check(rover_learner_episodes(l, &n), "cannot read the learner");
+    return n;
+}
+
+void save(const rover_learner *l, const std::string &out) {
+    check(rover_learner_save(l, out.c_str()), "cannot save the learner to " + quoted(out));
+}
+
+// Runs the learner on to `target` episodes, saving it to `out` whenever its
+// episode count reaches a multiple of `every` (0: never) and at the end.
+// With `every` > 0, SIGINT and SIGTERM stop the run at the next episode
+// boundary (the learner is saved there); returns the signal, or 0 when the
+// run reached its target.
+int drive(rover_learner *l, std::uint64_t target, std::uint64_t every, const std::string &out) {
+    const bool catching = every > 0;
+    StopSignals signals(catching);
+    DriveProgress p;
+    p.show = stderr_is_tty();
+    p.target = target;
+    std::uint64_t done = episodes_of(l);
+    p.print_every = std::max<std::uint64_t>((target - std::min(done, target)) / 100, 1000);
+    if (catching) {
+        check(rover_learner_set_progress(l, on_drive_progress, 1, 0, &p), "cannot set the progress report");
+    } else if (p.show) {
+        check(rover_learner_set_progress(l, on_drive_progress, p.print_every, 0, &p), "cannot set the progress report");
+    }
+    int rc = ROVER_OK;
+    while (done < target && g_stop_signal == 0) {
+        std::uint64_t chunk = target - done;
+        if (every) chunk = std::min(chunk, every - done % every);
+        rc = rover_learner_run(l, chunk);
+        done = episodes_of(l);
+        if (rc == ROVER_E_CANCELLED && g_stop_signal != 0) {
+            rc = ROVER_OK;
+            break;
+        }
+        if (rc != ROVER_OK) break;
+        if (every && done < target) save(l, out);
+    }
+    // p lives on this stack frame: detach the callback before returning.
+    rover_learner_set_progress(l, nullptr, 0, 0, nullptr);
+    progress_done();
+    check(rc, "learning failed");
+    save(l, out);
+    // A signal that comes once every episode is done changes nothing.
+    return done < target ? static_cast<int>(g_stop_signal) : 0;
+}
+
+void learner_settings(const rover_learner *l, LearnSettings &s, std::string &algorithm, std::string &actions) {
+    rover_learner_options lo = ROVER_LEARNER_OPTIONS_INIT;
+    check(rover_learner_options_get(l, &lo), "cannot read the learner");
+    s.seed = lo.seed;
+    s.algorithm = lo.algorithm;
+    s.actions = lo.actions;
+    s.alpha = lo.alpha;
+    s.epsilon = lo.epsilon;
+    s.initial_q = lo.initial_q;
+    check(rover_learner_get(l, "lambda", &s.lambda), "cannot read the learner");
+    const char *alg = nullptr;
+    check(rover_learner_algorithm_name(lo.algorithm, &alg), "cannot read the learner");
+    algorithm = alg;
+    actions = lo.actions == ROVER_ACTIONS_PRIMITIVE ? "primitive" : "macro";
+    rover_abstraction *a = nullptr;
+    check(rover_learner_abstraction(l, &a), "cannot read the learner's abstraction");
+    Abstraction abstraction(a);
+    std::uint32_t bins[4] = {0, 0, 0, 0};
+    check(rover_abstraction_bins(abstraction.get(), bins), "cannot read the learner's abstraction");
+    s.time_bins = bins[0];
+    s.battery_bins = bins[1];
+    s.storage_bins = bins[2];
+    s.difficulty_bins = bins[3];
+}
 
 // --abstraction time=T,battery=B,storage=S,difficulty=D: any subset, each
 // key once, in any order; the keys not given keep their defaults (6 time
@@ -188,23 +343,62 @@ void parse_abstraction(const std::string &text, bool time_bins_given, const rove
 
 int run_learn(const LearnOptions &o) {
     LearnSettings s = o.settings;
+    std::string algorithm = o.algorithm, actions = o.actions;
     const std::string &format = o.format;
     // --algorithm is checked against the names when it is read (OneOf), so
     // the library's parser only maps it.
     check(rover_learner_algorithm_parse(o.algorithm.c_str(), &s.algorithm), "--algorithm");
     s.actions = o.actions == "primitive" ? ROVER_ACTIONS_PRIMITIVE : ROVER_ACTIONS_MACRO;
     if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
+    if (!o.warm_start.empty() && s.actions != ROVER_ACTIONS_PRIMITIVE) {
+        throw UsageError("--warm-start: starts a primitive-action learner from a macro one; give --actions primitive");
+    }
     Model model = load_model(o.params);
     if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
     check_writable("--out", o.out);
 
-    LearnProgress progress;
-    progress.label = "learning";
-    progress.done.assign(1, 0);
-    progress.total = s.episodes;
-    Learner learner = learn(model.get(), s, &progress, 0);
-    progress_done();
-    check(rover_learner_save(learner.get(), o.out.c_str()), "cannot save the learner to " + quoted(o.out));
+    Learner learner;
+    std::uint64_t resumed_from = 0;
+    int stopped_by = 0;
+    if (!o.resume.empty()) {
+        rover_learner *l = nullptr;
+        check(rover_learner_load(&l, model.get(), o.resume.c_str(), 0), "cannot resume " + quoted(o.resume));
+        learner.reset(l);
+        learner_settings(learner.get(), s, algorithm, actions);
+        resumed_from = episodes_of(learner.get());
+        if (resumed_from > s.episodes) {
+            throw RuntimeError("--resume: " + quoted(o.resume) + " has already learned " + std::to_string(resumed_from) +
+                               " episodes, more than --episodes " + std::to_string(s.episodes) +
+                               " (the total to reach, not the episodes to add)");
+        }
+        stopped_by = drive(learner.get(), s.episodes, o.checkpoint_every, o.out);
+    } else if (o.checkpoint_every > 0 || !o.warm_start.empty()) {
+        learner = create_learner(model.get(), s);
+        if (!o.warm_start.empty()) {
+            rover_learner *from = nullptr;
+            check(rover_learner_load(&from, model.get(), o.warm_start.c_str(), 0),
+                  "--warm-start: cannot load " + quoted(o.warm_start));
+            Learner source(from);
+            check(rover_learner_warm_start(learner.get(), source.get()), "--warm-start " + quoted(o.warm_start));
+        }
+        stopped_by = drive(learner.get(), s.episodes, o.checkpoint_every, o.out);
+    } else {
+        LearnProgress progress;
+        progress.label = "learning";
+        progress.done.assign(1, 0);
+        progress.total = s.episodes;
+        learner = learn(model.get(), s, &progress, 0);
+        progress_done();
+        save(learner.get(), o.out);
+    }
+    if (stopped_by != 0) {
+        const std::uint64_t done = episodes_of(learner.get());
+        print_error(std::string("learn: stopped by ") + (stopped_by == SIGINT ? "SIGINT" : "SIGTERM") + " after " +
+                    std::to_string(done) + " of " + std::to_string(s.episodes) + " episodes; the learner is saved in " +
+                    quoted(o.out) + "; continue with: rover-mdp learn --resume " + quoted(o.out) + " --episodes " +
+                    std::to_string(s.episodes) + " --out FILE");
+        return 128 + stopped_by;
+    }
 
     rover_policy *p = nullptr;
     check(rover_learner_policy(learner.get(), &p), "cannot extract the learned policy");
@@ -224,7 +418,7 @@ int run_learn(const LearnOptions &o) {
             .add("epsilon", s.epsilon)
             .add("initial_q", s.initial_q);
         if (s.algorithm != 0 || s.actions != 0) {
-            r.add("algorithm", o.algorithm).add("actions", o.actions);
+            r.add("algorithm", algorithm).add("actions", actions);
             if (s.algorithm == ROVER_LEARNER_SARSA) r.add("lambda", s.lambda);
         }
         r.add("time_bins", s.time_bins)
@@ -233,6 +427,9 @@ int run_learn(const LearnOptions &o) {
             .add("difficulty_bins", s.difficulty_bins)
             .add("states", states)
             .add("model_fingerprint", model_fingerprint_hex(model.get()));
+        if (!o.resume.empty()) r.add("resumed_from", resumed_from);
+        if (o.checkpoint_every > 0) r.add("checkpoint_every", o.checkpoint_every);
+        if (!o.warm_start.empty()) r.add("warm_start", name(o.warm_start));
         if (s.actions == ROVER_ACTIONS_MACRO) r.add_json("thresholds_per_time_bin", th);
         out_json(r.json());
     } else {
@@ -247,8 +444,12 @@ int run_learn(const LearnOptions &o) {
                  "states\n",
                  s.time_bins, s.battery_bins, s.storage_bins, s.difficulty_bins, ROVER_IMPORTANCE_LEVELS, states);
         }
-        if (s.algorithm != 0 || s.actions != 0) outf("algorithm %s over the %s actions\n", o.algorithm.c_str(), o.actions.c_str());
+        if (s.algorithm != 0 || s.actions != 0) outf("algorithm %s over the %s actions\n", algorithm.c_str(), actions.c_str());
         if (s.actions == ROVER_ACTIONS_MACRO) outf("thresholds per time bin (bin 0 = start of the day): %s\n", join(th).c_str());
+        if (!o.resume.empty()) {
+            outf("resumed from %s at %llu episodes\n", name(o.resume).c_str(), static_cast<unsigned long long>(resumed_from));
+        }
+        if (!o.warm_start.empty()) outf("warm-started from %s\n", name(o.warm_start).c_str());
         outf("saved to %s\n", name(o.out).c_str());
     }
     return kExitOk;
@@ -294,9 +495,32 @@ void register_learn(CLI::App &app, Action &action) {
     sub->add_option("--actions", o->actions, "Action set: macro (leave/investigate on arrival) or primitive (the four actions at every step; default: macro)")
         ->type_name("SET")
         ->check(OneOf({"macro", "primitive"}));
-    sub->add_option("--lambda", ls.lambda, "Trace decay of sarsa, in [0, 1] (default: " + shown(ls.lambda) + ")")
+    CLI::Option *lambda = sub->add_option("--lambda", ls.lambda, "Trace decay of sarsa, in [0, 1] (default: " + shown(ls.lambda) + ")")
         ->type_name("X")
         ->transform(RealNumber(0.0, 1.0));
+    sub->add_option("--checkpoint-every", o->checkpoint_every,
+                    "Save the learner to --out (atomically) whenever its episode count reaches a multiple of N, and "
+                    "at the end; SIGINT/SIGTERM then stop at the next episode boundary, save, and exit 130/143")
+        ->type_name("N")
+        ->transform(WholeNumber(1, ROVER_MAX_EPISODES));
+    CLI::Option *resume =
+        sub->add_option("--resume", o->resume,
+                        "Continue the learner of FILE (its algorithm, settings, abstraction, seed and episode count) "
+                        "up to --episodes in all; bit-identical to an uninterrupted run")
+            ->type_name("FILE")
+            ->check(NonEmptyFile);
+    CLI::Option *warm = sub->add_option("--warm-start", o->warm_start,
+                                        "Initialise the primitive learner's Q from the macro learner of FILE (same "
+                                        "model and abstraction; docs/learners.md); needs --actions primitive")
+                            ->type_name("FILE")
+                            ->check(NonEmptyFile);
+    // A resumed learner carries its settings: none may be given again.
+    for (const char *name : {"--alpha", "--epsilon", "--time-bins", "--abstraction", "--initial-q", "--seed",
+                             "--algorithm", "--actions"}) {
+        resume->excludes(sub->get_option(name));
+    }
+    resume->excludes(lambda);
+    resume->excludes(warm);
     sub->callback([o, time_bins, abstraction, &action] {
         o->time_bins_given = time_bins->count() > 0;
         o->abstraction_given = abstraction->count() > 0;

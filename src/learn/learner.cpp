@@ -58,6 +58,49 @@ void Learner::reset_q(double value) {
     episodes_ = 0;
 }
 
+void Learner::warm_start(const Learner &from) {
+    if (actions_ != ActionSet::primitive) {
+        fail(ROVER_E_INVALID_ARGUMENT, "a warm start sets a primitive-action learner; this one has the macro actions");
+    }
+    if (from.actions_ != ActionSet::macro) {
+        fail(ROVER_E_INVALID_ARGUMENT, "a warm start copies a macro-action learner; 'from' has the primitive actions");
+    }
+    if (model()->params.fingerprint() != from.model()->params.fingerprint()) {
+        fail(ROVER_E_MISMATCH, "the two learners were made for different models (their fingerprints differ)");
+    }
+    const Abstraction &a = abstraction_, &b = from.abstraction_;
+    if (a.time_bins != b.time_bins || a.battery_bins != b.battery_bins || a.storage_bins != b.storage_bins ||
+        a.difficulty_bins != b.difficulty_bins || a.day_length != b.day_length ||
+        a.battery_capacity != b.battery_capacity || a.storage_capacity != b.storage_capacity) {
+        auto bins = [](const Abstraction &x) {
+            return std::to_string(x.time_bins) + " x " + std::to_string(x.battery_bins) + " x " +
+                   std::to_string(x.storage_bins) + " x " + std::to_string(x.difficulty_bins);
+        };
+        fail(ROVER_E_MISMATCH, "the two learners have different abstractions (time x battery x storage x difficulty bins " +
+                                   bins(a) + " here, " + bins(b) + " in 'from')");
+    }
+    if (episodes_ != 0) {
+        fail(ROVER_E_INVALID_ARGUMENT, "this learner has already learned " + std::to_string(episodes_) +
+                                           " episodes; warm-start a new one");
+    }
+    for (std::size_t i = 0; i < abstraction_.states; ++i) {
+        const double leave = from.q(static_cast<Eigen::Index>(i), 0);
+        const double investigate = from.q(static_cast<Eigen::Index>(i), 1);
+        const double low = std::min(leave, investigate);
+        for (unsigned pictures = 0; pictures < 3; ++pictures) {
+            for (unsigned spectrometer = 0; spectrometer < 2; ++spectrometer) {
+                const auto x = static_cast<Eigen::Index>((i * 3 + pictures) * 2 + spectrometer);
+                q(x, static_cast<Eigen::Index>(Action::leave)) = leave;
+                q(x, static_cast<Eigen::Index>(Action::picture)) = pictures < 2 ? investigate : low;
+                q(x, static_cast<Eigen::Index>(Action::spectrometer)) = spectrometer == 0 ? investigate : low;
+                q(x, static_cast<Eigen::Index>(Action::wait)) = low;
+            }
+        }
+    }
+    visits.setZero();
+    std::fill(seen_.begin(), seen_.end(), 0);
+}
+
 unsigned Learner::greedy_action(std::uint32_t s) const {
     const double *row = q.data() + static_cast<std::size_t>(s) * action_count();
     if (actions_ == ActionSet::macro) return row[1] >= row[0] ? 1u : 0u;  // ties to investigate

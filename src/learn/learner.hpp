@@ -52,6 +52,12 @@ public:
 
     void reset_q(double value);
 
+    // The constrained-to-relaxed transfer (docs/learners.md, "Warm start"):
+    // sets this primitive learner's Q from the macro learner `from`, which
+    // must have the same model and abstraction; this learner must not have
+    // learned yet. Visit counts stay zero. Throws rover::Error otherwise.
+    void warm_start(const Learner &from);
+
     // The greedy policy of Q: a TabularPolicy (macro) or a PrimitiveTabularPolicy.
     Policy greedy() const;
     // The macro greedy table (ties to investigate); macro learners only.

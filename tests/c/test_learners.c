@@ -435,6 +435,82 @@ static void test_settings(void **state) {
     rover_model_destroy(m);
 }
 
+/* The warm start's mapping (learners.h), entry by entry, from a macro
+ * learner that has learned; then the refusals, each leaving the target as
+ * it was; then a warm-started learner runs (its table moves). */
+static void test_warm_start(void **state) {
+    (void)state;
+    rover_model *m = NULL;
+    CHECK_OK(rover_model_create(&m));
+    rover_abstraction *a = NULL;
+    CHECK_OK(rover_abstraction_create(&a, m, 4, 2, 1, 1));
+    rover_learner *macro = make(m, ROVER_LEARNER_MC, ROVER_ACTIONS_MACRO, a, 5, 0.1, 0.3);
+    CHECK_OK(rover_learner_run(macro, 3000));
+    rover_learner *prim = make(m, ROVER_LEARNER_Q, ROVER_ACTIONS_PRIMITIVE, a, 6, 0.05, 0.1);
+    CHECK_OK(rover_learner_warm_start(prim, macro));
+    size_t abstract = 0;
+    CHECK_OK(rover_abstraction_state_count(a, &abstract));
+    double *mq = q_of(macro), *pq = q_of(prim);
+    size_t differ = 0;
+    for (size_t i = 0; i < abstract; ++i) {
+        const double leave = mq[2 * i], investigate = mq[2 * i + 1];
+        const double low = leave < investigate ? leave : investigate;
+        if (leave != investigate) ++differ;
+        for (int p = 0; p < 3; ++p) {
+            for (int g = 0; g < 2; ++g) {
+                const double *row = pq + 4 * ((i * 3 + (size_t)p) * 2 + (size_t)g);
+                assert_true(row[ROVER_ACTION_LEAVE] == leave);
+                assert_true(row[ROVER_ACTION_PICTURE] == (p < 2 ? investigate : low));
+                assert_true(row[ROVER_ACTION_SPECTROMETER] == (g == 0 ? investigate : low));
+                assert_true(row[ROVER_ACTION_WAIT] == low);
+            }
+        }
+    }
+    assert_true(differ > 0); /* the macro learner did learn: the check is not of a constant table */
+    size_t n = values_of(prim);
+    uint64_t *v = malloc(n * sizeof *v);
+    assert_non_null(v);
+    CHECK_OK(rover_learner_visits(prim, v, n));
+    for (size_t k = 0; k < n; ++k) assert_true(v[k] == 0);
+    free(v);
+    uint64_t episodes = 1;
+    CHECK_OK(rover_learner_episodes(prim, &episodes));
+    assert_true(episodes == 0);
+
+    /* Refusals. */
+    const uint64_t before = q_hash(prim);
+    EXPECT_ERROR(rover_learner_warm_start(macro, macro), ROVER_E_INVALID_ARGUMENT, "primitive");
+    EXPECT_ERROR(rover_learner_warm_start(prim, prim), ROVER_E_INVALID_ARGUMENT, "macro");
+    EXPECT_ERROR(rover_learner_warm_start(NULL, macro), ROVER_E_INVALID_ARGUMENT, "learner");
+    EXPECT_ERROR(rover_learner_warm_start(prim, NULL), ROVER_E_INVALID_ARGUMENT, "from");
+    rover_learner *paper = make(m, ROVER_LEARNER_MC, ROVER_ACTIONS_MACRO, NULL, 5, 0.1, 0.3);
+    EXPECT_ERROR(rover_learner_warm_start(prim, paper), ROVER_E_MISMATCH, "abstractions");
+    rover_model *other = NULL;
+    CHECK_OK(rover_model_create(&other));
+    CHECK_OK(rover_model_set(other, "wait_time", 0.3));
+    rover_abstraction *oa = NULL;
+    CHECK_OK(rover_abstraction_create(&oa, other, 4, 2, 1, 1));
+    rover_learner *foreign = make(other, ROVER_LEARNER_MC, ROVER_ACTIONS_MACRO, oa, 5, 0.1, 0.3);
+    EXPECT_ERROR(rover_learner_warm_start(prim, foreign), ROVER_E_MISMATCH, "models");
+    assert_true(q_hash(prim) == before);
+
+    /* It learns on from there; once it has, a second warm start is refused. */
+    CHECK_OK(rover_learner_run(prim, 500));
+    assert_true(q_hash(prim) != before);
+    EXPECT_ERROR(rover_learner_warm_start(prim, macro), ROVER_E_INVALID_ARGUMENT, "already learned");
+
+    free(mq);
+    free(pq);
+    rover_learner_destroy(foreign);
+    rover_abstraction_destroy(oa);
+    rover_model_destroy(other);
+    rover_learner_destroy(paper);
+    rover_learner_destroy(prim);
+    rover_learner_destroy(macro);
+    rover_abstraction_destroy(a);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names),
@@ -444,6 +520,7 @@ int main(void) {
         cmocka_unit_test(test_primitive),
         cmocka_unit_test(test_files),
         cmocka_unit_test(test_settings),
+        cmocka_unit_test(test_warm_start),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

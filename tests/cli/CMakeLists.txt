@@ -35,3 +35,9 @@ add_test(NAME cli.learners
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_learners_cli.py
                  $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-learners)
 set_tests_properties(cli.learners PROPERTIES LABELS cli TIMEOUT 300)
+
+# learn --checkpoint-every, --resume and --warm-start (docs/cli.md): bit-identical resumes, signals.
+add_test(NAME cli.resume
+         COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_resume_cli.py
+                 $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-resume)
+set_tests_properties(cli.resume PROPERTIES LABELS cli TIMEOUT 300)
