@@ -79,8 +79,9 @@ ROVER_API int rover_learner_algorithm_parse(const char *name, int *out);
  * Sets the Q table of @p learner, a primitive-action learner that has not
  * learned yet, from the macro-action learner @p from. For every abstract
  * state i, with L = Q_from[i][leave], I = Q_from[i][investigate] and
- * m = min(L, I), and every local state (pictures p, spectrometer g):
- * Q[x][leave] = L, Q[x][picture] = I if p < 2 else m,
+ * m = min(L, I) - 1, and every local state (pictures p, spectrometer g):
+ * Q[x][leave] = L, Q[x][picture] = I if p < 2 (and the storage bin of i
+ * is not one that holds an empty storage alone) else m,
  * Q[x][spectrometer] = I if g = 0 else m, Q[x][wait] = m, with
  * x = (i * 3 + p) * 2 + g (docs/learners.md, "Warm start"). The visit counts
  * stay zero, the episode count at 0, the settings and seed as they are;

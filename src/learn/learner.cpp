@@ -69,9 +69,7 @@ void Learner::warm_start(const Learner &from) {
         fail(ROVER_E_MISMATCH, "the two learners were made for different models (their fingerprints differ)");
     }
     const Abstraction &a = abstraction_, &b = from.abstraction_;
-    if (a.time_bins != b.time_bins || a.battery_bins != b.battery_bins || a.storage_bins != b.storage_bins ||
-        a.difficulty_bins != b.difficulty_bins || a.day_length != b.day_length ||
-        a.battery_capacity != b.battery_capacity || a.storage_capacity != b.storage_capacity) {
+    if (!(a == b)) {
         auto bins = [](const Abstraction &x) {
             return std::to_string(x.time_bins) + " x " + std::to_string(x.battery_bins) + " x " +
                    std::to_string(x.storage_bins) + " x " + std::to_string(x.difficulty_bins);
@@ -83,15 +81,24 @@ void Learner::warm_start(const Learner &from) {
         fail(ROVER_E_INVALID_ARGUMENT, "this learner has already learned " + std::to_string(episodes_) +
                                            " episodes; warm-start a new one");
     }
+    // Storage bin 0 holds storage 0 alone when one unit already moves to
+    // bin 1 (index()): there a picture cannot start (it is a wait) and the
+    // macro skips it.
+    const bool empty_bin_exact = a.storage_bins > 1 && static_cast<std::uint64_t>(a.storage_bins) >=
+                                                           static_cast<std::uint64_t>(a.storage_capacity + 1);
+    const std::size_t storage_stride = 10 * a.difficulty_bins;
     for (std::size_t i = 0; i < abstraction_.states; ++i) {
         const double leave = from.q(static_cast<Eigen::Index>(i), 0);
         const double investigate = from.q(static_cast<Eigen::Index>(i), 1);
-        const double low = std::min(leave, investigate);
+        // Strictly below both, so that the greedy table never prefers an
+        // action that can gather nothing more (ties would go to picture).
+        const double low = std::min(leave, investigate) - 1.0;
+        const bool storage_empty = empty_bin_exact && (i / storage_stride) % a.storage_bins == 0;
         for (unsigned pictures = 0; pictures < 3; ++pictures) {
             for (unsigned spectrometer = 0; spectrometer < 2; ++spectrometer) {
                 const auto x = static_cast<Eigen::Index>((i * 3 + pictures) * 2 + spectrometer);
                 q(x, static_cast<Eigen::Index>(Action::leave)) = leave;
-                q(x, static_cast<Eigen::Index>(Action::picture)) = pictures < 2 ? investigate : low;
+                q(x, static_cast<Eigen::Index>(Action::picture)) = pictures < 2 && !storage_empty ? investigate : low;
                 q(x, static_cast<Eigen::Index>(Action::spectrometer)) = spectrometer == 0 ? investigate : low;
                 q(x, static_cast<Eigen::Index>(Action::wait)) = low;
             }

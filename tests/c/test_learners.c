@@ -454,7 +454,7 @@ static void test_warm_start(void **state) {
     size_t differ = 0;
     for (size_t i = 0; i < abstract; ++i) {
         const double leave = mq[2 * i], investigate = mq[2 * i + 1];
-        const double low = leave < investigate ? leave : investigate;
+        const double low = (leave < investigate ? leave : investigate) - 1.0;
         if (leave != investigate) ++differ;
         for (int p = 0; p < 3; ++p) {
             for (int g = 0; g < 2; ++g) {
@@ -493,6 +493,30 @@ static void test_warm_start(void **state) {
     rover_learner *foreign = make(other, ROVER_LEARNER_MC, ROVER_ACTIONS_MACRO, oa, 5, 0.1, 0.3);
     EXPECT_ERROR(rover_learner_warm_start(prim, foreign), ROVER_E_MISMATCH, "models");
     assert_true(q_hash(prim) == before);
+
+    /* With one storage bin per storage value (the default capacity is 4),
+     * bin 0 is an empty storage: there a picture cannot start, and its
+     * value is m; in the other bins it is I. */
+    rover_abstraction *sa = NULL;
+    CHECK_OK(rover_abstraction_create(&sa, m, 2, 1, 5, 1));
+    rover_learner *smacro = make(m, ROVER_LEARNER_MC, ROVER_ACTIONS_MACRO, sa, 5, 0.1, 0.3);
+    CHECK_OK(rover_learner_run(smacro, 3000));
+    rover_learner *sprim = make(m, ROVER_LEARNER_MC, ROVER_ACTIONS_PRIMITIVE, sa, 6, 0.05, 0.1);
+    CHECK_OK(rover_learner_warm_start(sprim, smacro));
+    double *smq = q_of(smacro), *spq = q_of(sprim);
+    for (size_t i = 0; i < 100; ++i) { /* index (t * 5 + storage bin) * 10 + importance */
+        const double investigate = smq[2 * i + 1];
+        const double low = (smq[2 * i] < investigate ? smq[2 * i] : investigate) - 1.0;
+        const int empty = (i / 10) % 5 == 0;
+        const double *row = spq + 4 * ((i * 3) * 2); /* p = 0, g = 0 */
+        assert_true(row[ROVER_ACTION_PICTURE] == (empty ? low : investigate));
+        assert_true(row[ROVER_ACTION_SPECTROMETER] == investigate);
+    }
+    free(smq);
+    free(spq);
+    rover_learner_destroy(sprim);
+    rover_learner_destroy(smacro);
+    rover_abstraction_destroy(sa);
 
     /* It learns on from there; once it has, a second warm start is refused. */
     CHECK_OK(rover_learner_run(prim, 500));

@@ -84,9 +84,11 @@ check(r.returncode == 1, f"--resume of a missing file: exit {r.returncode}")
 # learner at that boundary, and resuming it gives the uninterrupted bytes.
 def stopped_run(sig, out, seed):
     total = 50_000_000  # far more than the test waits for
+    path = os.path.join(WORK, out)
+    if os.path.exists(path):
+        os.remove(path)  # a file of an earlier run is not a checkpoint of this one
     p = subprocess.Popen([BIN, "learn", "--seed", str(seed), "--episodes", str(total), "--checkpoint-every", "20000",
                           "--out", out], cwd=WORK, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    path = os.path.join(WORK, out)
     seen = []
     deadline = time.time() + 60
     # Every checkpoint read while the run goes on is a whole learner file.
