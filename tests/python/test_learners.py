@@ -7,6 +7,7 @@ import pytest
 
 import rover_mdp as rm
 from rover_mdp import solver
+from rover_mdp.errors import InvalidArgument
 
 
 @pytest.mark.parametrize("algorithm", ["mc", "mc-every", "q", "sarsa"])
@@ -62,3 +63,23 @@ def test_algorithm_names_match_the_library():
         out, back = c_char_p(), c_int(-1)
         assert lib.rover_learner_algorithm_name(value, byref(out)) == 0 and out.value.decode() == name
         assert lib.rover_learner_algorithm_parse(name.encode(), byref(back)) == 0 and back.value == value
+
+
+def test_warm_start(model):
+    macro = rm.Learner(model, seed=5)
+    macro.run(2000)
+    prim = rm.Learner(model, seed=6, actions="primitive")
+    prim.warm_start(macro)
+    q, mq = prim.q.reshape(60, 3, 2, 4), macro.q
+    low = np.minimum(mq[:, 0], mq[:, 1]) - 1.0
+    assert np.array_equal(q[:, 0, 0, 0], mq[:, 0])  # leave
+    assert np.array_equal(q[:, 0, 0, 1], mq[:, 1])  # picture, p < 2
+    assert np.array_equal(q[:, 2, 0, 1], low)  # a third picture
+    assert np.array_equal(q[:, 1, 1, 2], low)  # spectrometer after satisfactory data
+    assert np.array_equal(q[:, 0, 0, 3], low)  # wait
+    assert prim.visits.sum() == 0 and prim.episodes == 0
+    with pytest.raises(InvalidArgument):
+        macro.warm_start(macro)
+    prim.run(10)
+    with pytest.raises(InvalidArgument):
+        prim.warm_start(macro)

@@ -49,6 +49,7 @@ _PROTOTYPES = {
     "rover_learner_action_count": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(c_size_t)]),
     "rover_learner_algorithm_name": (ctypes.c_int, [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p)]),
     "rover_learner_algorithm_parse": (ctypes.c_int, [ctypes.c_char_p, ctypes.POINTER(ctypes.c_int)]),
+    "rover_learner_warm_start": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p]),
 }
 for _name, (_res, _args) in _PROTOTYPES.items():
     _fn = getattr(lib, _name)
@@ -153,6 +154,15 @@ class Learner(_Handle):
     def save(self, path: PathLike) -> None:
         """Save settings, Q, visits, episode count, abstraction and model fingerprint."""
         check(lib.rover_learner_save(self._handle(), _lib.fspath(path)))
+
+    def warm_start(self, source: "Learner") -> None:
+        """Set this primitive-action learner's Q from the macro learner ``source``.
+
+        The learner must not have learned yet; both must have the same model
+        and abstraction (docs/learners.md, "Warm start", states the mapping).
+        Raises InvalidArgument or Mismatch otherwise, with the learner unchanged.
+        """
+        check(lib.rover_learner_warm_start(self._handle(), source._handle()))
 
     # -- settings -----------------------------------------------------------
     def get(self, name: str) -> float:
