@@ -1,5 +1,7 @@
 #include "output.hpp"
 
+#include "../util/csv.hpp"
+
 #include <cmath>
 #include <cstdlib>
 
@@ -44,15 +46,7 @@ ojson summary_json(const rover_summary &s) {
     return j;
 }
 
-std::string csv_field(const std::string &s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) {
-        if (c == '"') q += '"';
-        q += c;
-    }
-    return q + "\"";
-}
+std::string csv_field(const std::string &s) { return rover::util::csv_field(s); }
 
 ojson Cell::json() const {
     switch (kind_) {

@@ -19,6 +19,8 @@
 
 #include "sweep.hpp"
 
+#include "../util/csv.hpp"
+
 namespace rover_sweep {
 
 namespace fs = std::filesystem;
@@ -388,16 +390,6 @@ Status ResultDir::status() const {
 
 namespace {
 
-std::string csv_field(const std::string &s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) {
-        if (c == '"') q += '"';
-        q += c;
-    }
-    return q + "\"";
-}
-
 std::string num(double v) { return json(v).dump(); }
 
 }  // namespace
@@ -413,7 +405,7 @@ void ResultDir::write_summary(const Spec &spec) const {
         means[static_cast<std::size_t>(i / spec.seeds.size())].emplace_back(c.seed_index, line["mean"].get<double>());
     }
     std::string csv;
-    for (const Param &p : spec.params) csv += csv_field(p.name) + ",";
+    for (const Param &p : spec.params) csv += rover::util::csv_field(p.name) + ",";
     csv += "policy,seeds,mean,sd,ci95_low,ci95_high\n";
     for (std::uint64_t r = 0; r < rows; ++r) {
         auto &m = means[static_cast<std::size_t>(r)];
@@ -427,7 +419,7 @@ void ResultDir::write_summary(const Spec &spec) const {
         }
         rover_summary s{};
         check(rover_summarize(v.data(), v.size(), &s), "summary");
-        csv += csv_field(spec.policies[c.policy].label) + "," + std::to_string(v.size()) + "," + num(s.mean) + "," +
+        csv += rover::util::csv_field(spec.policies[c.policy].label) + "," + std::to_string(v.size()) + "," + num(s.mean) + "," +
                num(s.sd) + ",";
         double lo = 0, hi = 0;
         if (v.size() >= 2) {
