@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "solver_handle.hpp"
 #include "output.hpp"
 
 namespace rover_cli {
@@ -38,8 +39,6 @@ struct ExperimentOptions {
     std::uint32_t threads = 0;
     std::string format = "table";
 };
-
-struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
 
 struct Arm {
     std::string name;      // "q", "q-primitive"
@@ -83,20 +82,15 @@ double policy_mean(const rover_model *model, const rover_policy *p, std::uint64_
 }
 
 Run learn_one(const Plan &plan, const Arm &arm, std::uint64_t seed) {
-    rover_abstraction *ar = nullptr;
-    check(rover_abstraction_create(&ar, plan.model, plan.time_bins, 1, 1, 1), "cannot create the abstraction");
-    Abstraction abstraction(ar);
-    rover_learner_options lo = ROVER_LEARNER_OPTIONS_INIT;
-    lo.algorithm = arm.algorithm_value;
-    lo.actions = arm.actions;
-    lo.abstraction = abstraction.get();
-    lo.seed = seed;
-    lo.alpha = plan.alpha;
-    lo.epsilon = plan.epsilon;
-    rover_learner *lr = nullptr;
-    check(rover_learner_create_ext(&lr, plan.model, &lo), "cannot create the learner");
-    Learner learner(lr);
-    check(rover_learner_set(learner.get(), "lambda", plan.lambda), "cannot set lambda");
+    LearnSettings ls;
+    ls.time_bins = plan.time_bins;
+    ls.seed = seed;
+    ls.alpha = plan.alpha;
+    ls.epsilon = plan.epsilon;
+    ls.algorithm = arm.algorithm_value;
+    ls.actions = arm.actions;
+    ls.lambda = plan.lambda;
+    Learner learner = create_learner(plan.model, ls);
     Run run;
     std::uint64_t done = 0;
     for (std::uint64_t point : plan.points) {
@@ -226,7 +220,7 @@ int run_experiment(const ExperimentOptions &o) {
         so.threads = threads;
         rover_solver *raw = nullptr;
         check(rover_solver_create(&raw, model.get(), &so), "cannot create the solver");
-        std::unique_ptr<rover_solver, SolverDeleter> solver(raw);
+        Solver solver(raw);
         check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
         check(rover_solver_upper(solver.get(), &bounds[set].upper), "cannot read the bound");
         check(rover_solver_lower(solver.get(), plan.final_episodes, plan.eval_seed, threads, &bounds[set].lower),

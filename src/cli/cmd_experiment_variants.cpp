@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "solver_handle.hpp"
 #include "output.hpp"
 
 namespace rover_cli {
@@ -31,8 +32,6 @@ struct VariantsOptions {
     bool no_solver = false;
     std::string format = "table";
 };
-
-struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
 
 struct Cell {
     int k = 1;
@@ -98,7 +97,7 @@ Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episod
         opts.threads = threads;
         rover_solver *sraw = nullptr;
         check(rover_solver_create(&sraw, model.get(), &opts), "cannot create the solver");
-        std::unique_ptr<rover_solver, SolverDeleter> solver(sraw);
+        Solver solver(sraw);
         check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
         check(rover_solver_upper(solver.get(), &c.upper), "cannot read the bound");
         check(rover_solver_lower(solver.get(), episodes, fresh, threads, &c.lower), "cannot simulate the policy");

@@ -64,9 +64,6 @@ unsigned worker_count(std::uint32_t threads) {
     return hw == 0 ? 1u : hw;
 }
 
-namespace {
-
-// A new learner with the settings applied, before any episode.
 Learner create_learner(const rover_model *model, const LearnSettings &s) {
     rover_abstraction *a = nullptr;
     check(rover_abstraction_create(&a, model, s.time_bins, s.battery_bins, s.storage_bins, s.difficulty_bins),
@@ -90,8 +87,6 @@ Learner create_learner(const rover_model *model, const LearnSettings &s) {
     check(rover_learner_set(learner.get(), "initial_q", s.initial_q), "cannot set initial_q");
     return learner;
 }
-
-}  // namespace
 
 Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index) {
     Learner learner = create_learner(model, s);

@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "solver_handle.hpp"
 
 namespace rover_cli {
 
@@ -87,8 +88,6 @@ struct OptimumSection {
     Optimum macro, primitive;
 };
 
-struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
-
 int solve_progress(double fraction, void *label) {
     progress_line(strf("Against the optimum: solving the %s set, %.0f%% of the time slices",
                        static_cast<const char *>(label), 100.0 * fraction));
@@ -114,7 +113,7 @@ OptimumSection solve_optimum(const rover_model *model, std::uint64_t seed, std::
             return sec;
         }
         check(rc, strf("cannot create the %s solver", set.name));
-        std::unique_ptr<rover_solver, SolverDeleter> solver(raw);
+        Solver solver(raw);
         check(rover_solver_run(solver.get(), stderr_is_tty() ? solve_progress : nullptr,
                                const_cast<char *>(set.name)),
               strf("the %s solve failed", set.name));

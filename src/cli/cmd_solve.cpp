@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "solver_handle.hpp"
 
 namespace rover_cli {
 
@@ -44,8 +45,6 @@ struct SolveOptions {
     std::string format = "table";
 };
 
-struct SolverDeleter { void operator()(rover_solver *p) const { rover_solver_destroy(p); } };
-
 int progress_cb(double fraction, void *) {
     progress_line(strf("solving: %.0f%% of the time slices", 100.0 * fraction));
     return 0;
@@ -65,7 +64,7 @@ int run_solve(const SolveOptions &o) {
 
     rover_solver *raw = nullptr;
     check(rover_solver_create(&raw, model.get(), &opts), "cannot create the solver");
-    std::unique_ptr<rover_solver, SolverDeleter> solver(raw);
+    Solver solver(raw);
     if (!o.export_path.empty()) {
         check(rover_solver_export(solver.get(), o.export_path.c_str()), "cannot export the MDP");
     }

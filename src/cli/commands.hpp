@@ -59,6 +59,11 @@ struct LearnSettings {
 // terminal only).
 struct LearnProgress;
 
+// A new learner with the settings applied (the abstraction of the settings,
+// the algorithm, the action set, alpha, epsilon, initial Q and, for sarsa,
+// lambda), before any episode.
+Learner create_learner(const rover_model *model, const LearnSettings &s);
+
 // Creates a learner with the abstraction of the settings (the paper's:
 // time_bins x 10 importance, no other bins), applies them and runs it.
 Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index);
