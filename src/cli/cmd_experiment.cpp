@@ -20,9 +20,14 @@ namespace rover_cli {
 
 namespace {
 
+// The paper's learner and the three others over both action sets, and the
+// finer primitive learner of docs/learners.md ("longer runs") that shows
+// what an abstraction with the battery and less exploration buy.
+const char *const kDefaultLearners = "mc,mc-every,q,sarsa,mc(actions=primitive,time=12,battery=4,epsilon=0.1)";
+
 struct ExperimentOptions {
     std::string params;
-    std::string learners = "mc,mc-every,q,sarsa";
+    std::string learners = kDefaultLearners;
     std::string actions = "both";
     std::uint64_t seeds = 5;
     std::uint64_t seed = kDefaultSeed;
@@ -41,10 +46,13 @@ struct ExperimentOptions {
 };
 
 struct Arm {
-    std::string name;      // "q", "q-primitive"
+    std::string name;      // "q", "q-primitive", "mc-primitive(time=12,battery=4,epsilon=0.1)"
     std::string algorithm;
     int algorithm_value = 0;
     int actions = ROVER_ACTIONS_MACRO;
+    // The experiment's settings with the item's own options applied.
+    std::uint32_t time_bins = 6, battery_bins = 1, storage_bins = 1, difficulty_bins = 1;
+    double alpha = 0.0, epsilon = 0.0, lambda = 0.0;
 };
 
 // One learning run: the greedy policy's mean at each checkpoint, then on the final episodes.
@@ -70,8 +78,6 @@ struct Plan {
     std::vector<Arm> arms;
     std::vector<std::uint64_t> points;
     std::uint64_t seeds, seed, eval_episodes, final_episodes, eval_seed;
-    std::uint32_t time_bins;
-    double alpha, epsilon, lambda;
 };
 
 double policy_mean(const rover_model *model, const rover_policy *p, std::uint64_t episodes, std::uint64_t seed) {
@@ -83,13 +89,16 @@ double policy_mean(const rover_model *model, const rover_policy *p, std::uint64_
 
 Run learn_one(const Plan &plan, const Arm &arm, std::uint64_t seed) {
     LearnSettings ls;
-    ls.time_bins = plan.time_bins;
+    ls.time_bins = arm.time_bins;
+    ls.battery_bins = arm.battery_bins;
+    ls.storage_bins = arm.storage_bins;
+    ls.difficulty_bins = arm.difficulty_bins;
     ls.seed = seed;
-    ls.alpha = plan.alpha;
-    ls.epsilon = plan.epsilon;
+    ls.alpha = arm.alpha;
+    ls.epsilon = arm.epsilon;
     ls.algorithm = arm.algorithm_value;
     ls.actions = arm.actions;
-    ls.lambda = plan.lambda;
+    ls.lambda = arm.lambda;
     Learner learner = create_learner(plan.model, ls);
     Run run;
     std::uint64_t done = 0;
@@ -158,30 +167,115 @@ double ci95(const rover_summary &s) {
     return (hi - lo) / 2.0;
 }
 
-std::vector<Arm> parse_arms(const std::string &learners, const std::string &actions) {
+// The items of --learners: commas inside an item's parentheses do not split it.
+std::vector<std::string> split_items(const std::string &text) {
+    std::vector<std::string> items(1);
+    int depth = 0;
+    for (char ch : text) {
+        if (ch == '(') ++depth;
+        if (ch == ')' && --depth < 0) throw UsageError("--learners: a ')' without its '(' in '" + text + "'");
+        if (ch == ',' && depth == 0) {
+            items.emplace_back();
+        } else {
+            items.back() += ch;
+        }
+    }
+    if (depth != 0) throw UsageError("--learners: a '(' without its ')' in '" + text + "'");
+    return items;
+}
+
+// An item is ALGORITHM or ALGORITHM(KEY=VALUE,...): its own abstraction
+// (time, battery, storage, difficulty bins), alpha, epsilon, lambda, and
+// actions=macro|primitive to run it over one action set only (it is left out
+// when --actions does not include that set). docs/learners.md, "The experiment".
+std::vector<Arm> parse_arms(const ExperimentOptions &o, const rover_model *model) {
+    const std::string &actions = o.actions;
     std::vector<int> sets;
     if (actions == "macro") sets = {ROVER_ACTIONS_MACRO};
     else if (actions == "primitive") sets = {ROVER_ACTIONS_PRIMITIVE};
     else if (actions == "both") sets = {ROVER_ACTIONS_MACRO, ROVER_ACTIONS_PRIMITIVE};
     else throw UsageError("--actions: '" + actions + "' is not one of macro, primitive, both");
+    const std::string known = " (keys: actions, time, battery, storage, difficulty, alpha, epsilon, lambda)";
+    const int storage_capacity = static_cast<int>(model_param(model, "storage_capacity"));
     std::vector<Arm> arms;
     for (int set : sets) {
-        for (const std::string &name : split_list(learners)) {
+        for (const std::string &item : split_items(o.learners)) {
+            const std::size_t open = item.find('(');
+            const std::string name = item.substr(0, open);
             int value = -1;
             if (rover_learner_algorithm_parse(name.c_str(), &value) != ROVER_OK) {
-                throw UsageError("--learners: '" + name + "' is not one of mc, mc-every, q, sarsa");
+                std::string names;
+                const char *n = nullptr;
+                for (int a = 0; rover_learner_algorithm_name(a, &n) == ROVER_OK; ++a) {
+                    names += std::string(names.empty() ? "" : ", ") + n;
+                }
+                throw UsageError("--learners: '" + name + "' is not one of " + names);
             }
             Arm a;
             a.algorithm = name;
             a.algorithm_value = value;
             a.actions = set;
-            a.name = set == ROVER_ACTIONS_MACRO ? name : name + "-primitive";
+            a.time_bins = static_cast<std::uint32_t>(o.time_bins);
+            a.alpha = o.alpha;
+            a.epsilon = o.epsilon;
+            a.lambda = o.lambda;
+            std::string own;  // the item's options but actions=, in the order given
+            int pinned = -1;
+            if (open != std::string::npos) {
+                if (item.back() != ')' || item.size() == open + 2) {
+                    throw UsageError("--learners: '" + item + "' is not ALGORITHM(KEY=VALUE,...)" + known);
+                }
+                std::vector<std::string> seen;
+                for (const std::string &kv : split_list(item.substr(open + 1, item.size() - open - 2))) {
+                    const std::size_t eq = kv.find('=');
+                    if (eq == std::string::npos || eq == 0) {
+                        throw UsageError("--learners: '" + kv + "' in '" + item + "' is not KEY=VALUE" + known);
+                    }
+                    const std::string key = kv.substr(0, eq), v = kv.substr(eq + 1);
+                    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+                        throw UsageError("--learners: '" + key + "' is given twice in '" + item + "'");
+                    }
+                    seen.push_back(key);
+                    const std::string what = "--learners " + name + " " + key;
+                    if (key == "actions") {
+                        if (v == "macro") pinned = ROVER_ACTIONS_MACRO;
+                        else if (v == "primitive") pinned = ROVER_ACTIONS_PRIMITIVE;
+                        else throw UsageError(what + ": '" + v + "' is not one of macro, primitive");
+                        continue;
+                    }
+                    if (key == "time") {
+                        a.time_bins = static_cast<std::uint32_t>(parse_uint(what, v, 1, ROVER_MAX_BINS));
+                    } else if (key == "battery") {
+                        a.battery_bins = static_cast<std::uint32_t>(parse_uint(what, v, 1, ROVER_MAX_BINS));
+                    } else if (key == "storage") {
+                        a.storage_bins = static_cast<std::uint32_t>(
+                            parse_uint(what, v, 1, static_cast<std::uint64_t>(storage_capacity) + 1));
+                    } else if (key == "difficulty") {
+                        a.difficulty_bins = static_cast<std::uint32_t>(parse_uint(what, v, 1, 3));
+                        if (a.difficulty_bins == 2) {
+                            throw UsageError(what + ": 2 bins are not allowed (1: not binned, 3: one per difficulty)");
+                        }
+                    } else if (key == "alpha") {
+                        a.alpha = parse_real(what, v, 0.0, 1.0, true, false);
+                    } else if (key == "epsilon") {
+                        a.epsilon = parse_real(what, v, 0.0, 1.0);
+                    } else if (key == "lambda") {
+                        a.lambda = parse_real(what, v, 0.0, 1.0);
+                    } else {
+                        throw UsageError("--learners: unknown key '" + key + "' in '" + item + "'" + known);
+                    }
+                    own += (own.empty() ? "" : ",") + kv;
+                }
+            }
+            if (pinned >= 0 && pinned != set) continue;
+            a.name = (set == ROVER_ACTIONS_MACRO ? name : name + "-primitive") + (own.empty() ? "" : "(" + own + ")");
             for (const Arm &b : arms) {
-                if (b.name == a.name) throw UsageError("--learners: '" + name + "' is given twice");
+                if (b.name == a.name) throw UsageError("--learners: '" + a.name + "' is given twice");
             }
             arms.push_back(a);
         }
     }
+    if (arms.empty()) throw UsageError("--learners: no learner runs over the action sets of --actions " + actions);
     return arms;
 }
 
@@ -189,7 +283,7 @@ int run_experiment(const ExperimentOptions &o) {
     Model model = load_model(o.params);
     Plan plan{};
     plan.model = model.get();
-    plan.arms = parse_arms(o.learners, o.actions);
+    plan.arms = parse_arms(o, model.get());
     plan.seeds = o.seeds;
     plan.seed = o.seed;
     const std::uint64_t episodes = o.episodes;
@@ -197,10 +291,6 @@ int run_experiment(const ExperimentOptions &o) {
     plan.eval_episodes = o.eval_episodes;
     plan.final_episodes = o.final_episodes;
     plan.eval_seed = o.eval_seed;
-    plan.time_bins = static_cast<std::uint32_t>(o.time_bins);
-    plan.alpha = o.alpha;
-    plan.epsilon = o.epsilon;
-    plan.lambda = o.lambda;
     const std::uint32_t threads = o.threads;
     const std::string &format = o.format;
 
@@ -262,6 +352,10 @@ int run_experiment(const ExperimentOptions &o) {
                     {"episodes", plan.final_episodes}};
         ojson j = {{"name", arm.name}, {"algorithm", arm.algorithm},
                    {"actions", arm.actions == ROVER_ACTIONS_MACRO ? "macro" : "primitive"},
+                   {"abstraction",
+                    {{"time_bins", arm.time_bins}, {"battery_bins", arm.battery_bins},
+                     {"storage_bins", arm.storage_bins}, {"difficulty_bins", arm.difficulty_bins}}},
+                   {"settings", {{"alpha", arm.alpha}, {"epsilon", arm.epsilon}, {"lambda", arm.lambda}}},
                    {"curve", curve}, {"final", jf}};
         if (ref < plan.arms.size() && i != ref && plan.seeds >= 2) {
             bool degenerate = false;
@@ -282,8 +376,9 @@ int run_experiment(const ExperimentOptions &o) {
         j["eval_episodes"] = plan.eval_episodes;
         j["final_episodes"] = plan.final_episodes;
         j["eval_seed"] = plan.eval_seed;
-        j["abstraction"] = {{"time_bins", plan.time_bins}};
-        j["settings"] = {{"alpha", plan.alpha}, {"epsilon", plan.epsilon}, {"lambda", plan.lambda}};
+        // The experiment's defaults; each learner's own are in its entry.
+        j["abstraction"] = {{"time_bins", o.time_bins}};
+        j["settings"] = {{"alpha", o.alpha}, {"epsilon", o.epsilon}, {"lambda", o.lambda}};
         j["learners"] = js;
         ojson opt;
         opt["upper"] = upper;
@@ -310,19 +405,27 @@ int run_experiment(const ExperimentOptions &o) {
              bounds[set].upper, bounds[set].lower.mean, bounds[set].lower.se);
     }
     out("\nlearning curves: mean over seeds (95% interval) at each checkpoint\n");
+    // A column is as wide as its learner's name, at least as the figures.
+    std::vector<int> width;
     std::string head = strf("%-20s", "episodes");
-    for (std::size_t i = 0; i < plan.arms.size(); ++i) head += strf(" %20s", plan.arms[i].name.c_str());
+    for (std::size_t i = 0; i < plan.arms.size(); ++i) {
+        width.push_back(std::max<int>(20, static_cast<int>(plan.arms[i].name.size())));
+        head += strf(" %*s", width[i], plan.arms[i].name.c_str());
+    }
     out(head + "\n");
     for (std::size_t c = 0; c < plan.points.size(); ++c) {
         std::string line = strf("%-20llu", static_cast<unsigned long long>(plan.points[c]));
         for (std::size_t i = 0; i < plan.arms.size(); ++i) {
             const ojson &p = js[i]["curve"][c];
-            line += strf(" %11.2f (%5.2f) ", p["mean"].get<double>(), p["ci95"].get<double>());
+            line += strf(" %*s", width[i], strf("%.2f (%5.2f) ", p["mean"].get<double>(), p["ci95"].get<double>()).c_str());
         }
         out(line + "\n");
     }
     out("\nfinal: mean over seeds of each greedy policy's mean on the final episodes\n");
-    Table final({{"learner", "", "%-20s"},
+    int name_width = 20;
+    for (const Arm &a : plan.arms) name_width = std::max<int>(name_width, static_cast<int>(a.name.size()));
+    const std::string name_format = "%-" + std::to_string(name_width) + "s";
+    Table final({{"learner", "", name_format.c_str()},
                  {"mean", "", "%10.3f", kAll, " "},
                  {"se", "", "%8.3f", kAll, " "},
                  {"% upper", "", "%10s", kAll, " "},
@@ -351,7 +454,8 @@ void register_experiment_learners(CLI::App &experiment, Action &action) {
     CLI::App *sub = exp->add_subcommand(
         "learners", "Learning curves of every learner against the solver's bounds, with Welch t-tests against mc");
     add_params_option(sub, o->params);
-    sub->add_option("--learners", o->learners, "Algorithms, comma-separated (default: " + o->learners + ")")
+    sub->add_option("--learners", o->learners, "Learners, comma-separated: ALGORITHM or ALGORITHM(KEY=VALUE,...) with keys actions, time, "
+                    "battery, storage, difficulty, alpha, epsilon, lambda (default: " + o->learners + ")")
         ->type_name("LIST");
     sub->add_option("--actions", o->actions, "Action sets: macro, primitive or both (default: " + o->actions + ")")
         ->type_name("SET");

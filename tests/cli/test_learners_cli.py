@@ -76,7 +76,8 @@ small = ["experiment", "learners", "--seeds", "2", "--episodes", "3000", "--firs
          "--final-episodes", "400"]
 j = ok_json(*small, "--threads", "2")
 names = [x.get("name") for x in j.get("learners", [])]
-check(names == ["mc", "mc-every", "q", "sarsa", "mc-primitive", "mc-every-primitive", "q-primitive", "sarsa-primitive"],
+check(names == ["mc", "mc-every", "q", "sarsa", "mc-primitive", "mc-every-primitive", "q-primitive", "sarsa-primitive",
+                 "mc-primitive(time=12,battery=4,epsilon=0.1)"],
       f"experiment learners: names {names}")
 opt = j.get("optimum", {})
 check(opt.get("upper", 0) > opt.get("macro", {}).get("lower", {}).get("mean", 1e9), f"optimum {opt}")
@@ -93,6 +94,32 @@ macro = ok_json(*small, "--actions", "macro", "--threads", "1")
 check(macro.get("learners") == j.get("learners", [])[:4], "experiment learners: results depend on the thread count")
 r = run(*small, "--actions", "macro", "--learners", "q,mc")
 check(r.returncode == 0 and "p (Welch)" in r.stdout and "q" in r.stdout, f"table output: {r.stdout!r} {r.stderr!r}")
+
+# A learner item's own options: the experiment's learner is `learn` with the
+# same settings (its final figure is that policy's mean on the same episodes).
+item = "q(time=3,battery=2,epsilon=0.2,alpha=0.05)"
+one = ["experiment", "learners", "--seeds", "1", "--seed", "5", "--episodes", "2000", "--first", "2000",
+       "--eval-episodes", "100", "--final-episodes", "700", "--eval-seed", "11", "--actions", "both"]
+e = ok_json(*one, "--learners", "mc," + item + ",sarsa(actions=primitive,lambda=0.5)")
+by_name = {x.get("name"): x for x in e.get("learners", [])}
+check(sorted(by_name) == sorted(["mc", item, "mc-primitive", "q-primitive(time=3,battery=2,epsilon=0.2,alpha=0.05)",
+                                 "sarsa-primitive(lambda=0.5)"]), f"item names {sorted(by_name)}")
+x = by_name.get(item, {})
+check(x.get("abstraction") == {"time_bins": 3, "battery_bins": 2, "storage_bins": 1, "difficulty_bins": 1}
+      and x.get("settings", {}).get("epsilon") == 0.2 and x.get("settings", {}).get("alpha") == 0.05,
+      f"item settings {x.get('abstraction')} {x.get('settings')}")
+ok_json("learn", "--seed", "5", "--episodes", "2000", "--algorithm", "q", "--abstraction", "time=3,battery=2",
+        "--epsilon", "0.2", "--alpha", "0.05", "--out", "item.json")
+ev = ok_json("evaluate", "--policy", "item.json", "--episodes", "700", "--seed", "11")
+check(abs(ev.get("mean", 0) - x.get("final", {}).get("mean", 1e9)) < 1e-9,
+      f"item learner {x.get('final')} differs from learn + evaluate {ev.get('mean')}")
+for bad, needle in (("mc(", "without its ')'"), ("mc)", "without its '('"), ("mc(foo=1)", "unknown key 'foo'"),
+                    ("mc()", "ALGORITHM(KEY=VALUE"), ("mc(time=0)", "time"), ("mc(actions=both)", "actions"),
+                    ("mc(time=2,time=3)", "twice"), ("mc(epsilon=2)", "epsilon"), ("mc(difficulty=2)", "2 bins")):
+    r = run("experiment", "learners", "--learners", bad)
+    check(r.returncode == 2 and needle in r.stderr, f"experiment --learners {bad}: {r.returncode} {r.stderr!r}")
+r = run("experiment", "learners", "--learners", "mc(actions=primitive)", "--actions", "macro")
+check(r.returncode == 2 and "no learner" in r.stderr, f"an empty experiment: {r.returncode} {r.stderr!r}")
 
 if failures:
     print(f"{len(failures)} failure(s)")
