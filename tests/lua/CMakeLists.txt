@@ -53,3 +53,14 @@ set_tests_properties(lua-solver PROPERTIES
   TIMEOUT 300
   LABELS "lua"
   FAIL_REGULAR_EXPRESSION "${_lua_fail}")
+
+# The bindings of the learners and of the model variants (experimental tier).
+foreach(_lua_family learners variants)
+  add_test(NAME lua-${_lua_family}
+    COMMAND "${ROVER_LUAJIT}" "${CMAKE_CURRENT_SOURCE_DIR}/test_${_lua_family}.lua")
+  set_tests_properties(lua-${_lua_family} PROPERTIES
+    ENVIRONMENT "${_lua_env}"
+    TIMEOUT 300
+    LABELS "lua"
+    FAIL_REGULAR_EXPRESSION "${_lua_fail}")
+endforeach()
