@@ -137,6 +137,8 @@ if(TARGET rover-mdp-cli)
   install(FILES ${ROVER_COMPLETION_FILE} DESTINATION ${ROVER_INSTALL_BASH_COMPLETIONDIR} COMPONENT cli)
   # `rover-mdp sweep --plot` runs it with /usr/bin/python3 (docs/sweep.md).
   install(FILES ${PROJECT_SOURCE_DIR}/scripts/sweep_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rover-mdp COMPONENT cli)
+  # `rover-mdp experiment learners|variants --plot` (docs/learners.md, docs/variants.md).
+  install(FILES ${PROJECT_SOURCE_DIR}/scripts/experiment_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rover-mdp COMPONENT cli)
 else()
   set(ROVER_HAVE_CLI OFF)
 endif()
@@ -187,6 +189,10 @@ endif()
 set(ROVER_LUA_MODULE ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp.lua)
 if(EXISTS ${ROVER_LUA_MODULE})
   install(FILES ${ROVER_LUA_MODULE} DESTINATION ${ROVER_INSTALL_LUADIR} COMPONENT lua)
+  # The experimental families' modules (docs/lua.md), beside it.
+  install(FILES ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp_solver.lua ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp_learners.lua
+                ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp_variants.lua
+          DESTINATION ${ROVER_INSTALL_LUADIR} COMPONENT lua)
   set(ROVER_HAVE_LUA ON)
 else()
   set(ROVER_HAVE_LUA OFF)

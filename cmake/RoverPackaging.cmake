@@ -210,7 +210,8 @@ set(CPACK_DEBIAN_DOC_PACKAGE_ARCHITECTURE all)
 set(CPACK_COMPONENT_DOC_DESCRIPTION
   "rover MDP simulator and learner - documentation\n${_rover_long_intro}\n\nThis package contains the HTML reference of the C API and the\nspecification pages: the model, the C API contract, the command line,\nthe bindings, reproduction, performance and packaging.")
 
-# `rover-mdp sweep --plot` (scripts/sweep_plot.py) needs matplotlib.
+# `rover-mdp sweep --plot` (scripts/sweep_plot.py) and `experiment ... --plot`
+# (scripts/experiment_plot.py) need matplotlib.
 set(CPACK_DEBIAN_CLI_PACKAGE_SUGGESTS python3-matplotlib)
 
 # MPI sweep runner (docs/sweep.md). dpkg-shlibdeps adds the Open MPI

@@ -15,7 +15,8 @@ set(ROVER_CLI_SOURCES
   cmd_experiment.cpp
   cmd_experiment_variants.cpp
   output.cpp
-  options.cpp)
+  options.cpp
+  plot.cpp)
 
 # `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cpp)
@@ -38,6 +39,9 @@ target_link_libraries(rover-mdp-cli PRIVATE rover-sweep)
 # build-tree run sets ROVER_MDP_SWEEP_PLOT.)
 target_compile_definitions(rover-mdp-cli PRIVATE
   ROVER_CLI_SWEEP_PLOT="${CMAKE_INSTALL_FULL_DATADIR}/rover-mdp/sweep_plot.py")
+# Where `experiment learners|variants --plot` find theirs ($ROVER_MDP_EXPERIMENT_PLOT in a build tree).
+target_compile_definitions(rover-mdp-cli PRIVATE
+  ROVER_CLI_EXPERIMENT_PLOT="${CMAKE_INSTALL_FULL_DATADIR}/rover-mdp/experiment_plot.py")
 target_compile_options(rover-mdp-cli PRIVATE -Wall -Wextra -Wpedantic)
 # --help names the installed documentation (package rover-mdp-doc).
 target_compile_definitions(rover-mdp-cli PRIVATE "ROVER_CLI_DOCDIR=\"${ROVER_INSTALL_FULL_DOCDIR}\"")

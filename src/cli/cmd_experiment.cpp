@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "solver_handle.hpp"
 #include "output.hpp"
+#include "plot.hpp"
 
 namespace rover_cli {
 
@@ -38,6 +39,7 @@ struct ExperimentOptions {
     double lambda = 0.8;
     std::uint32_t threads = 0;
     std::string format = "table";
+    std::string plot;  // --plot DIR
 };
 
 struct Arm {
@@ -203,6 +205,8 @@ int run_experiment(const ExperimentOptions &o) {
     plan.lambda = o.lambda;
     const std::uint32_t threads = o.threads;
     const std::string &format = o.format;
+    // Found before the run, so that a missing script does not cost the whole experiment.
+    const std::string script = o.plot.empty() ? "" : plot_script("ROVER_MDP_EXPERIMENT_PLOT", ROVER_CLI_EXPERIMENT_PLOT);
 
     // The optimum's bracket for each action set in the experiment, at the solver's default grid.
     struct Bound {
@@ -273,7 +277,7 @@ int run_experiment(const ExperimentOptions &o) {
         js.push_back(j);
     }
 
-    if (format == "json") {
+    if (format == "json" || !o.plot.empty()) {
         ojson j;
         j["model_fingerprint"] = model_fingerprint_hex(model.get());
         j["seeds"] = plan.seeds;
@@ -296,8 +300,10 @@ int run_experiment(const ExperimentOptions &o) {
         }
         opt["grid"] = "the solver's default (1/32 h x 0.1 Ah)";
         j["optimum"] = opt;
-        out_json(j);
-        return kExitOk;
+        if (format == "json") out_json(j);
+        // The plot reads the JSON document (saved beside it), whatever the format.
+        if (!o.plot.empty()) plot_experiment(script, o.plot, "learners", j);
+        if (format == "json") return kExitOk;
     }
     outf("Learners: %llu seeds (from %llu) x %llu episodes; greedy policies on %llu episodes (seed %llu) at each "
          "checkpoint, %llu at the end\n",
@@ -396,6 +402,9 @@ void register_experiment_learners(CLI::App &experiment, Action &action) {
         ->transform(RealNumber(0.0, 1.0));
     add_threads_option(sub, o->threads);
     add_format_option(sub, o->format, {"table", "json"});
+    sub->add_option("--plot", o->plot,
+                    "Also write DIR/learners.png (the learning curves) and DIR/learners.json (python3-matplotlib)")
+        ->type_name("DIR");
     sub->callback([o, &action] { action = [o] { return run_experiment(*o); }; });
 }
 

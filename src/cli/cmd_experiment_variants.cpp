@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "solver_handle.hpp"
 #include "output.hpp"
+#include "plot.hpp"
 
 namespace rover_cli {
 
@@ -31,6 +32,7 @@ struct VariantsOptions {
     double battery_step = 0.05;
     bool no_solver = false;
     std::string format = "table";
+    std::string plot;  // --plot DIR
 };
 
 struct Cell {
@@ -165,6 +167,7 @@ int run_variants(const VariantsOptions &o) {
     const double battery_step = o.battery_step;
     const std::string &format = o.format;
     Model base = load_model(o.params);  // refuses a bad file before any work
+    const std::string script = o.plot.empty() ? "" : plot_script("ROVER_MDP_EXPERIMENT_PLOT", ROVER_CLI_EXPERIMENT_PLOT);
 
     std::vector<Cell> cells;
     for (int k : ks) {
@@ -179,7 +182,7 @@ int run_variants(const VariantsOptions &o) {
         return cells.front();
     };
 
-    if (format == "json") {
+    if (format == "json" || !o.plot.empty()) {
         ojson j;
         j["params"] = o.params.empty() ? ojson(nullptr) : ojson(o.params);
         j["model_fingerprint"] = model_fingerprint_hex(base.get());
@@ -224,8 +227,10 @@ int run_variants(const VariantsOptions &o) {
         }
         j["value_of_choice"] = choice;
         j["value_of_information"] = information;
-        out_json(j);
-        return kExitOk;
+        if (format == "json") out_json(j);
+        // The plot reads the JSON document (saved beside it), whatever the format.
+        if (!o.plot.empty()) plot_experiment(script, o.plot, "variants", j);
+        if (format == "json") return kExitOk;
     }
 
     outf("Model variants on the %s (fingerprint %s): %llu evaluation episodes (seed %llu), learner %llu episodes\n",
@@ -299,6 +304,10 @@ void register_experiment_variants(CLI::App &experiment, Action &action) {
     sub->add_flag("--no-solver", o->no_solver, "Do not run the solver on the base model");
     add_params_option(sub, o->params);
     add_format_option(sub, o->format, {"table", "json"});
+    sub->add_option("--plot", o->plot,
+                    "Also write DIR/variants.png (each cell's policies and bracket) and DIR/variants.json "
+                    "(python3-matplotlib)")
+        ->type_name("DIR");
     sub->callback([o, &action] {
         o->ks.clear();
         for (const std::string &item : split_list(o->candidates)) {

@@ -1,15 +1,10 @@
 // sweep: a parameter x policy x seed grid on this machine (docs/sweep.md).
 // The grid, the cells and the result folder are src/sweep's, shared with
 // rover-mdp-sweep-mpi, so both give the same lines.
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdlib>
-#include <filesystem>
 #include <set>
 
 #include "commands.hpp"
+#include "plot.hpp"
 #include "sweep.hpp"
 
 namespace rover_cli {
@@ -25,29 +20,9 @@ struct SweepOptions {
     std::string plot;
 };
 
-// The plotting script: $ROVER_MDP_SWEEP_PLOT (scripts/sweep_plot.py of a
-// source tree), else the installed copy.
-std::string plot_script() {
-    if (const char *env = std::getenv("ROVER_MDP_SWEEP_PLOT")) return env;
-    if (std::filesystem::exists(ROVER_CLI_SWEEP_PLOT)) return ROVER_CLI_SWEEP_PLOT;
-    throw RuntimeError(std::string("cannot find ") + ROVER_CLI_SWEEP_PLOT + " (set ROVER_MDP_SWEEP_PLOT to scripts/sweep_plot.py)");
-}
-
 int run_plot(const std::string &dir) {
-    const std::string script = plot_script();
-    pid_t pid = fork();
-    if (pid < 0) throw RuntimeError("cannot start /usr/bin/python3");
-    if (pid == 0) {
-        execl("/usr/bin/python3", "python3", script.c_str(), dir.c_str(), static_cast<char *>(nullptr));
-        _exit(127);
-    }
-    int st = 0;
-    while (waitpid(pid, &st, 0) < 0) {
-        if (errno != EINTR) throw RuntimeError("cannot wait for the plotting script");
-    }
-    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-        throw RuntimeError("plotting failed (" + script + " " + dir + "; it needs /usr/bin/python3 with matplotlib)");
-    }
+    // The script: $ROVER_MDP_SWEEP_PLOT (scripts/sweep_plot.py of a source tree), else the installed copy.
+    run_plot_script(plot_script("ROVER_MDP_SWEEP_PLOT", ROVER_CLI_SWEEP_PLOT), {dir});
     return kExitOk;
 }
 

@@ -41,3 +41,9 @@ add_test(NAME cli.resume
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_resume_cli.py
                  $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-resume)
 set_tests_properties(cli.resume PROPERTIES LABELS cli TIMEOUT 300)
+
+# experiment learners|variants --plot (scripts/experiment_plot.py): tiny runs, valid PNGs; skipped without matplotlib.
+add_test(NAME cli.plot
+         COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_experiment_plot.py
+                 $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-plot)
+set_tests_properties(cli.plot PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
