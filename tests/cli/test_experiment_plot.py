@@ -60,17 +60,19 @@ def check_png(path, width, height):
     check(len(colours) > 20, f"{path}: only {len(colours)} colours: nothing drawn?")
 
 
-# experiment learners, JSON on stdout: the same document in DIR/learners.json.
+# experiment learners, JSON on stdout: the same document in DIR/learners.json
+# (the macro actions only: the primitive solve for its bound would cost
+# seconds, more under the sanitizers).
 d = os.path.join(WORK, "learners")
 tiny = ["experiment", "learners", "--seeds", "2", "--episodes", "2000", "--first", "200", "--eval-episodes", "200",
-        "--final-episodes", "400", "--learners", "mc,q", "--threads", "2"]
+        "--final-episodes", "400", "--learners", "mc,q", "--actions", "macro", "--threads", "2"]
 r = run([*tiny, "--format", "json", "--plot", d])
 if check(r.returncode == 0, f"learners --plot: exit {r.returncode}, {r.stderr!r}"):
     out = json.loads(r.stdout)
     with open(os.path.join(d, "learners.json"), encoding="utf-8") as f:
         saved = json.load(f)
     check(out == saved, "DIR/learners.json differs from the --format json output")
-    check([x["name"] for x in saved["learners"]] == ["mc", "q", "mc-primitive", "q-primitive"], "learners")
+    check([x["name"] for x in saved["learners"]] == ["mc", "q"], "learners")
     check_png(os.path.join(d, "learners.png"), 900, 600)
 
 # experiment variants, table on stdout (unchanged by --plot), with the solver's bracket.
