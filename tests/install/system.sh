@@ -59,6 +59,10 @@ fi
 if command -v luajit > /dev/null; then
     luajit -e 'local r = require("rover_mdp"); assert(r.version())' || fail "require('rover_mdp') failed"
     ok "luajit: require('rover_mdp')"
+    for m in rover_mdp_solver rover_mdp_learners rover_mdp_variants; do
+        luajit -e "require('$m')" || fail "require('$m') failed"
+    done
+    ok "luajit: require the experimental modules"
 fi
 
 trap - EXIT
