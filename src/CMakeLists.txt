@@ -17,6 +17,7 @@ set(ROVER_CORE_SOURCES
   learn/learner.cpp
   learn/q_learner.cpp
   learn/sarsa_learner.cpp
+  learn/hierarchical_learner.cpp
   solver/solver.cpp
   stats/ttest.cpp
   capi/common.cpp

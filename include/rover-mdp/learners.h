@@ -40,7 +40,8 @@ extern "C" {
 typedef enum rover_learner_algorithm_experimental {
     ROVER_LEARNER_MC_EVERY = 1, /**< Every-visit Monte Carlo control ("mc-every"). */
     ROVER_LEARNER_Q = 2,        /**< Q-learning, Watkins 1989 ("q"). */
-    ROVER_LEARNER_SARSA = 3     /**< SARSA(lambda) with replacing traces ("sarsa"). */
+    ROVER_LEARNER_SARSA = 3,    /**< SARSA(lambda) with replacing traces ("sarsa"). */
+    ROVER_LEARNER_HIERARCHICAL = 4 /**< The hierarchical weakly-coupled learner, Bernstein & Zilberstein 2001 ("hierarchical"). */
 } rover_learner_algorithm_experimental;
 
 /** Kind reported by rover_policy_kind_get() for the greedy policy of a primitive-action learner. */
@@ -56,7 +57,8 @@ typedef enum rover_learner_algorithm_experimental {
 ROVER_API int rover_learner_action_count(const rover_learner *learner, size_t *out);
 
 /**
- * @brief The name of an algorithm ("mc", "mc-every", "q", "sarsa"), as in
+ * @brief The name of an algorithm ("mc", "mc-every", "q", "sarsa",
+ *        "hierarchical"), as in
  *        learner files and on the command line.
  * @param algorithm A rover_learner_algorithm value.
  * @param[out] out Receives a static string (never freed).
@@ -95,6 +97,42 @@ ROVER_API int rover_learner_algorithm_parse(const char *name, int *out);
  *         @p learner is unchanged.
  */
 ROVER_API int rover_learner_warm_start(rover_learner *learner, const rover_learner *from);
+
+/**
+ * @brief Number of entries of the high-level value H of a hierarchical learner.
+ *
+ * H has one entry per resource state of the learner's abstraction (its
+ * time x battery x storage bins, without difficulty and importance), laid
+ * out as (time bin * battery bins + battery bin) * storage bins + storage bin
+ * (docs/learners.md, "hierarchical").
+ *
+ * @param learner The learner.
+ * @param[out] out Receives the number of entries; 0 for a learner of
+ *                 another algorithm, which has no H.
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_learner_high_count(const rover_learner *learner, size_t *out);
+
+/**
+ * @brief Copies the high-level value H of a hierarchical learner.
+ * @param learner The learner.
+ * @param[out] out Receives rover_learner_high_count() values.
+ * @param len Capacity of @p out, at least rover_learner_high_count().
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (a null argument, @p len too
+ *         small, or a learner without H).
+ */
+ROVER_API int rover_learner_high(const rover_learner *learner, double *out, size_t len);
+
+/**
+ * @brief Copies the update counts of H of a hierarchical learner (one per
+ *        update of the entry, saturating).
+ * @param learner The learner.
+ * @param[out] out Receives rover_learner_high_count() counts.
+ * @param len Capacity of @p out, at least rover_learner_high_count().
+ * @return ROVER_OK or ROVER_E_INVALID_ARGUMENT (a null argument, @p len too
+ *         small, or a learner without H).
+ */
+ROVER_API int rover_learner_high_visits(const rover_learner *learner, uint64_t *out, size_t len);
 
 #ifdef __cplusplus
 }

@@ -249,7 +249,7 @@ int rover_learner_create_ext(rover_learner **out, const rover_model *model, cons
         if (!algorithm_name(static_cast<Algorithm>(o.algorithm))) {
             fail(ROVER_E_INVALID_ARGUMENT, "algorithm = " + std::to_string(o.algorithm) +
                                                " is not a rover_learner_algorithm of this release (0 mc, 1 mc-every, "
-                                               "2 q, 3 sarsa; see rover-mdp/learners.h)");
+                                               "2 q, 3 sarsa, 4 hierarchical; see rover-mdp/learners.h)");
         }
         if (o.actions != ROVER_ACTIONS_MACRO && o.actions != ROVER_ACTIONS_PRIMITIVE) {
             fail(ROVER_E_INVALID_ARGUMENT,
@@ -341,9 +341,51 @@ int rover_learner_algorithm_parse(const char *name, int *out) {
         require(out, "out");
         const int a = algorithm_from_name(name);
         if (a < 0) {
-            fail(ROVER_E_INVALID_ARGUMENT, std::string("'") + name + "' is not a learner algorithm (mc, mc-every, q, sarsa)");
+            fail(ROVER_E_INVALID_ARGUMENT, std::string("'") + name + "' is not a learner algorithm (mc, mc-every, q, sarsa, hierarchical)");
         }
         *out = a;
+    });
+}
+
+}  // extern "C"
+
+namespace {
+
+// H and its counts: only a hierarchical learner has them.
+template <class T>
+const Learner &with_high(const rover_learner *learner, const T *out, size_t len) {
+    const Learner &l = learner_of(learner);
+    require(out, "out");
+    if (l.algorithm() != Algorithm::hierarchical) {
+        fail(ROVER_E_INVALID_ARGUMENT, std::string("a ") + algorithm_name(l.algorithm()) +
+                                           " learner has no high-level value (only hierarchical learners do)");
+    }
+    if (len < l.high.size()) {
+        fail(ROVER_E_INVALID_ARGUMENT, "len = " + std::to_string(len) + " is smaller than " + std::to_string(l.high.size()) +
+                                           " (the learner's resource states)");
+    }
+    return l;
+}
+
+}  // namespace
+
+extern "C" {
+
+int rover_learner_high_count(const rover_learner *learner, size_t *out) {
+    return guard(__func__, [&] { require(out, "out") = learner_of(learner).high.size(); });
+}
+
+int rover_learner_high(const rover_learner *learner, double *out, size_t len) {
+    return guard(__func__, [&] {
+        const Learner &l = with_high(learner, out, len);
+        std::memcpy(out, l.high.data(), l.high.size() * sizeof(double));
+    });
+}
+
+int rover_learner_high_visits(const rover_learner *learner, uint64_t *out, size_t len) {
+    return guard(__func__, [&] {
+        const Learner &l = with_high(learner, out, len);
+        std::memcpy(out, l.high_visits.data(), l.high_visits.size() * sizeof(std::uint64_t));
     });
 }
 

@@ -22,7 +22,7 @@ namespace {
 
 struct ExperimentOptions {
     std::string params;
-    std::string learners = "mc,mc-every,q,sarsa";
+    std::string learners = "mc,mc-every,q,sarsa,hierarchical";
     std::string actions = "both";
     std::uint64_t seeds = 5;
     std::uint64_t seed = kDefaultSeed;
@@ -169,7 +169,7 @@ std::vector<Arm> parse_arms(const std::string &learners, const std::string &acti
         for (const std::string &name : split_list(learners)) {
             int value = -1;
             if (rover_learner_algorithm_parse(name.c_str(), &value) != ROVER_OK) {
-                throw UsageError("--learners: '" + name + "' is not one of mc, mc-every, q, sarsa");
+                throw UsageError("--learners: '" + name + "' is not one of mc, mc-every, q, sarsa, hierarchical");
             }
             Arm a;
             a.algorithm = name;

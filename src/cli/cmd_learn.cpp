@@ -484,9 +484,9 @@ void register_learn(CLI::App &app, Action &action) {
         ->transform(RealNumber(-HUGE_VAL, HUGE_VAL));
     add_seed_option(sub, ls.seed, "; learning episode k uses the stream (seed, k)");
     add_format_option(sub, o->format, {"table", "json"});
-    sub->add_option("--algorithm", o->algorithm, "Learning algorithm: mc (the paper's first-visit Monte Carlo), mc-every, q, sarsa (default: mc; docs/learners.md)")
+    sub->add_option("--algorithm", o->algorithm, "Learning algorithm: mc (the paper's first-visit Monte Carlo), mc-every, q, sarsa, hierarchical (default: mc; docs/learners.md)")
         ->type_name("NAME")
-        ->check(OneOf({"mc", "mc-every", "q", "sarsa"}));
+        ->check(OneOf({"mc", "mc-every", "q", "sarsa", "hierarchical"}));
     sub->add_option("--actions", o->actions, "Action set: macro (leave/investigate on arrival) or primitive (the four actions at every step; default: macro)")
         ->type_name("SET")
         ->check(OneOf({"macro", "primitive"}));

@@ -272,16 +272,21 @@ ojson learner_header(const Learner &l, std::uint64_t version) {
 
 void save_learner_binary(const Learner &l, const std::string &path) {
     const std::size_t n = l.value_count();
-    const std::size_t payload = 16 * n;
+    const std::size_t nh = l.high.size();
+    const std::size_t payload = 16 * n + 16 * nh;
     WordHash hash;
     const double *q = l.q.data();
     const std::uint64_t *v = l.visits.data();
     for (std::size_t i = 0; i < n; ++i) hash.add(word_of(q[i]));
     for (std::size_t i = 0; i < n; ++i) hash.add(v[i]);
+    for (std::size_t i = 0; i < nh; ++i) hash.add(word_of(l.high[i]));
+    for (std::size_t i = 0; i < nh; ++i) hash.add(l.high_visits[i]);
     ojson doc = learner_header(l, paper_learner(l) ? kBinaryVersion : kBinaryAlgorithmsVersion);
     TeardownGuard<ojson> free_doc(doc);
     const std::string w = std::to_string(l.action_count());
-    doc["payload"] = {{"layout", "q float64 [states][" + w + "], then visits uint64 [states][" + w + "], little-endian"},
+    std::string layout = "q float64 [states][" + w + "], then visits uint64 [states][" + w + "]";
+    if (nh) layout += ", then high float64 [resource states], then high_visits uint64 [resource states]";
+    doc["payload"] = {{"layout", layout + ", little-endian"},
                       {"bytes", payload},
                       {"checksum", kChecksumName},
                       {"checksum_value", fingerprint_hex(hash.h)}};
@@ -305,7 +310,17 @@ void save_learner_binary(const Learner &l, const std::string &path) {
         const std::uint64_t w = to_le(v[i]);
         std::memcpy(out, &w, 8);
     }
-    write_atomic(path, text, kPrefixBytes + kMaxHeaderBytes + 32 * static_cast<std::size_t>(ROVER_MAX_ABSTRACT_STATES));
+    for (std::size_t i = 0; i < nh; ++i, out += 8) {
+        const std::uint64_t w = to_le(word_of(l.high[i]));
+        std::memcpy(out, &w, 8);
+    }
+    for (std::size_t i = 0; i < nh; ++i, out += 8) {
+        const std::uint64_t w = to_le(l.high_visits[i]);
+        std::memcpy(out, &w, 8);
+    }
+    // H has at most a tenth as many entries as the abstraction has states.
+    write_atomic(path, text, kPrefixBytes + kMaxHeaderBytes + 32 * static_cast<std::size_t>(ROVER_MAX_ABSTRACT_STATES) +
+                                 2 * static_cast<std::size_t>(ROVER_MAX_ABSTRACT_STATES));
 }
 
 struct File {
@@ -370,7 +385,9 @@ std::unique_ptr<Learner> load_learner_binary(const ModelPtr &m, const std::strin
     const std::uint64_t bytes = get_uint(pl, "bytes", origin);
     const std::uint64_t rows = kind.actions == ActionSet::macro ? a.states : 6 * static_cast<std::uint64_t>(a.states);
     const unsigned width = kind.actions == ActionSet::macro ? 2 : 4;
-    const std::uint64_t expected = 16 * width * rows;
+    // The hierarchical learner's H and its visit counts follow (docs/formats.md).
+    const std::uint64_t high_rows = kind.algorithm == Algorithm::hierarchical ? a.states / (10 * a.difficulty_bins) : 0;
+    const std::uint64_t expected = 16 * width * rows + 16 * high_rows;
     if (rows * width > 2 * static_cast<std::uint64_t>(ROVER_MAX_ABSTRACT_STATES)) {
         fail(ROVER_E_LIMIT, origin + ": " + std::to_string(rows * width) + " Q values are over the limit of " +
                                 std::to_string(2ull * ROVER_MAX_ABSTRACT_STATES));
@@ -395,6 +412,9 @@ std::unique_ptr<Learner> load_learner_binary(const ModelPtr &m, const std::strin
     std::uint64_t *v = l->visits.data();
     read_exact(file.f, q, 8 * n, origin);
     read_exact(file.f, v, 8 * n, origin);
+    const std::size_t nh = l->high.size();
+    read_exact(file.f, l->high.data(), 8 * nh, origin);
+    read_exact(file.f, l->high_visits.data(), 8 * nh, origin);
     WordHash hash;
     for (std::size_t i = 0; i < n; ++i) {
         std::uint64_t w = to_le(word_of(q[i]));
@@ -405,6 +425,15 @@ std::unique_ptr<Learner> load_learner_binary(const ModelPtr &m, const std::strin
         v[i] = to_le(v[i]);
         hash.add(v[i]);
     }
+    for (std::size_t i = 0; i < nh; ++i) {
+        std::uint64_t w = to_le(word_of(l->high[i]));
+        std::memcpy(&l->high[i], &w, 8);
+        hash.add(w);
+    }
+    for (std::size_t i = 0; i < nh; ++i) {
+        l->high_visits[i] = to_le(l->high_visits[i]);
+        hash.add(l->high_visits[i]);
+    }
     if (fingerprint_hex(hash.h) != sum) {
         fail(ROVER_E_PARSE, origin + ": the payload's checksum is " + fingerprint_hex(hash.h) + ", the header says " + sum +
                                 " (a damaged file)");
@@ -414,6 +443,9 @@ std::unique_ptr<Learner> load_learner_binary(const ModelPtr &m, const std::strin
             fail(ROVER_E_PARSE, origin + ": q[" + std::to_string(i / width) + "][" + std::to_string(i % width) +
                                     "] must be a finite number");
         }
+    }
+    for (std::size_t i = 0; i < nh; ++i) {
+        if (!std::isfinite(l->high[i])) fail(ROVER_E_PARSE, origin + ": high[" + std::to_string(i) + "] must be a finite number");
     }
     l->settings = ls;
     l->set_episodes(episodes);
@@ -538,6 +570,10 @@ void save_learner(const Learner &l, const std::string &path) {
     }
     doc["q"] = std::move(q);
     doc["visits"] = std::move(visits);
+    if (l.algorithm() == Algorithm::hierarchical) {
+        doc["high"] = l.high;
+        doc["high_visits"] = l.high_visits;
+    }
     // The greedy table: choices (macro) or greedy_actions (primitive).
     doc[l.action_set() == ActionSet::macro ? "choices" : "greedy_actions"] = l.greedy_choices();
     write_atomic(path, doc.dump(1) + "\n");
@@ -580,12 +616,41 @@ std::unique_ptr<Learner> load_learner(const ModelPtr &m, const std::string &path
         if (!v.is_number_unsigned()) fail(ROVER_E_PARSE, origin + ": " + where + " must be a non-negative integer");
         return v.get<std::uint64_t>();
     });
+    std::vector<double> high;
+    std::vector<std::uint64_t> high_visits;
+    if (kind.algorithm == Algorithm::hierarchical) {
+        // H over the resource states: (time, battery, storage) bins.
+        const std::size_t nh = a.states / (10 * a.difficulty_bins);
+        high.resize(nh);
+        high_visits.resize(nh);
+        const json &h = get_member(doc, "high", json::value_t::array, origin);
+        const json &hv = get_member(doc, "high_visits", json::value_t::array, origin);
+        if (h.size() != nh || hv.size() != nh) {
+            fail(ROVER_E_PARSE, origin + ": \"high\" and \"high_visits\" must have " + std::to_string(nh) +
+                                    " entries (the abstraction's resource states), not " + std::to_string(h.size()) +
+                                    " and " + std::to_string(hv.size()));
+        }
+        for (std::size_t i = 0; i < nh; ++i) {
+            if (!h[i].is_number() || !std::isfinite(h[i].get<double>())) {
+                fail(ROVER_E_PARSE, origin + ": high[" + std::to_string(i) + "] must be a finite number");
+            }
+            if (!hv[i].is_number_unsigned()) {
+                fail(ROVER_E_PARSE, origin + ": high_visits[" + std::to_string(i) + "] must be a non-negative integer");
+            }
+            high[i] = h[i].get<double>();
+            high_visits[i] = hv[i].get<std::uint64_t>();
+        }
+    }
     check_fingerprint(doc, *m, origin, opt, report);
     auto l = make_learner(m, a, seed, kind, origin);
     l->settings = st;
     for (std::size_t i = 0; i < q.size(); ++i) {
         l->q.data()[i] = q[i];
         l->visits.data()[i] = visits[i];
+    }
+    if (!high.empty()) {
+        l->high = std::move(high);
+        l->high_visits = std::move(high_visits);
     }
     l->set_episodes(episodes);
     // "choices" is written for readers of the file (the greedy policy of q);

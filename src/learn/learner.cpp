@@ -11,7 +11,7 @@ namespace rover {
 
 namespace {
 
-constexpr const char *kNames[kAlgorithmCount] = {"mc", "mc-every", "q", "sarsa"};
+constexpr const char *kNames[kAlgorithmCount] = {"mc", "mc-every", "q", "sarsa", "hierarchical"};
 
 // Ties among the primitive actions go to the first of this order: the
 // actions that gather data before those that end or idle a site, as the
@@ -46,6 +46,10 @@ Learner::Learner(ModelPtr model, const Abstraction &abstraction, std::uint64_t s
     q = QTable::Constant(static_cast<Eigen::Index>(rows), cols, settings.initial_q);
     visits = Visits::Zero(static_cast<Eigen::Index>(rows), cols);
     seen_.assign(rows * cols, 0);
+    if (algorithm == Algorithm::hierarchical) {
+        high.assign(resource_count(), settings.initial_q);
+        high_visits.assign(resource_count(), 0);
+    }
     trace_.reserve(256);
     traces_.reserve(256);
 }
@@ -56,6 +60,8 @@ void Learner::reset_q(double value) {
     visits.setZero();
     std::fill(seen_.begin(), seen_.end(), 0);
     episodes_ = 0;
+    std::fill(high.begin(), high.end(), value);
+    std::fill(high_visits.begin(), high_visits.end(), 0);
 }
 
 void Learner::warm_start(const Learner &from) {
@@ -151,6 +157,7 @@ double Learner::learn_episode() {
         case Algorithm::mc_every: g = episode_mc(true); break;
         case Algorithm::q: g = episode_q(); break;
         case Algorithm::sarsa: g = episode_sarsa(); break;
+        case Algorithm::hierarchical: g = episode_hierarchical(); break;
     }
     episodes_ = k + 1;
     return g;

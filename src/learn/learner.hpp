@@ -18,9 +18,9 @@
 namespace rover {
 
 // Values are those of the public rover_learner_algorithm (learner.h, learners.h).
-enum class Algorithm : int { mc = 0, mc_every = 1, q = 2, sarsa = 3 };
+enum class Algorithm : int { mc = 0, mc_every = 1, q = 2, sarsa = 3, hierarchical = 4 };
 
-inline constexpr int kAlgorithmCount = 4;
+inline constexpr int kAlgorithmCount = 5;
 
 // The name used in files, on the command line and in docs/learners.md; nullptr for an unknown value.
 const char *algorithm_name(Algorithm a);
@@ -80,6 +80,13 @@ public:
     QTable q;
     Visits visits;
 
+    // The hierarchical learner's high-level value H over the resource states
+    // at site arrival (hierarchical_learner.cpp); empty for the other algorithms.
+    std::vector<double> high;
+    std::vector<std::uint64_t> high_visits;
+    // Resource states of the abstraction: its states without difficulty and importance.
+    std::size_t resource_count() const { return abstraction_.states / (10 * abstraction_.difficulty_bins); }
+
 private:
     struct Decision {
         std::uint32_t sa;  // action_count() * state + action
@@ -94,6 +101,11 @@ private:
     double episode_mc(bool every_visit);
     double episode_q();
     double episode_sarsa();
+    double episode_hierarchical();
+    // The (time, battery, storage) bins of s: its abstract state without difficulty and importance.
+    std::uint32_t resource_index(const State &s) const {
+        return static_cast<std::uint32_t>(abstraction_.index(s) / (10 * abstraction_.difficulty_bins));
+    }
 
     std::uint32_t state_index(const State &s) const {
         auto i = static_cast<std::uint32_t>(abstraction_.index(s));
@@ -110,6 +122,10 @@ private:
     void count_visit(std::uint32_t sa) {
         // Saturates: a count loaded from a file may sit at the maximum.
         std::uint64_t &v = visits.data()[sa];
+        if (v != UINT64_MAX) ++v;
+    }
+    void count_high_visit(std::uint32_t h) {
+        std::uint64_t &v = high_visits[h];
         if (v != UINT64_MAX) ++v;
     }
 

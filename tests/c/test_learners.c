@@ -10,7 +10,9 @@
 #include "rover-mdp/experimental.h"
 #include "test_common.h"
 
-static const int kAlgorithms[] = {ROVER_LEARNER_MC, ROVER_LEARNER_MC_EVERY, ROVER_LEARNER_Q, ROVER_LEARNER_SARSA};
+static const int kAlgorithms[] = {ROVER_LEARNER_MC, ROVER_LEARNER_MC_EVERY, ROVER_LEARNER_Q, ROVER_LEARNER_SARSA,
+                                  ROVER_LEARNER_HIERARCHICAL};
+#define ALGORITHM_COUNT 5
 
 static rover_learner *make(const rover_model *m, int algorithm, int actions, const rover_abstraction *a,
                            uint64_t seed, double alpha, double epsilon) {
@@ -56,10 +58,31 @@ static uint64_t q_hash(const rover_learner *l) {
     return h;
 }
 
+/* FNV-1a over the bytes of H and its counts (a hierarchical learner's), or 0 without H. */
+static uint64_t high_hash(const rover_learner *l) {
+    size_t n = 0;
+    CHECK_OK(rover_learner_high_count(l, &n));
+    if (n == 0) return 0;
+    double *h = malloc(n * sizeof *h);
+    uint64_t *v = malloc(n * sizeof *v);
+    assert_non_null(h);
+    assert_non_null(v);
+    CHECK_OK(rover_learner_high(l, h, n));
+    CHECK_OK(rover_learner_high_visits(l, v, n));
+    uint64_t x = 14695981039346656037ull;
+    const unsigned char *b = (const unsigned char *)h;
+    for (size_t i = 0; i < n * sizeof *h; ++i) x = (x ^ b[i]) * 1099511628211ull;
+    b = (const unsigned char *)v;
+    for (size_t i = 0; i < n * sizeof *v; ++i) x = (x ^ b[i]) * 1099511628211ull;
+    free(h);
+    free(v);
+    return x;
+}
+
 static void test_names(void **state) {
     (void)state;
-    const char *names[] = {"mc", "mc-every", "q", "sarsa"};
-    for (int i = 0; i < 4; ++i) {
+    const char *names[] = {"mc", "mc-every", "q", "sarsa", "hierarchical"};
+    for (int i = 0; i < ALGORITHM_COUNT; ++i) {
         const char *n = NULL;
         int back = -1;
         CHECK_OK(rover_learner_algorithm_name(kAlgorithms[i], &n));
@@ -69,7 +92,7 @@ static void test_names(void **state) {
     }
     const char *n = NULL;
     int back = -1;
-    EXPECT_ERROR(rover_learner_algorithm_name(4, &n), ROVER_E_INVALID_ARGUMENT, "algorithm");
+    EXPECT_ERROR(rover_learner_algorithm_name(ALGORITHM_COUNT, &n), ROVER_E_INVALID_ARGUMENT, "algorithm");
     EXPECT_ERROR(rover_learner_algorithm_parse("td", &back), ROVER_E_INVALID_ARGUMENT, "td");
     assert_int_equal(back, -1);
 }
@@ -241,7 +264,7 @@ static void test_primitive(void **state) {
     (void)state;
     rover_model *m = NULL;
     CHECK_OK(rover_model_create(&m));
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < ALGORITHM_COUNT; ++i) {
         rover_learner *l = make(m, kAlgorithms[i], ROVER_ACTIONS_PRIMITIVE, NULL, 2, 0.05, 0.2);
         size_t states = 0, actions = 0;
         CHECK_OK(rover_learner_state_count(l, &states));
@@ -343,8 +366,12 @@ static void round_trip(const rover_model *m, const rover_abstraction *a, int alg
     CHECK_OK(rover_learner_get(back, "lambda", &lambda));
     assert_true(lambda == 0.6 || algorithm == ROVER_LEARNER_MC);
     assert_true(q_hash(back) == q_hash(part));
+    assert_true(high_hash(back) == high_hash(part));
     CHECK_OK(rover_learner_run(back, more));
     assert_true(q_hash(back) == q_hash(whole));
+    /* H too: resuming a hierarchical learner needs it. */
+    assert_true(high_hash(back) == high_hash(whole));
+    if (algorithm == ROVER_LEARNER_HIERARCHICAL) assert_true(high_hash(whole) != high_hash(part));
     /* The file also loads as the learner's greedy policy. */
     rover_policy *p = NULL, *g = NULL;
     CHECK_OK(rover_policy_load(&p, m, path, 0));
@@ -367,7 +394,7 @@ static void test_files(void **state) {
     char dir[512], path[600];
     test_mkdtemp(dir, sizeof dir);
     snprintf(path, sizeof path, "%s/l.json", dir);
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < ALGORITHM_COUNT; ++i) {
         round_trip(m, NULL, kAlgorithms[i], ROVER_ACTIONS_MACRO, 300, 200, path);
         round_trip(m, NULL, kAlgorithms[i], ROVER_ACTIONS_PRIMITIVE, 300, 200, path);
     }
@@ -401,6 +428,12 @@ static void test_files(void **state) {
     text = test_read_file(path, NULL);
     assert_true((unsigned char)text[0] == 0x89);
     assert_non_null(strstr(text + 12, "\"version\": 4"));
+    free(text);
+    /* The hierarchical learner's binary file carries H after Q and the visits. */
+    round_trip(m, big, ROVER_LEARNER_HIERARCHICAL, ROVER_ACTIONS_PRIMITIVE, 50, 50, path);
+    text = test_read_file(path, NULL);
+    assert_non_null(strstr(text + 12, "\"algorithm\": \"hierarchical\""));
+    assert_non_null(strstr(text + 12, "then high float64"));
     free(text);
     rover_abstraction_destroy(big);
     rover_model_destroy(m);
@@ -535,6 +568,280 @@ static void test_warm_start(void **state) {
     rover_model_destroy(m);
 }
 
+/*
+ * The hierarchical learner (docs/learners.md, "hierarchical"), replayed: a
+ * day's decisions are read from a simulator on the learner's stream under
+ * the actions the learner takes (epsilon 0: its greedy ones, which the
+ * tables below keep fixed), and the documented rule is applied to copies of
+ * Q and H here, from the text, then compared with the learner's tables.
+ */
+typedef struct hier_step {
+    size_t x;        /* learner state */
+    int a;           /* action */
+    double r;        /* reward */
+    int done;        /* the day ended with this decision */
+    int exits;       /* it ended at the next site (an arrival) */
+    size_t next;     /* learner state of the next decision */
+    size_t arrival;  /* resource state of that arrival */
+} hier_step;
+
+/* Resource state (time, battery, storage bins) of the simulator: the abstract state without importance. */
+static size_t resource_of(const rover_abstraction *a, const rover_sim *sim) {
+    size_t i = 0;
+    CHECK_OK(rover_abstraction_index_sim(a, sim, &i));
+    return i / 10; /* one difficulty bin in these tests */
+}
+
+static size_t learner_state_of(const rover_abstraction *a, const rover_sim *sim, int primitive) {
+    size_t i = 0;
+    CHECK_OK(rover_abstraction_index_sim(a, sim, &i));
+    if (!primitive) return i;
+    test_obs o = test_observe(sim);
+    return (i * 3 + (size_t)o.v[ROVER_OBS_PICTURES]) * 2 + (size_t)o.v[ROVER_OBS_SPECTROMETER];
+}
+
+/* The day (seed, k): macro, always investigate; primitive, a picture on
+ * arrival then leave, or (pictures_forever) pictures all day. Zero-energy
+ * models: every leave drives. Returns the decisions and the first resource state. */
+static int replay_day(const rover_model *m, const rover_abstraction *a, uint64_t seed, uint64_t k, int primitive,
+                      int pictures_forever, hier_step *out, int max, size_t *h0) {
+    rover_sim *sim = NULL;
+    CHECK_OK(rover_sim_create(&sim, m, seed));
+    CHECK_OK(rover_sim_reset(sim, seed, k));
+    *h0 = resource_of(a, sim);
+    int n = 0, done = 0;
+    while (!done) {
+        assert_true(n < max);
+        hier_step *st = &out[n++];
+        st->x = learner_state_of(a, sim, primitive);
+        if (!primitive) {
+            st->a = ROVER_CHOICE_INVESTIGATE;
+            CHECK_OK(rover_sim_decide(sim, st->a, &st->r, &done));
+            st->exits = 1;
+        } else {
+            test_obs o = test_observe(sim);
+            st->a = pictures_forever || o.v[ROVER_OBS_PICTURES] == 0 ? ROVER_ACTION_PICTURE : ROVER_ACTION_LEAVE;
+            CHECK_OK(rover_sim_step(sim, st->a, &st->r, &done));
+            st->exits = st->a == ROVER_ACTION_LEAVE;
+        }
+        st->done = done;
+        if (!done) {
+            st->next = learner_state_of(a, sim, primitive);
+            st->arrival = resource_of(a, sim);
+        }
+    }
+    rover_sim_destroy(sim);
+    return n;
+}
+
+/* The rule, as docs/learners.md states it. */
+static void hier_rule(double *q, double *h, uint64_t *hv, size_t na, size_t h0, const hier_step *st, int n,
+                      double alpha) {
+    size_t cur = h0;
+    double site = 0.0;
+    for (int k = 0; k < n; ++k) {
+        const size_t sa = na * st[k].x + (size_t)st[k].a;
+        site += st[k].r;
+        if (st[k].done) {
+            q[sa] += alpha * (st[k].r - q[sa]);
+            h[cur] += alpha * (site - h[cur]);
+            ++hv[cur];
+            return;
+        }
+        if (st[k].exits) {
+            const double v = h[st[k].arrival];
+            q[sa] += alpha * (st[k].r + v - q[sa]);
+            h[cur] += alpha * (site + v - h[cur]);
+            ++hv[cur];
+            cur = st[k].arrival;
+            site = 0.0;
+        } else {
+            double mx = q[na * st[k].next];
+            for (size_t b = 1; b < na; ++b) mx = q[na * st[k].next + b] > mx ? q[na * st[k].next + b] : mx;
+            q[sa] += alpha * (st[k].r + mx - q[sa]);
+        }
+    }
+    fail_msg("the replayed day did not end");
+}
+
+/* Replays the next `episodes` episodes of `l` (seed 3) on the tables q, h, hv, runs them, and compares. */
+static void check_replay(const rover_model *m, const rover_abstraction *a, rover_learner *l, int primitive,
+                         int pictures_forever, uint64_t episodes, double alpha, double *q, double *h, uint64_t *hv,
+                         int *arrivals) {
+    const size_t na = primitive ? 4 : 2, nv = values_of(l);
+    size_t nh = 0;
+    CHECK_OK(rover_learner_high_count(l, &nh));
+    hier_step st[512];
+    *arrivals = 0;
+    uint64_t first = 0;
+    CHECK_OK(rover_learner_episodes(l, &first));
+    for (uint64_t k = first; k < first + episodes; ++k) {
+        size_t h0 = 0;
+        const int n = replay_day(m, a, 3, k, primitive, pictures_forever, st, 512, &h0);
+        for (int i = 0; i < n; ++i) *arrivals += !st[i].done && st[i].exits;
+        hier_rule(q, h, hv, na, h0, st, n, alpha);
+    }
+    CHECK_OK(rover_learner_run(l, episodes));
+    double *lq = q_of(l);
+    double *lh = malloc(nh * sizeof *lh);
+    uint64_t *lv = malloc(nh * sizeof *lv);
+    assert_non_null(lh);
+    assert_non_null(lv);
+    CHECK_OK(rover_learner_high(l, lh, nh));
+    CHECK_OK(rover_learner_high_visits(l, lv, nh));
+    for (size_t v = 0; v < nv; ++v) CHECK_NEAR(lq[v], q[v], 1e-12);
+    for (size_t i = 0; i < nh; ++i) {
+        CHECK_NEAR(lh[i], h[i], 1e-12);
+        assert_true(lv[i] == hv[i]);
+    }
+    free(lq);
+    free(lh);
+    free(lv);
+}
+
+static void test_hierarchical_by_hand(void **state) {
+    (void)state;
+    const double alpha = 0.1;
+    /* Macro: the three-decision day of test_rules_by_hand, two episodes; every decision is an exit. */
+    {
+        rover_model *m = TEST_MODEL({"traverse_time_min", 2.5}, {"traverse_time_max", 2.5},
+                                    {"traverse_energy_rate", 0.0}, {"picture_energy", 0.0},
+                                    {"spectrometer_energy", 0.0}, {"picture_storage_probability", 0.0});
+        rover_abstraction *a = NULL;
+        CHECK_OK(rover_abstraction_create(&a, m, 6, 1, 1, 1));
+        rover_learner *l = make(m, ROVER_LEARNER_HIERARCHICAL, ROVER_ACTIONS_MACRO, a, 3, alpha, 0.0);
+        size_t nh = 0;
+        CHECK_OK(rover_learner_high_count(l, &nh));
+        assert_int_equal(nh, 6); /* time bins only */
+        double q[120] = {0}, h[6] = {0};
+        uint64_t hv[6] = {0};
+        int arrivals = 0;
+        check_replay(m, a, l, 0, 0, 1, alpha, q, h, hv, &arrivals);
+        /* By hand: H and Q start at 0, so Q[s_k][investigate] = H[h_k] = alpha * r_k. */
+        hier_step st[8];
+        size_t h0 = 0;
+        const int n = replay_day(m, a, 3, 0, 0, 0, st, 8, &h0);
+        assert_int_equal(n, 3);
+        assert_int_equal(arrivals, 2);
+        for (int k = 0; k < 3; ++k) {
+            const size_t hk = k == 0 ? h0 : st[k - 1].arrival;
+            CHECK_NEAR(q[2 * st[k].x + 1], alpha * st[k].r, 1e-15);
+            CHECK_NEAR(h[hk], alpha * st[k].r, 1e-15);
+            assert_true(hv[hk] == 1);
+        }
+        /* The second day bootstraps on the first day's H. */
+        check_replay(m, a, l, 0, 0, 1, alpha, q, h, hv, &arrivals);
+        rover_learner_destroy(l);
+        rover_abstraction_destroy(a);
+        rover_model_destroy(m);
+    }
+    /* Primitive: one picture per site (0.5 h), then leave (2.5 h). */
+    {
+        rover_model *m = TEST_MODEL({"traverse_time_min", 2.5}, {"traverse_time_max", 2.5},
+                                    {"traverse_energy_rate", 0.0}, {"picture_energy", 0.0},
+                                    {"spectrometer_energy", 0.0}, {"picture_storage_probability", 0.0},
+                                    {"picture_time_min", 0.5}, {"picture_time_max", 0.5},
+                                    {"start_importance", 5.0});
+        rover_abstraction *a = NULL;
+        CHECK_OK(rover_abstraction_create(&a, m, 6, 1, 1, 1));
+        rover_learner *l = make(m, ROVER_LEARNER_HIERARCHICAL, ROVER_ACTIONS_PRIMITIVE, a, 3, alpha, 0.0);
+        /* initial_q sets H too. */
+        CHECK_OK(rover_learner_set(l, "initial_q", 2.0));
+        double h[6];
+        uint64_t hv[6] = {0};
+        CHECK_OK(rover_learner_high(l, h, 6));
+        for (int i = 0; i < 6; ++i) assert_true(h[i] == 2.0);
+        /* Greedy: picture with no picture yet, leave after one (kept so by the updates: alpha 0.1). */
+        double q[1440];
+        for (size_t x = 0; x < 360; ++x) {
+            const int p = (int)((x / 2) % 3);
+            q[4 * x + ROVER_ACTION_LEAVE] = p == 0 ? 2.5 : 3.0;
+            q[4 * x + ROVER_ACTION_PICTURE] = p == 0 ? 3.0 : 2.0;
+            q[4 * x + ROVER_ACTION_SPECTROMETER] = 2.0;
+            q[4 * x + ROVER_ACTION_WAIT] = 2.0;
+        }
+        CHECK_OK(rover_learner_set_q(l, q, 1440));
+        int arrivals = 0;
+        check_replay(m, a, l, 1, 0, 2, alpha, q, h, hv, &arrivals);
+        /* H changes at arrivals only: one update per site, and untouched where no site began. */
+        uint64_t updates = 0;
+        int untouched = 0;
+        for (int i = 0; i < 6; ++i) {
+            updates += hv[i];
+            if (hv[i] == 0) {
+                assert_true(h[i] == 2.0);
+                ++untouched;
+            }
+        }
+        assert_true(updates == (uint64_t)arrivals + 2); /* each day's sites: its arrivals and the start */
+        assert_true(arrivals >= 4);
+        assert_true(untouched >= 1);
+        rover_learner_destroy(l);
+        /* Pictures all day (the greedy action of an all-zero table): the day
+           never leaves its first site, so H changes once, at the day's end,
+           by alpha times the day's return. */
+        l = make(m, ROVER_LEARNER_HIERARCHICAL, ROVER_ACTIONS_PRIMITIVE, a, 3, alpha, 0.0);
+        double q0[1440] = {0}, h0v[6] = {0};
+        uint64_t hv0[6] = {0};
+        check_replay(m, a, l, 1, 1, 1, alpha, q0, h0v, hv0, &arrivals);
+        assert_int_equal(arrivals, 0);
+        int changed = 0;
+        for (int i = 0; i < 6; ++i) {
+            if (h0v[i] != 0.0) ++changed;
+            assert_true(hv0[i] == (i == 0 ? 1u : 0u));
+        }
+        assert_int_equal(changed, 1);
+        assert_true(h0v[0] > 0.0);
+        rover_learner_destroy(l);
+        rover_abstraction_destroy(a);
+        rover_model_destroy(m);
+    }
+}
+
+/* Determinism for a seed; a rule of its own (not Q-learning's); no H for other algorithms. */
+static void test_hierarchical_determinism(void **state) {
+    (void)state;
+    rover_model *m = NULL;
+    CHECK_OK(rover_model_create(&m));
+    for (int set = 0; set < 2; ++set) {
+        const int actions = set ? ROVER_ACTIONS_PRIMITIVE : ROVER_ACTIONS_MACRO;
+        rover_learner *a = make(m, ROVER_LEARNER_HIERARCHICAL, actions, NULL, 9, 0.05, 0.3);
+        rover_learner *b = make(m, ROVER_LEARNER_HIERARCHICAL, actions, NULL, 9, 0.05, 0.3);
+        rover_learner *c = make(m, ROVER_LEARNER_HIERARCHICAL, actions, NULL, 10, 0.05, 0.3);
+        rover_learner *q = make(m, ROVER_LEARNER_Q, actions, NULL, 9, 0.05, 0.3);
+        CHECK_OK(rover_learner_run(a, 1500));
+        CHECK_OK(rover_learner_run(b, 700));
+        CHECK_OK(rover_learner_run(b, 800));
+        CHECK_OK(rover_learner_run(c, 1500));
+        CHECK_OK(rover_learner_run(q, 1500));
+        assert_true(q_hash(a) == q_hash(b));
+        assert_true(high_hash(a) == high_hash(b));
+        assert_true(q_hash(a) != q_hash(c));
+        assert_true(high_hash(a) != high_hash(c));
+        assert_true(q_hash(a) != q_hash(q));
+        size_t n = 0;
+        CHECK_OK(rover_learner_high_count(q, &n));
+        assert_int_equal(n, 0);
+        double x[6];
+        EXPECT_ERROR(rover_learner_high(q, x, 6), ROVER_E_INVALID_ARGUMENT, "high-level");
+        EXPECT_ERROR(rover_learner_high(a, x, 5), ROVER_E_INVALID_ARGUMENT, "len");
+        rover_learner_destroy(a);
+        rover_learner_destroy(b);
+        rover_learner_destroy(c);
+        rover_learner_destroy(q);
+    }
+    /* With battery and storage bins, H has time x battery x storage entries (difficulty and importance pooled). */
+    rover_abstraction *ab = NULL;
+    CHECK_OK(rover_abstraction_create(&ab, m, 4, 3, 2, 3));
+    rover_learner *l = make(m, ROVER_LEARNER_HIERARCHICAL, ROVER_ACTIONS_MACRO, ab, 1, 0.05, 0.3);
+    size_t n = 0;
+    CHECK_OK(rover_learner_high_count(l, &n));
+    assert_int_equal(n, 4 * 3 * 2);
+    rover_learner_destroy(l);
+    rover_abstraction_destroy(ab);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names),
@@ -545,6 +852,8 @@ int main(void) {
         cmocka_unit_test(test_files),
         cmocka_unit_test(test_settings),
         cmocka_unit_test(test_warm_start),
+        cmocka_unit_test(test_hierarchical_by_hand),
+        cmocka_unit_test(test_hierarchical_determinism),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
