@@ -751,7 +751,7 @@ end
 local Learner = handle_class("Learner", "rover_learner", "rover_learner_destroy")
 M.Learner = Learner
 
-local ALGORITHMS = { mc = 0, ["mc-every"] = 1, q = 2, sarsa = 3 } -- 1..3: rover-mdp/learners.h (experimental)
+local ALGORITHMS = { mc = 0, ["mc-every"] = 1, q = 2, sarsa = 3, hierarchical = 4 } -- 1..4: rover-mdp/learners.h (experimental)
 local ACTION_SETS = { macro = 0, primitive = 1 }
 
 local function learner_from_options(model, opts)

@@ -76,7 +76,8 @@ small = ["experiment", "learners", "--seeds", "2", "--episodes", "3000", "--firs
          "--final-episodes", "400"]
 j = ok_json(*small, "--threads", "2")
 names = [x.get("name") for x in j.get("learners", [])]
-check(names == ["mc", "mc-every", "q", "sarsa", "mc-primitive", "mc-every-primitive", "q-primitive", "sarsa-primitive"],
+check(names == ["mc", "mc-every", "q", "sarsa", "hierarchical", "mc-primitive", "mc-every-primitive", "q-primitive",
+                 "sarsa-primitive", "hierarchical-primitive"],
       f"experiment learners: names {names}")
 opt = j.get("optimum", {})
 check(opt.get("upper", 0) > opt.get("macro", {}).get("lower", {}).get("mean", 1e9), f"optimum {opt}")
@@ -90,7 +91,7 @@ for x in j.get("learners", []):
     if "vs_mc" in x:
         check(0.0 <= x["vs_mc"]["p"] <= 1.0, f"{x.get('name')}: p {x['vs_mc']}")
 macro = ok_json(*small, "--actions", "macro", "--threads", "1")
-check(macro.get("learners") == j.get("learners", [])[:4], "experiment learners: results depend on the thread count")
+check(macro.get("learners") == j.get("learners", [])[:5], "experiment learners: results depend on the thread count")
 r = run(*small, "--actions", "macro", "--learners", "q,mc")
 check(r.returncode == 0 and "p (Welch)" in r.stdout and "q" in r.stdout, f"table output: {r.stdout!r} {r.stderr!r}")
 

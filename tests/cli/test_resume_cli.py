@@ -50,7 +50,8 @@ def episodes_in(name):
 
 
 # Straight, split in two by --resume, and checkpointed: the same bytes.
-CASES = [("mc", "macro", 4000), ("q", "macro", 4000), ("sarsa", "primitive", 2000), ("mc", "primitive", 2000)]
+CASES = [("mc", "macro", 4000), ("q", "macro", 4000), ("sarsa", "primitive", 2000), ("mc", "primitive", 2000),
+         ("hierarchical", "macro", 4000), ("hierarchical", "primitive", 2000)]
 for alg, actions, n in CASES:
     tag = f"{alg}-{actions}"
     learner = ["--seed", "4", "--algorithm", alg, "--actions", actions, "--abstraction", "time=4,battery=2"]
@@ -64,6 +65,10 @@ for alg, actions, n in CASES:
     check(read(f"{tag}-resumed.json") == read(f"{tag}-straight.json"), f"{tag}: resumed run differs from straight run")
     ok("learn", *learner, "--episodes", str(n), "--checkpoint-every", "700", "--out", f"{tag}-ck.json")
     check(read(f"{tag}-ck.json") == read(f"{tag}-straight.json"), f"{tag}: checkpointed run differs from straight run")
+    if alg == "hierarchical":
+        # H travels in the file: 4 time x 2 battery bins.
+        h = json.loads(read(f"{tag}-half.json"))
+        check(len(h.get("high", [])) == 8 and sum(h.get("high_visits", [])) > 0, f"{tag}: no high-level value in the file")
 
 # Resuming in place, with checkpoints, from a checkpoint of a run stopped early.
 ok("learn", "--seed", "5", "--episodes", "1500", "--checkpoint-every", "1000", "--out", "inplace.json")
@@ -82,12 +87,12 @@ check(r.returncode == 1, f"--resume of a missing file: exit {r.returncode}")
 
 # A signal stops a checkpointed run at an episode boundary; the file is a
 # learner at that boundary, and resuming it gives the uninterrupted bytes.
-def stopped_run(sig, out, seed):
+def stopped_run(sig, out, seed, learner=()):
     total = 50_000_000  # far more than the test waits for
     path = os.path.join(WORK, out)
     if os.path.exists(path):
         os.remove(path)  # a file of an earlier run is not a checkpoint of this one
-    p = subprocess.Popen([BIN, "learn", "--seed", str(seed), "--episodes", str(total), "--checkpoint-every", "20000",
+    p = subprocess.Popen([BIN, "learn", *learner, "--seed", str(seed), "--episodes", str(total), "--checkpoint-every", "20000",
                           "--out", out], cwd=WORK, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     seen = []
     deadline = time.time() + 60
@@ -123,6 +128,12 @@ ok("learn", "--resume", "sigint.json", "--episodes", str(e + 3000), "--out", "si
 ok("learn", "--seed", "9", "--episodes", str(e + 3000), "--out", "sigint-straight.json")
 check(read("sigint-resumed.json") == read("sigint-straight.json"), "resumed after SIGINT differs from straight run")
 stopped_run(signal.SIGTERM, "sigterm.json", 10)
+# The hierarchical learner, stopped by SIGINT and resumed: H continues too.
+hier = ["--algorithm", "hierarchical", "--actions", "primitive"]
+e = stopped_run(signal.SIGINT, "hier-sigint.json", 11, hier)
+ok("learn", "--resume", "hier-sigint.json", "--episodes", str(e + 3000), "--out", "hier-resumed.json")
+ok("learn", *hier, "--seed", "11", "--episodes", str(e + 3000), "--out", "hier-straight.json")
+check(read("hier-resumed.json") == read("hier-straight.json"), "hierarchical: resumed after SIGINT differs from straight run")
 
 # Warm start: a primitive learner from a macro one.
 ab = ["--abstraction", "time=4,battery=2"]

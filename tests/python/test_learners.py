@@ -10,7 +10,7 @@ from rover_mdp import solver
 from rover_mdp.errors import InvalidArgument
 
 
-@pytest.mark.parametrize("algorithm", ["mc", "mc-every", "q", "sarsa"])
+@pytest.mark.parametrize("algorithm", ["mc", "mc-every", "q", "sarsa", "hierarchical"])
 @pytest.mark.parametrize("actions", ["macro", "primitive"])
 def test_algorithms_and_action_sets(model, tmp_path, algorithm, actions):
     lr = rm.Learner(model, seed=3, algorithm=algorithm, actions=actions, lambda_=0.6)
@@ -34,6 +34,12 @@ def test_algorithms_and_action_sets(model, tmp_path, algorithm, actions):
     whole.run(700)
     back.run(200)
     assert np.array_equal(back.q, whole.q)
+    if algorithm == "hierarchical":
+        # H (6 time bins) is saved and continued with Q.
+        assert whole.high.shape == (6,) and np.array_equal(back.high, whole.high)
+        assert np.array_equal(back.high_visits, whole.high_visits) and whole.high_visits.sum() > 0
+    else:
+        assert lr.high is None and lr.high_visits is None
 
 
 def test_primitive_policy_acts(model):

@@ -40,7 +40,7 @@ _SETTINGS = ("alpha", "epsilon", "initial_q")
 
 # The algorithms and action sets of rover-mdp/learners.h (experimental:
 # every value but "mc" over "macro" is outside the ABI promise, docs/learners.md).
-ALGORITHMS = {"mc": 0, "mc-every": 1, "q": 2, "sarsa": 3}
+ALGORITHMS = {"mc": 0, "mc-every": 1, "q": 2, "sarsa": 3, "hierarchical": 4}
 ACTION_SETS = {"macro": 0, "primitive": 1}
 _ALGORITHM_NAMES = {v: k for k, v in ALGORITHMS.items()}
 _ACTION_SET_NAMES = {v: k for k, v in ACTION_SETS.items()}
@@ -50,6 +50,9 @@ _PROTOTYPES = {
     "rover_learner_algorithm_name": (ctypes.c_int, [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p)]),
     "rover_learner_algorithm_parse": (ctypes.c_int, [ctypes.c_char_p, ctypes.POINTER(ctypes.c_int)]),
     "rover_learner_warm_start": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p]),
+    "rover_learner_high_count": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(c_size_t)]),
+    "rover_learner_high": (ctypes.c_int, [ctypes.c_void_p, _lib.P_D, c_size_t]),
+    "rover_learner_high_visits": (ctypes.c_int, [ctypes.c_void_p, _lib.P_U64, c_size_t]),
 }
 for _name, (_res, _args) in _PROTOTYPES.items():
     _fn = getattr(lib, _name)
@@ -113,7 +116,7 @@ class Learner(_Handle):
 
     @property
     def algorithm(self) -> str:
-        """The algorithm: "mc", "mc-every", "q" or "sarsa" (docs/learners.md)."""
+        """The algorithm: "mc", "mc-every", "q", "sarsa" or "hierarchical" (docs/learners.md)."""
         return _ALGORITHM_NAMES[self._options().algorithm]
 
     @property
@@ -352,6 +355,31 @@ class Learner(_Handle):
         out, ptr = _typed_array(w * n, np.uint64, _lib.P_U64)
         check(lib.rover_learner_visits(self._handle(), ptr, w * n))
         return out.reshape(n, w)
+
+    @property
+    def high(self) -> Optional[np.ndarray]:
+        """A copy of the hierarchical learner's high-level value H over the
+        resource states at arrival (docs/learners.md, "hierarchical"): a
+        float64 array indexed (time bin * battery bins + battery bin) *
+        storage bins + storage bin; None for the other algorithms."""
+        n = c_size_t()
+        check(lib.rover_learner_high_count(self._handle(), byref(n)))
+        if n.value == 0:
+            return None
+        out, ptr = _double_array(n.value)
+        check(lib.rover_learner_high(self._handle(), ptr, n.value))
+        return out
+
+    @property
+    def high_visits(self) -> Optional[np.ndarray]:
+        """Updates counted for each entry of ``high``: a uint64 array; None for the other algorithms."""
+        n = c_size_t()
+        check(lib.rover_learner_high_count(self._handle(), byref(n)))
+        if n.value == 0:
+            return None
+        out, ptr = _typed_array(n.value, np.uint64, _lib.P_U64)
+        check(lib.rover_learner_high_visits(self._handle(), ptr, n.value))
+        return out
 
     def policy(self) -> Policy:
         """The greedy policy of the current Q (ties go to investigate): a
