@@ -272,7 +272,7 @@ static void learner_ext_matches_create(void **state) {
     o.actions = 5;
     EXPECT_ERROR(rover_learner_create_ext(&ext, m, &o), ROVER_E_INVALID_ARGUMENT, "rover_action_set");
     o.actions = ROVER_ACTIONS_MACRO;
-    o.algorithm = 4; /* 1..3: the learners of rover-mdp/learners.h (tests/c/test_learners.c) */
+    o.algorithm = 5; /* 1..4: the learners of rover-mdp/learners.h (tests/c/test_learners.c) */
     EXPECT_ERROR(rover_learner_create_ext(&ext, m, &o), ROVER_E_INVALID_ARGUMENT, "algorithm");
     o.algorithm = ROVER_LEARNER_MC;
     o.version = 0;
