@@ -420,6 +420,19 @@ static void test_files(void **state) {
     EXPECT_ERROR(rover_learner_load(&bad, m, path, 0), ROVER_E_PARSE, "algorithm");
     assert_null(bad);
     rover_learner_destroy(l);
+    /* A hierarchical learner's file without its H is refused, not loaded with H at 0. */
+    l = make(m, ROVER_LEARNER_HIERARCHICAL, ROVER_ACTIONS_MACRO, NULL, 1, 0.01, 0.3);
+    CHECK_OK(rover_learner_run(l, 50));
+    CHECK_OK(rover_learner_save(l, path));
+    text = test_read_file(path, NULL);
+    assert_non_null(strstr(text, "\"high\": ["));
+    at = strstr(text, "\"high\": [");
+    memcpy(at, "\"hugh\"", 6);
+    test_write_text(path, text);
+    free(text);
+    EXPECT_ERROR(rover_learner_load(&bad, m, path, 0), ROVER_E_PARSE, "high");
+    assert_null(bad);
+    rover_learner_destroy(l);
     /* Binary (version 4): 1000 time bins x 10 = 10,000 states, 240,000 primitive values. */
     rover_abstraction *big = NULL;
     CHECK_OK(rover_abstraction_create(&big, m, 1000, 1, 1, 1));
