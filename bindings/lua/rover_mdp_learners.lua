@@ -35,7 +35,7 @@ local M = {}
 local LEARNER_OPTIONS_VERSION = 1
 
 --- rover_learner_algorithm values, by name.
-M.Algorithm = { MC = 0, MC_EVERY = 1, Q = 2, SARSA = 3 }
+M.Algorithm = { MC = 0, MC_EVERY = 1, Q = 2, SARSA = 3, HIERARCHICAL = 4 }
 --- rover_action_set values, by name.
 M.ActionSet = { MACRO = 0, PRIMITIVE = 1 }
 --- rover_policy_kind_get() of a primitive-action learner's greedy policy (Policy:kind() returns "4").
@@ -48,7 +48,7 @@ local function check(status)
   end
 end
 
---- The name of an algorithm value ("mc", "mc-every", "q", "sarsa").
+--- The name of an algorithm value ("mc", "mc-every", "q", "sarsa", "hierarchical").
 function M.algorithm_name(value)
   if type(value) ~= "number" or value ~= math.floor(value) or value < -2147483648 or value > 2147483647 then
     error("rover_mdp_learners: algorithm = " .. tostring(value) .. " is not an integer in the range of a C int", 2)
@@ -67,7 +67,7 @@ function M.algorithm_parse(name)
 end
 
 --- A rover_mdp.Learner from options: {algorithm = "mc" | "mc-every" | "q" |
--- "sarsa", actions = "macro" | "primitive", abstraction =, seed =, alpha =,
+-- "sarsa" | "hierarchical", actions = "macro" | "primitive", abstraction =, seed =, alpha =,
 -- epsilon =, initial_q =, lambda =} (each optional: the paper's settings;
 -- lambda, SARSA's trace decay, is the learner setting "lambda").
 function M.Learner(model, opts)
@@ -86,7 +86,7 @@ function M.action_count(learner)
   return tonumber(out[0])
 end
 
-local ALGORITHM_NAMES = { [0] = "mc", "mc-every", "q", "sarsa" }
+local ALGORITHM_NAMES = { [0] = "mc", "mc-every", "q", "sarsa", "hierarchical" }
 local ACTION_SET_NAMES = { [0] = "macro", "primitive" }
 
 --- The learner's settings: {algorithm, actions, seed (uint64 cdata), alpha, epsilon, initial_q, lambda}.

@@ -21,10 +21,10 @@ namespace rover_cli {
 
 namespace {
 
-// The paper's learner and the three others over both action sets, and the
+// The paper's learner and the four others over both action sets, and the
 // finer primitive learner of docs/learners.md ("longer runs") that shows
 // what an abstraction with the battery and less exploration buy.
-const char *const kDefaultLearners = "mc,mc-every,q,sarsa,mc(actions=primitive,time=12,battery=4,epsilon=0.1)";
+const char *const kDefaultLearners = "mc,mc-every,q,sarsa,hierarchical,mc(actions=primitive,time=12,battery=4,epsilon=0.1)";
 
 struct ExperimentOptions {
     std::string params;

@@ -24,7 +24,7 @@ local function raises(name, fn, ...)
 end
 
 local model = rover.Model()
-local NAMES = { "mc", "mc-every", "q", "sarsa" }
+local NAMES = { "mc", "mc-every", "q", "sarsa", "hierarchical" }
 
 test("algorithm names", function()
   for v, name in ipairs(NAMES) do
@@ -34,7 +34,7 @@ test("algorithm names", function()
   assert(learners.Algorithm.SARSA == learners.algorithm_parse("sarsa"))
   local e = raises("ROVER_E_INVALID_ARGUMENT", learners.algorithm_parse, "td")
   assert(e.message:find("td", 1, true), e.message)
-  raises("ROVER_E_INVALID_ARGUMENT", learners.algorithm_name, 4)
+  raises("ROVER_E_INVALID_ARGUMENT", learners.algorithm_name, #NAMES)
   assert(not pcall(learners.algorithm_name, 1.5))
   assert(not pcall(learners.algorithm_parse, 3))
 end)
