@@ -32,6 +32,9 @@ packages=(
     mypy
     luajit
     lua5.1
+    # Benchmarks (tests/bench: built by scripts/configure.sh so that ctest's
+    # smoke runs keep them compiling; measured by scripts/bench.sh)
+    libbenchmark-dev
     # Memory checks
     valgrind
     # Debian packages, lintian, the install test and the ABI guard

@@ -9,7 +9,7 @@
 
 #include "alloc_counter.hpp"
 #include "eval/evaluate.hpp"
-#include "learn/mc_learner.hpp"
+#include "learn/learner.hpp"
 #include "policy/abstraction.hpp"
 #include "policy/policy.hpp"
 #include "sim/simulator.hpp"
@@ -121,11 +121,11 @@ void BM_Core_Leave(benchmark::State &state) {
 }
 BENCHMARK(BM_Core_Leave);
 
-// The learner's episode and update: McLearner::learn_episode with the
+// The learner's episode and update: Learner::learn_episode with the
 // paper's abstraction (6 time bins x 10 importance values).
 void BM_Core_LearnEpisode(benchmark::State &state) {
     const ModelPtr &m = default_model();
-    McLearner learner(m, Abstraction(*m, 6, 1, 1, 1), 1);
+    Learner learner(m, Abstraction(*m, 6, 1, 1, 1), 1);
     double sum = 0.0;
     const std::uint64_t a0 = allocations();
     for (auto _ : state) sum += learner.learn_episode();

@@ -31,7 +31,7 @@
 
 #include "alloc_counter.hpp"
 #include "eval/evaluate.hpp"
-#include "learn/mc_learner.hpp"
+#include "learn/learner.hpp"
 #include "policy/abstraction.hpp"
 #include "policy/policy.hpp"
 #include "rover-mdp/rover.h"
@@ -100,7 +100,7 @@ __attribute__((noinline)) double measured_investigate(Simulator &sim, std::uint6
     return sum;
 }
 
-__attribute__((noinline)) double measured_learn(McLearner &l, std::uint64_t n) {
+__attribute__((noinline)) double measured_learn(Learner &l, std::uint64_t n) {
     double sum = 0.0;
     for (std::uint64_t i = 0; i < n; ++i) sum += l.learn_episode();
     return sum;
@@ -171,7 +171,7 @@ int run_mode(const std::string &mode, std::uint64_t n, unsigned threads) {
         Simulator sim(m, 1);
         r = measured_investigate(sim, n);
     } else if (mode == "learn") {
-        McLearner l(m, Abstraction(*m, 6, 1, 1, 1), 1);
+        Learner l(m, Abstraction(*m, 6, 1, 1, 1), 1);
         r = measured_learn(l, n);
     } else if (mode == "eval") {
         r = measured_eval(n, threads);
@@ -211,8 +211,8 @@ int run_alloc() {
         measure("investigate + leave", [&](std::uint64_t n) { g_sink = measured_investigate(sim, n); });
     }
     {
-        McLearner l(m, Abstraction(*m, 6, 1, 1, 1), 1);
-        measure("McLearner::learn_episode", [&](std::uint64_t n) { g_sink = measured_learn(l, n); });
+        Learner l(m, Abstraction(*m, 6, 1, 1, 1), 1);
+        measure("Learner::learn_episode", [&](std::uint64_t n) { g_sink = measured_learn(l, n); });
     }
     {
         rover_model *cm;
@@ -271,7 +271,7 @@ int run_fingerprint() {
     }
     std::printf("evaluation results identical for threads 1, 2, 3, 8: %s\n", bad ? "NO" : "yes");
     {
-        McLearner l(m, Abstraction(*m, 6, 1, 1, 1), 1);
+        Learner l(m, Abstraction(*m, 6, 1, 1, 1), 1);
         double sum = 0.0;
         for (int i = 0; i < 100000; ++i) sum += l.learn_episode();
         std::uint64_t h = fnv(l.q.data(), static_cast<std::size_t>(l.q.size()) * sizeof(double));
@@ -279,7 +279,7 @@ int run_fingerprint() {
         std::printf("learner 100000 episodes (6 time bins): return sum %.17g, Q+visits hash %016" PRIx64 "\n", sum, h);
     }
     {
-        McLearner l(m, Abstraction(*m, 4, 3, 2, 3), 7);
+        Learner l(m, Abstraction(*m, 4, 3, 2, 3), 7);
         for (int i = 0; i < 50000; ++i) l.learn_episode();
         std::uint64_t h = fnv(l.q.data(), static_cast<std::size_t>(l.q.size()) * sizeof(double));
         h = fnv(l.visits.data(), static_cast<std::size_t>(l.visits.size()) * sizeof(std::uint64_t), h);
