@@ -17,6 +17,8 @@ set(ROVER_CORE_SOURCES
   learn/learner.cpp
   learn/q_learner.cpp
   learn/sarsa_learner.cpp
+  learn/shaping.cpp
+  learn/warm_start.cpp
   solver/solver.cpp
   stats/ttest.cpp
   capi/common.cpp

@@ -29,6 +29,7 @@
 #include "rover-mdp/common.h"
 #include "rover-mdp/learner.h"
 #include "rover-mdp/policy.h"
+#include "rover-mdp/sim.h"
 
 #if defined(ROVER_MDP_EXPERIMENTAL)
 
@@ -95,6 +96,71 @@ ROVER_API int rover_learner_algorithm_parse(const char *name, int *out);
  *         @p learner is unchanged.
  */
 ROVER_API int rover_learner_warm_start(rover_learner *learner, const rover_learner *from);
+
+/**
+ * @brief Warm start from a policy: Q set by a first-visit Monte Carlo
+ *        evaluation of @p policy (docs/learners.md, "Warm start from a policy").
+ *
+ * Runs @p episodes days of @p policy (day i on the world stream (@p seed,
+ * i), i = 0 .. episodes - 1), observed through @p learner's states and
+ * actions, and sets Q[x][a] to the mean, over the days in which the pair
+ * (x, a) occurs, of the return from its first occurrence to the end of the
+ * day (the sum of the rewards of that decision and all later ones). Pairs
+ * that never occur keep their value. A two-action policy (threshold,
+ * tabular, callback, macro solver) decides on arrival; over the primitive
+ * actions its investigate is observed as the macro's picture, spectrometer
+ * and leave steps. A primitive policy (primitive solver, primitive learner)
+ * suits a primitive-action learner only. With a potential set
+ * (rover_learner_set_potential()) the returns are the shaped ones. The
+ * visit counts stay zero, the episode count at 0, the settings and seed as
+ * they are; @p policy is not changed.
+ *
+ * @param learner The learner to set (episode count 0).
+ * @param policy The policy to evaluate.
+ * @param episodes Days of the evaluation, 1..ROVER_MAX_EPISODES.
+ * @param seed Seed of their world streams.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (a null handle, @p episodes
+ *         out of range, @p learner already learning); ROVER_E_MISMATCH (a
+ *         primitive policy for a macro learner, a policy made for another
+ *         model); ROVER_E_CALLBACK (a callback policy's error). On failure
+ *         the Q table is unchanged.
+ */
+ROVER_API int rover_learner_warm_start_policy(rover_learner *learner, const rover_policy *policy, uint64_t episodes,
+                                              uint64_t seed);
+
+/**
+ * @brief Potential-based shaping (Ng, Harada & Russell 1999) with a solver's
+ *        value as the potential (docs/learners.md, "Shaping").
+ *
+ * From the next episode on, the reward r of each decision is replaced by
+ * r + (Phi(s') - Phi(s)), with s and s' the states at the decision and at
+ * the next one, Phi(s) the solver's arrival value (rover_solver_value()) of
+ * the cell of s (time remaining, battery, free storage; the cell rule of the
+ * solver policy) and Phi = 0 once the day is over. Every algorithm learns
+ * from the shaped rewards, so Q (read, saved, warm-started) is the shaped Q;
+ * its greedy policy is the learner's policy as before. The potential is not
+ * stored in learner files: a resumed run must set it again.
+ *
+ * @param learner The learner.
+ * @param solver_policy A solver policy (kind ROVER_POLICY_SOLVER, from
+ *        rover_solver_policy() or a loaded solver-policy file, macro or
+ *        primitive) whose values are the potential, or NULL to stop shaping.
+ *        Its table is shared, not copied; the handle may be destroyed after.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (a null learner, a policy that
+ *         is not a solver policy); ROVER_E_MISMATCH (a solve of another
+ *         model, or a model with a variant the solver does not cover).
+ */
+ROVER_API int rover_learner_set_potential(rover_learner *learner, const rover_policy *solver_policy);
+
+/**
+ * @brief The potential Phi of a simulator's current state.
+ * @param learner A learner with a potential.
+ * @param sim The simulator (of the learner's model).
+ * @param[out] out Receives Phi of the state, 0 when the day is over.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (a null argument);
+ *         ROVER_E_STATE (no potential set).
+ */
+ROVER_API int rover_learner_potential(const rover_learner *learner, const rover_sim *sim, double *out);
 
 #ifdef __cplusplus
 }

@@ -348,3 +348,54 @@ int rover_learner_algorithm_parse(const char *name, int *out) {
 }
 
 }  // extern "C"
+
+extern "C" {
+
+int rover_learner_warm_start_policy(rover_learner *learner, const rover_policy *policy, uint64_t episodes,
+                                    uint64_t seed) {
+    return guard(__func__, [&] {
+        Learner &l = learner_of(learner);
+        const Policy &p = require(policy, "policy").policy;
+        check_episodes(episodes);
+        check_fits(*l.model(), p);
+        if (const auto *sp = std::get_if<SolverPolicy>(&p);
+            sp && sp->solution->model_fingerprint != l.model()->params.fingerprint()) {
+            fail(ROVER_E_MISMATCH, "the solver policy was made for another model (its model fingerprint differs from "
+                                   "the learner's)");
+        }
+        l.warm_start(p, episodes, seed);
+    });
+}
+
+int rover_learner_set_potential(rover_learner *learner, const rover_policy *solver_policy) {
+    return guard(__func__, [&] {
+        Learner &l = learner_of(learner);
+        if (!solver_policy) {
+            l.set_potential(nullptr);
+            return;
+        }
+        const auto *sp = std::get_if<SolverPolicy>(&solver_policy->policy);
+        if (!sp) {
+            fail(ROVER_E_INVALID_ARGUMENT, "the potential comes from a solver policy (kind ROVER_POLICY_SOLVER, from "
+                                           "rover_solver_policy() or a solver-policy file); this policy is of another "
+                                           "kind");
+        }
+        check_fits(*l.model(), solver_policy->policy);
+        l.set_potential(sp->solution);
+    });
+}
+
+int rover_learner_potential(const rover_learner *learner, const rover_sim *sim, double *out) {
+    return guard(__func__, [&] {
+        const Learner &l = learner_of(learner);
+        const Simulator &s = require(sim, "sim").sim;
+        require(out, "out");
+        if (!l.potential()) fail(ROVER_E_STATE, "the learner has no potential (rover_learner_set_potential)");
+        if (s.model().params.fingerprint() != l.model()->params.fingerprint()) {
+            fail(ROVER_E_MISMATCH, "the simulator's model differs from the learner's (their fingerprints differ)");
+        }
+        *out = s.done() ? 0.0 : l.potential_of(s.state());
+    });
+}
+
+}  // extern "C"

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #define ROVER_MDP_EXPERIMENTAL
 #include "rover-mdp/learners.h"
+#include "solver_handle.hpp"
 
 namespace rover_cli {
 
@@ -156,7 +157,49 @@ struct LearnOptions {
     std::uint64_t checkpoint_every = 0;  // 0: no checkpoints, signals not caught
     std::string resume;                  // a learner file to continue
     std::string warm_start;              // a macro learner file to start a primitive learner from
+    // Shaping (docs/learners.md, "Warm start from a policy" and "Shaping").
+    std::string warm_start_policy;               // threshold:K or a policy file of any kind
+    std::uint64_t warm_start_episodes = 100000;
+    std::uint64_t warm_start_seed = 0;
+    bool warm_start_seed_given = false;
+    std::string potential;                       // a solver-policy file
+    std::string shaping;                         // "solver": solve the model here
+    double shaping_time_step = 0.03125, shaping_battery_step = 0.1;
 };
+
+// Sets the potential of --potential or --shaping solver, if any. A solve
+// here uses the learner's action set (the solver's own default grid unless
+// the steps are given).
+void set_shaping(rover_learner *l, const rover_model *model, const LearnOptions &o, int actions) {
+    if (!o.potential.empty()) {
+        Policy p = load_policy_file(model, o.potential, false);
+        check(rover_learner_set_potential(l, p.get()), "--potential " + quoted(o.potential));
+    } else if (o.shaping == "solver") {
+        rover_solver_options so = ROVER_SOLVER_OPTIONS_INIT;
+        so.actions = actions == ROVER_ACTIONS_PRIMITIVE ? ROVER_SOLVER_PRIMITIVE : ROVER_SOLVER_MACRO;
+        so.time_step = o.shaping_time_step;
+        so.battery_step = o.shaping_battery_step;
+        rover_solver *sv = nullptr;
+        check(rover_solver_create(&sv, model, &so), "--shaping solver: cannot create the solver");
+        Solver solver(sv);
+        check(rover_solver_run(solver.get(), nullptr, nullptr), "--shaping solver: the solve failed");
+        rover_policy *p = nullptr;
+        check(rover_solver_policy(solver.get(), &p), "--shaping solver");
+        Policy policy(p);
+        check(rover_learner_set_potential(l, policy.get()), "--shaping solver");
+    }
+}
+
+// --warm-start-policy: after the potential, so that the returns are shaped
+// as the learning's will be.
+void warm_start_from_policy(rover_learner *l, const rover_model *model, const LearnOptions &o,
+                            std::uint64_t learning_seed) {
+    if (o.warm_start_policy.empty()) return;
+    Policy p = make_policy(model, parse_policy_spec("--warm-start-policy", o.warm_start_policy), false);
+    const std::uint64_t seed = o.warm_start_seed_given ? o.warm_start_seed : learning_seed + 1;
+    check(rover_learner_warm_start_policy(l, p.get(), o.warm_start_episodes, seed),
+          "--warm-start-policy " + quoted(o.warm_start_policy));
+}
 
 // --- checkpoints and signals (docs/cli.md, "learn") -------------------------
 
@@ -361,14 +404,18 @@ int run_learn(const LearnOptions &o) {
         learner.reset(l);
         learner_settings(learner.get(), s, algorithm, actions);
         resumed_from = episodes_of(learner.get());
+        set_shaping(learner.get(), model.get(), o, s.actions);
         if (resumed_from > s.episodes) {
             throw RuntimeError("--resume: " + quoted(o.resume) + " has already learned " + std::to_string(resumed_from) +
                                " episodes, more than --episodes " + std::to_string(s.episodes) +
                                " (the total to reach, not the episodes to add)");
         }
         stopped_by = drive(learner.get(), s.episodes, o.checkpoint_every, o.out);
-    } else if (o.checkpoint_every > 0 || !o.warm_start.empty()) {
+    } else if (o.checkpoint_every > 0 || !o.warm_start.empty() || !o.warm_start_policy.empty() ||
+               !o.potential.empty() || !o.shaping.empty()) {
         learner = create_learner(model.get(), s);
+        set_shaping(learner.get(), model.get(), o, s.actions);
+        warm_start_from_policy(learner.get(), model.get(), o, s.seed);
         if (!o.warm_start.empty()) {
             rover_learner *from = nullptr;
             check(rover_learner_load(&from, model.get(), o.warm_start.c_str(), 0),
@@ -425,6 +472,14 @@ int run_learn(const LearnOptions &o) {
         if (!o.resume.empty()) r.add("resumed_from", resumed_from);
         if (o.checkpoint_every > 0) r.add("checkpoint_every", o.checkpoint_every);
         if (!o.warm_start.empty()) r.add("warm_start", name(o.warm_start));
+        if (!o.warm_start_policy.empty()) {
+            r.add("warm_start_policy", name(o.warm_start_policy)).add("warm_start_episodes", o.warm_start_episodes);
+        }
+        if (!o.potential.empty()) r.add("potential", name(o.potential));
+        if (!o.shaping.empty()) {
+            r.add("shaping", o.shaping).add("shaping_time_step", o.shaping_time_step)
+                .add("shaping_battery_step", o.shaping_battery_step);
+        }
         if (s.actions == ROVER_ACTIONS_MACRO) r.add_json("thresholds_per_time_bin", th);
         out_json(r.json());
     } else {
@@ -445,6 +500,15 @@ int run_learn(const LearnOptions &o) {
             outf("resumed from %s at %llu episodes\n", name(o.resume).c_str(), static_cast<unsigned long long>(resumed_from));
         }
         if (!o.warm_start.empty()) outf("warm-started from %s\n", name(o.warm_start).c_str());
+        if (!o.warm_start_policy.empty()) {
+            outf("warm-started from the policy %s (%llu episodes)\n", name(o.warm_start_policy).c_str(),
+                 static_cast<unsigned long long>(o.warm_start_episodes));
+        }
+        if (!o.potential.empty()) outf("shaped with the potential of %s\n", name(o.potential).c_str());
+        if (!o.shaping.empty()) {
+            outf("shaped with the solver's value (time step %g h x battery step %g Ah)\n", o.shaping_time_step,
+                 o.shaping_battery_step);
+        }
         outf("saved to %s\n", name(o.out).c_str());
     }
     return kExitOk;
@@ -509,6 +573,49 @@ void register_learn(CLI::App &app, Action &action) {
                                         "model and abstraction; docs/learners.md); needs --actions primitive")
                             ->type_name("FILE")
                             ->check(NonEmptyFile);
+    CLI::Option *warm_policy =
+        sub->add_option("--warm-start-policy", o->warm_start_policy,
+                        "Initialise Q by a first-visit Monte Carlo evaluation of a policy: threshold:K or a policy, "
+                        "learner or solver-policy file (docs/learners.md)")
+            ->type_name("POLICY");
+    CLI::Option *warm_episodes =
+        sub->add_option("--warm-start-episodes", o->warm_start_episodes,
+                        "Episodes of that evaluation, 1 to " + std::to_string(ROVER_MAX_EPISODES) +
+                            " (default: " + std::to_string(o->warm_start_episodes) + ")")
+            ->type_name("N")
+            ->transform(WholeNumber(1, ROVER_MAX_EPISODES));
+    CLI::Option *warm_seed = sub->add_option("--warm-start-seed", o->warm_start_seed,
+                                             "Seed of that evaluation's episodes (default: --seed + 1)")
+                                 ->type_name("S")
+                                 ->transform(WholeNumber(0, UINT64_MAX));
+    CLI::Option *potential =
+        sub->add_option("--potential", o->potential,
+                        "Potential-based shaping with the values of a solver-policy file (rover-mdp solve --out); "
+                        "give it again on --resume")
+            ->type_name("FILE")
+            ->check(NonEmptyFile);
+    CLI::Option *shaping = sub->add_option("--shaping", o->shaping,
+                                           "Potential-based shaping: 'solver' solves the model here (the learner's "
+                                           "action set) and shapes with its value; give it again on --resume")
+                               ->type_name("solver")
+                               ->check(OneOf({"solver"}));
+    CLI::Option *shaping_time = sub->add_option("--shaping-time-step", o->shaping_time_step,
+                                                "Time cell width of that solve, hours (default: " +
+                                                    shown(o->shaping_time_step) + ")")
+                                    ->type_name("H")
+                                    ->transform(RealNumber(0.0, HUGE_VAL, true, false));
+    CLI::Option *shaping_battery = sub->add_option("--shaping-battery-step", o->shaping_battery_step,
+                                                   "Battery cell width of that solve, Ah (default: " +
+                                                       shown(o->shaping_battery_step) + ")")
+                                       ->type_name("A")
+                                       ->transform(RealNumber(0.0, HUGE_VAL, true, false));
+    warm_episodes->needs(warm_policy);
+    warm_seed->needs(warm_policy);
+    warm_policy->excludes(warm);
+    potential->excludes(shaping);
+    shaping_time->needs(shaping);
+    shaping_battery->needs(shaping);
+    resume->excludes(warm_policy);
     // A resumed learner carries its settings: none may be given again.
     for (const char *name : {"--alpha", "--epsilon", "--time-bins", "--abstraction", "--initial-q", "--seed",
                              "--algorithm", "--actions"}) {
@@ -516,8 +623,9 @@ void register_learn(CLI::App &app, Action &action) {
     }
     resume->excludes(lambda);
     resume->excludes(warm);
-    sub->callback([o, time_bins, abstraction, &action] {
+    sub->callback([o, time_bins, abstraction, warm_seed, &action] {
         o->time_bins_given = time_bins->count() > 0;
+        o->warm_start_seed_given = warm_seed->count() > 0;
         o->abstraction_given = abstraction->count() > 0;
         action = [o] { return run_learn(*o); };
     });

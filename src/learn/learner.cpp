@@ -145,6 +145,7 @@ double Learner::learn_episode() {
     const std::uint64_t k = episodes_;
     sim_.reset(seed_, k);
     explore_.seed(seed_, k, Stream::exploration);
+    if (potential_) phi_ = potential_of(sim_.state());
     double g = 0.0;
     switch (algorithm_) {
         case Algorithm::mc: g = episode_mc(false); break;
@@ -153,7 +154,8 @@ double Learner::learn_episode() {
         case Algorithm::sarsa: g = episode_sarsa(); break;
     }
     episodes_ = k + 1;
-    return g;
+    // A shaped episode's g is the shaped return: report the model's.
+    return potential_ ? sim_.total_reward() : g;
 }
 
 std::vector<std::uint8_t> Learner::greedy_choices() const {

@@ -58,6 +58,26 @@ public:
     // learned yet. Visit counts stay zero. Throws rover::Error otherwise.
     void warm_start(const Learner &from);
 
+    // Warm start from a policy (warm_start.cpp; docs/learners.md, "Warm
+    // start from a policy"): Q[x][a] = the mean return after the first visit
+    // of (x, a) in `episodes` episodes (world stream (seed, i)) of `policy`,
+    // shaped if a potential is set; unvisited pairs keep their value. This
+    // learner must not have learned yet; visit counts stay zero. On a throw
+    // (a mismatch, a callback's error) Q is unchanged.
+    void warm_start(const Policy &policy, std::uint64_t episodes, std::uint64_t seed);
+
+    // Potential-based shaping (shaping.cpp; docs/learners.md, "Shaping"):
+    // from the next episode on, every decision's reward r becomes
+    // r + (Phi(s') - Phi(s)), Phi(s) = the solution's arrival value of the
+    // cell of s, Phi = 0 once the day is over. nullptr: no shaping. Throws
+    // ROVER_E_MISMATCH for a solution of another model.
+    void set_potential(SolutionPtr potential);
+    const SolutionPtr &potential() const { return potential_; }
+    // Phi(s) (a potential must be set).
+    double potential_of(const State &s) const {
+        return potential_->arrival_value[potential_->grid.cell(s.time, s.battery, s.storage)];
+    }
+
     // The greedy policy of Q: a TabularPolicy (macro) or a PrimitiveTabularPolicy.
     Policy greedy() const;
     // The macro greedy table (ties to investigate); macro learners only.
@@ -105,7 +125,16 @@ private:
     unsigned choose(std::uint32_t s);
     double max_q(std::uint32_t s) const;
     double take(unsigned a) {
-        return actions_ == ActionSet::macro ? sim_.decide(static_cast<Choice>(a)) : sim_.step(static_cast<Action>(a));
+        const double r =
+            actions_ == ActionSet::macro ? sim_.decide(static_cast<Choice>(a)) : sim_.step(static_cast<Action>(a));
+        return potential_ ? shaped(r) : r;
+    }
+    // r + (Phi(s') - Phi(s)) for the decision just taken; moves phi_ on to s'.
+    double shaped(double r) {
+        const double next = sim_.done() ? 0.0 : potential_of(sim_.state());
+        const double f = r + (next - phi_);
+        phi_ = next;
+        return f;
     }
     void count_visit(std::uint32_t sa) {
         // Saturates: a count loaded from a file may sit at the maximum.
@@ -123,6 +152,8 @@ private:
     std::vector<Decision> trace_;
     std::vector<Trace> traces_;
     std::vector<std::uint64_t> seen_;  // episode stamp (index + 1) of each (s, a)'s last first visit
+    SolutionPtr potential_;  // shaping's Phi; null: unshaped
+    double phi_ = 0.0;       // Phi of the current decision's state (shaped runs)
 };
 
 }  // namespace rover

@@ -30,10 +30,7 @@ Choice CallbackPolicy::choose(const State &s) const {
 
 namespace {
 
-std::size_t solver_cell(const SolverGrid &g, const State &s) {
-    const int st = std::clamp(s.storage, 0, g.storage_levels - 1);
-    return g.index(g.time_cell(s.time), g.battery_cell(s.battery), st);
-}
+std::size_t solver_cell(const SolverGrid &g, const State &s) { return g.cell(s.time, s.battery, s.storage); }
 
 }  // namespace
 

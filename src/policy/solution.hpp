@@ -34,6 +34,11 @@ struct SolverGrid {
     std::size_t index(int k, int j, int s) const {
         return (static_cast<std::size_t>(k) * battery_cells + j) * storage_levels + s;
     }
+    // The cell of a continuous state (free storage clamped to the levels):
+    // the rule of the solver policy and of the learners' potential.
+    std::size_t cell(double time, double battery, int storage) const {
+        return index(time_cell(time), battery_cell(battery), std::clamp(storage, 0, storage_levels - 1));
+    }
 };
 
 // Local state of the primitive problem: l = ((p * 2 + g) * 3 + d) * 10 + i.
