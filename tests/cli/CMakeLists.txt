@@ -41,3 +41,9 @@ add_test(NAME cli.resume
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_resume_cli.py
                  $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-resume)
 set_tests_properties(cli.resume PROPERTIES LABELS cli TIMEOUT 300)
+
+# learn --warm-start-policy, --potential and --shaping solver (docs/learners.md): shaped resumes, refusals.
+add_test(NAME cli.shaping
+         COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shaping_cli.py
+                 $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-shaping)
+set_tests_properties(cli.shaping PROPERTIES LABELS cli TIMEOUT 300)

@@ -50,6 +50,9 @@ _PROTOTYPES = {
     "rover_learner_algorithm_name": (ctypes.c_int, [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p)]),
     "rover_learner_algorithm_parse": (ctypes.c_int, [ctypes.c_char_p, ctypes.POINTER(ctypes.c_int)]),
     "rover_learner_warm_start": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p]),
+    "rover_learner_warm_start_policy": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, c_uint64, c_uint64]),
+    "rover_learner_set_potential": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p]),
+    "rover_learner_potential": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.POINTER(c_double)]),
 }
 for _name, (_res, _args) in _PROTOTYPES.items():
     _fn = getattr(lib, _name)
@@ -163,6 +166,47 @@ class Learner(_Handle):
         Raises InvalidArgument or Mismatch otherwise, with the learner unchanged.
         """
         check(lib.rover_learner_warm_start(self._handle(), source._handle()))
+
+    def warm_start_policy(self, policy: Policy, episodes: int = 100000, seed: int = 0) -> None:
+        """Set Q by a first-visit Monte Carlo evaluation of ``policy``.
+
+        ``episodes`` days of the policy (world streams (seed, 0 ..
+        episodes - 1)); Q of each (state, action) that occurs becomes the
+        mean return from its first occurrence on, the others keep their
+        value (docs/learners.md, "Warm start from a policy"). Shaped returns
+        if a potential is set. The learner must not have learned yet.
+        """
+        if not isinstance(policy, Policy):
+            raise TypeError("Learner.warm_start_policy(policy, ...): policy must be a rover_mdp.Policy")
+        with _Hold(policy) as (ph,):
+            check(lib.rover_learner_warm_start_policy(self._handle(), ph, _u64(episodes, "episodes"), _u64(seed)))
+
+    def set_potential(self, solver_policy: Optional[Policy]) -> None:
+        """Shape the rewards with the values of a solver policy (None: stop shaping).
+
+        Potential-based shaping (docs/learners.md, "Shaping"): each
+        decision's reward r becomes r + (Phi(s') - Phi(s)), Phi the solver's
+        arrival value of the state's cell, 0 at the day's end. The potential
+        is not saved with the learner: set it again after ``Learner.load``.
+        """
+        if solver_policy is None:
+            check(lib.rover_learner_set_potential(self._handle(), None))
+            return
+        if not isinstance(solver_policy, Policy):
+            raise TypeError("Learner.set_potential(solver_policy): expected a rover_mdp.Policy or None")
+        with _Hold(solver_policy) as (ph,):
+            check(lib.rover_learner_set_potential(self._handle(), ph))
+
+    def potential(self, sim: Any) -> float:
+        """Phi of a Simulator's current state (0 once its day is over); InvalidState without a potential."""
+        from .simulator import Simulator
+
+        if not isinstance(sim, Simulator):
+            raise TypeError("Learner.potential(sim): sim must be a rover_mdp.Simulator")
+        out = c_double()
+        with _Hold(sim) as (sh,):
+            check(lib.rover_learner_potential(self._handle(), sh, byref(out)))
+        return out.value
 
     # -- settings -----------------------------------------------------------
     def get(self, name: str) -> float:
