@@ -11,7 +11,9 @@
 #   part 1: q and sarsa, unshaped or shaped (--potential), at 10^4, 10^5, 10^6 episodes;
 #   part 2: q, cold or warm-started from threshold:3 (the best threshold of
 #           release 1.1) or from the solver's policy (100,000 evaluation
-#           episodes, seed = learning seed + 1), at 1, 10^4, 10^5, 10^6 episodes.
+#           episodes, seed = learning seed + 1), at 1, 10^4, 10^5, 10^6 episodes;
+#   part 3: part 2 with one storage bin per value (time=6,storage=5; the
+#           rows are tagged ALGORITHM@storage=5).
 # Each greedy policy is evaluated on the same 100,000 episodes (seed
 # 1000003, one thread). Prints one line per row:
 #   ALGORITHM MODE EPISODES MEAN_SEED1 MEAN_SEED2 MEAN_SEED3
@@ -30,12 +32,13 @@ solver=$work/primitive.solver
 "$cli" solve --actions primitive --episodes 1000 --threads 1 --out "$solver" > /dev/null
 echo "solver-policy - - $(ev "$solver")"
 echo "threshold:3 - - $(ev --threshold 3)"
-row() {  # ALGORITHM MODE EPISODES -- extra learn arguments
-  local alg=$1 mode=$2 n=$3
+row() {  # ALGORITHM[@storage=5] MODE EPISODES -- extra learn arguments
+  local alg=${1%@*} mode=$2 n=$3 ab=time=6
+  [ "$1" = "$alg" ] || ab=time=6,${1#*@}
+  local line="$1 $mode $n"
   shift 4
-  local line="$alg $mode $n"
   for seed in 1 2 3; do
-    "$cli" learn --seed "$seed" --episodes "$n" --algorithm "$alg" --actions primitive "$@" \
+    "$cli" learn --seed "$seed" --episodes "$n" --algorithm "$alg" --actions primitive --abstraction "$ab" "$@" \
       --out "$work/l.json" > /dev/null
     line="$line $(ev "$work/l.json")"
   done
@@ -47,8 +50,10 @@ for alg in q sarsa; do
     row "$alg" shaped "$n" -- --potential "$solver"
   done
 done
-for n in 1 10000 100000 1000000; do
-  row q cold "$n" --
-  row q warm-threshold:3 "$n" -- --warm-start-policy threshold:3
-  row q warm-solver "$n" -- --warm-start-policy "$solver"
+for alg in q q@storage=5; do
+  for n in 1 10000 100000 1000000; do
+    row "$alg" cold "$n" --
+    row "$alg" warm-threshold:3 "$n" -- --warm-start-policy threshold:3
+    row "$alg" warm-solver "$n" -- --warm-start-policy "$solver"
+  done
 done
