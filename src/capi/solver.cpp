@@ -196,7 +196,7 @@ int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out)
         if (const Abstraction *a = policy_abstraction(p); a && !a->fits(s.model())) {
             fail(ROVER_E_MISMATCH, "the policy's abstraction was made for a model with other ranges");
         }
-        check_fits(s.model(), p);  // a solver policy refuses the model variants
+        check_fits(s.model(), p);  // a solver policy refuses a model variant other than its own
         const State &st = s.state();
         if (const auto *sp = std::get_if<SolverPolicy>(&p)) {
             *out = static_cast<int>(sp->act(st));

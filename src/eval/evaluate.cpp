@@ -37,13 +37,22 @@ Summary summarize(const Moments &m) {
 }
 
 void check_fits(const Model &m, const Policy &p) {
-    if (std::holds_alternative<SolverPolicy>(p) &&
-        (m.candidate_sites != 1 || m.candidate_importance_correlation != 0.0 || m.hidden_difficulty != 0)) {
-        // The solver covers the base model only: its cells know nothing of
-        // candidates or of a hidden difficulty (docs/model.md, "Variants").
-        fail(ROVER_E_MISMATCH,
-             "a solver policy decides for the base model; this model has a variant (candidate_sites, "
-             "candidate_importance_correlation or hidden_difficulty not at its default)");
+    if (const auto *sp = std::get_if<SolverPolicy>(&p)) {
+        // A solver policy's cells know the variant it was solved for, and
+        // nothing else (docs/model.md, "Variants").
+        const Solution &s = *sp->solution;
+        const bool hidden = m.hidden_difficulty != 0;
+        if (s.candidates != m.candidate_sites || m.candidate_importance_correlation != 0.0 || s.hidden != hidden ||
+            (hidden && s.indication_accuracy != m.difficulty_indication_accuracy)) {
+            fail(ROVER_E_MISMATCH,
+                 "the solver policy was solved for candidate_sites = " + std::to_string(s.candidates) +
+                     ", hidden_difficulty = " + std::to_string(s.hidden ? 1 : 0) +
+                     (s.hidden ? ", difficulty_indication_accuracy = " + format_double(s.indication_accuracy) : "") +
+                     ", candidate_importance_correlation = 0; the model has " + std::to_string(m.candidate_sites) +
+                     ", " + std::to_string(hidden ? 1 : 0) +
+                     (hidden ? ", " + format_double(m.difficulty_indication_accuracy) : "") + ", " +
+                     format_double(m.candidate_importance_correlation));
+        }
     }
     const Abstraction *a = policy_abstraction(p);
     if (a && !a->fits(m)) {

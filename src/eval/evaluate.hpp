@@ -41,8 +41,35 @@ double run_episode(Simulator &sim, const Pol &policy, std::uint64_t seed, std::u
 }
 
 // A primitive solver policy steps the four actions; a macro one decides on arrival.
+// A solver policy of a model with K > 1 candidates also chooses the
+// candidate of each departure (SolverPolicy::candidate); every other policy
+// drives to the default candidate.
+inline void solver_leave_step(Simulator &sim, const SolverPolicy &policy) {
+    double r;
+    if (sim.depart(&r)) sim.drive_to(policy.candidate(sim));
+}
+
 inline double run_episode(Simulator &sim, const SolverPolicy &policy, std::uint64_t seed, std::uint64_t episode) {
     sim.reset(seed, episode);
+    if (policy.chooses_candidates()) {
+        const double drive = sim.model().traverse_energy_max;
+        while (!sim.done()) {
+            if (policy.primitive()) {
+                const Action a = policy.act(sim.state());
+                if (a == Action::leave) solver_leave_step(sim, policy);
+                else sim.step(a);
+                continue;
+            }
+            if (policy.choose(sim.state()) == Choice::investigate) sim.investigate();
+            // The two-action view's leave (Simulator::leave), to the chosen candidate.
+            while (!sim.done()) {
+                const bool drives = sim.affordable(drive);
+                solver_leave_step(sim, policy);
+                if (drives) break;
+            }
+        }
+        return sim.total_reward();
+    }
     if (policy.primitive()) {
         while (!sim.done()) sim.step(policy.act(sim.state()));
     } else {

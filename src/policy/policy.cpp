@@ -1,6 +1,7 @@
 #include "policy/policy.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "util/error.hpp"
@@ -42,9 +43,12 @@ Choice SolverPolicy::choose(const State &s) const {
         fail(ROVER_E_INVALID_ARGUMENT,
              "a primitive-action solver policy chooses primitive actions, not leave/investigate (use rover_policy_act)");
     }
-    const SolverGrid &g = solution->grid;
-    return static_cast<Choice>(solution->policy[solver_cell(g, s) * g.locals +
-                                                static_cast<std::size_t>(s.difficulty * 10 + s.importance)]);
+    const Solution &sol = *solution;
+    const SolverGrid &g = sol.grid;
+    // Hidden difficulty: the choice on arrival (indication a = 0..2) or at
+    // the start site, whose difficulty is known (a = 3 + d).
+    const int a = sol.hidden && s.start_site ? 3 + s.difficulty : s.difficulty;
+    return static_cast<Choice>(sol.policy[solver_cell(g, s) * g.locals + static_cast<std::size_t>(a * 10 + s.importance)]);
 }
 
 Action SolverPolicy::act(const State &s) const {
@@ -54,11 +58,41 @@ Action SolverPolicy::act(const State &s) const {
         if (s.pictures < 2 && s.storage > 0) return Action::picture;
         return s.spectrometer ? Action::leave : Action::spectrometer;
     }
-    const SolverGrid &g = solution->grid;
-    return static_cast<Action>(
-        solution->policy[solver_cell(g, s) * g.locals +
-                         static_cast<std::size_t>(primitive_local(s.pictures, s.spectrometer ? 1 : 0, s.difficulty,
-                                                                  s.importance))]);
+    const Solution &sol = *solution;
+    const SolverGrid &g = sol.grid;
+    const int beta = sol.belief_index(s.difficulty, s.failed_runs, s.start_site);
+    return static_cast<Action>(sol.policy[solver_cell(g, s) * g.locals +
+                                          static_cast<std::size_t>(primitive_local(
+                                              s.pictures, s.spectrometer ? 1 : 0, beta, s.importance, sol.beliefs))]);
+}
+
+int SolverPolicy::candidate(const Simulator &sim) const {
+    const Solution &sol = *solution;
+    const SolverGrid &g = sol.grid;
+    int best = sim.default_candidate();
+    double best_value = -INFINITY;
+    // Each candidate's drive on a copy (its own random stream is not
+    // touched): the bound on the arrival value there, 0 if the day ends.
+    auto value = [&](int c) {
+        Simulator trial = sim;
+        trial.drive_to(c);
+        if (trial.done()) return 0.0;
+        const State &t = trial.state();
+        const float *v = sol.type_value.data() + solver_cell(g, t) * 30;
+        const int i = sim.candidate(c).importance;
+        if (!sol.hidden) return static_cast<double>(v[sim.candidate(c).difficulty * 10 + i]);
+        return (static_cast<double>(v[i]) + v[10 + i] + v[20 + i]) / 3.0;
+    };
+    best_value = value(best);
+    for (int c = 0; c < sim.candidate_count(); ++c) {
+        if (c == best) continue;
+        const double v = value(c);
+        if (v > best_value) {
+            best_value = v;
+            best = c;
+        }
+    }
+    return best;
 }
 
 Choice PrimitiveTabularPolicy::choose(const State &) const {

@@ -40,11 +40,20 @@ struct CallbackPolicy {
 // by the cell the state lies in. A macro solution chooses on arrival; a
 // primitive one chooses one of the four actions at every step, and has no
 // two-action choice (choose() throws ROVER_E_INVALID_ARGUMENT).
+//
+// On a model variant (docs/solver.md, "The variants") it reads the belief's
+// inputs (indication, failed runs, start site) from the state, and with
+// K > 1 candidates it also chooses the candidate of a departure
+// (candidate()): the one of largest bound on the arrival value, which the
+// evaluation engine's run_episode below drives to.
 struct SolverPolicy {
     SolutionPtr solution;
     Choice choose(const State &s) const;
     Action act(const State &s) const;
     bool primitive() const { return solution->actions == ActionSet::primitive; }
+    bool chooses_candidates() const { return solution->candidates > 1; }
+    // The candidate to drive to; the caller guarantees sim.choosing().
+    int candidate(const Simulator &sim) const;
 };
 
 // The greedy policy of a primitive-action learner (src/learn): a primitive

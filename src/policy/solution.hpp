@@ -41,6 +41,12 @@ inline int primitive_local(int pictures, int spectrometer, int difficulty, int i
     return ((pictures * 2 + spectrometer) * 3 + difficulty) * 10 + importance;
 }
 
+// The same with `beliefs` belief states in place of the 3 difficulties
+// (hidden difficulty: docs/solver.md, "Hidden difficulty").
+inline int primitive_local(int pictures, int spectrometer, int belief, int importance, int beliefs) {
+    return ((pictures * 2 + spectrometer) * beliefs + belief) * 10 + importance;
+}
+
 struct Solution {
     ActionSet actions;
     SolverGrid grid;
@@ -53,6 +59,31 @@ struct Solution {
     std::vector<double> arrival_value;
     double upper;                      // the bound at the start state
     std::uint64_t memory_bytes;        // the estimate, as allocated
+
+    // The model variant solved (docs/solver.md, "The variants"); the
+    // defaults are the base model, whose solutions carry nothing more.
+    int candidates = 1;      // candidate_sites K
+    bool hidden = false;     // hidden_difficulty
+    double indication_accuracy = 0.0;  // difficulty_indication_accuracy (hidden only)
+    // Hidden difficulty: the failed spectrometer runs the local state
+    // counts (0 .. belief_runs - 1); the belief states per (p, g, i) are
+    // 3 x belief_runs (indication, runs) plus 3 with the difficulty known.
+    int belief_runs = 0;
+    int beliefs = 3;         // belief states per (p, g, i): 3 observed difficulties, or the above
+    // K > 1: the upper bound on the arrival value per (k, j, s) and type
+    // t = a * 10 + i (a the difficulty, or with the difficulty hidden the
+    // indication), in float: only the greedy policy's choice of candidate
+    // reads it, never the bound.
+    std::vector<float> type_value;
+
+    // The belief index of a site with indication (or difficulty) x, n
+    // failed runs and, for the start site, the difficulty known.
+    int belief_index(int x, std::uint32_t failed, bool known) const {
+        if (!hidden) return x;
+        if (known) return 3 * belief_runs + x;
+        const int n = static_cast<int>(std::min<std::uint32_t>(failed, static_cast<std::uint32_t>(belief_runs - 1)));
+        return x * belief_runs + n;
+    }
 };
 
 using SolutionPtr = std::shared_ptr<const Solution>;

@@ -19,8 +19,99 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 // number, so that rounding can only add a neighbouring cell, never drop one.
 constexpr double kWiden = 1e-9;
 constexpr int kPrimitiveLocals = 180;  // 3 pictures x 2 spectrometer x 3 difficulty x 10 importance
-constexpr int kMacroLocals = 90;       // investigating: 3 pictures x 3 difficulty x 10 importance (g = no)
-constexpr int kMacroChoices = 30;      // arrival: 3 difficulty x 10 importance
+// With the difficulty observed; with it hidden the 3 difficulties become
+// the belief states (Beliefs below), and the counts grow with them.
+constexpr int kTypes = 30;             // arrival types a * 10 + i (difficulty or indication a)
+
+// The belief states of the local state (docs/solver.md, "Hidden
+// difficulty"). Observed: the 3 difficulties. Hidden: the indication x and
+// the failed runs n < N (index x N + n), then the 3 known difficulties
+// (3 N + d: the start site, and the cap's revealed difficulty).
+struct Beliefs {
+    bool hidden = false;
+    int n = 3;     // belief states
+    int runs = 0;  // N
+    std::vector<double> success;               // P(satisfactory data) per belief state
+    std::vector<int> fail_to;                  // the belief after a failed run; -1: the cap
+    std::vector<std::array<double, 3>> cap;    // the posterior at n = N, where fail_to is -1
+    std::array<int, 3> arrival{};              // the belief on arrival, per indication (difficulty)
+    std::vector<int> choice;                   // macro arrival choices: their belief states
+    int start = 0;                             // the belief at the start site
+    int known(int d) const { return hidden ? 3 * runs + d : d; }
+};
+
+// The simulator's normalise (docs/model.md, "Hidden difficulty"); a belief
+// that cannot occur (all weights 0) is made uniform so that it stays finite.
+void normalise(std::array<double, 3> &w) {
+    const double t = (w[0] + w[1]) + w[2];
+    if (!(t > 0.0) || !std::isfinite(t)) {
+        w = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+        return;
+    }
+    for (double &x : w) x /= t;
+}
+
+Beliefs make_beliefs(const Model &m, int runs) {
+    Beliefs b;
+    const double *sd = m.spectrometer_success;
+    if (!m.hidden_difficulty) {
+        b.success = {sd[0], sd[1], sd[2]};
+        b.fail_to = {0, 1, 2};
+        b.cap.assign(3, {0.0, 0.0, 0.0});
+        b.arrival = {0, 1, 2};
+        b.choice = {0, 1, 2};
+        b.start = m.start_difficulty;
+        return b;
+    }
+    b.hidden = true;
+    b.runs = runs;
+    b.n = 3 * runs + 3;
+    b.success.assign(static_cast<std::size_t>(b.n), 0.0);
+    b.fail_to.assign(static_cast<std::size_t>(b.n), 0);
+    b.cap.assign(static_cast<std::size_t>(b.n), {0.0, 0.0, 0.0});
+    const double q = m.difficulty_indication_accuracy, o = (1.0 - q) / 2.0;
+    for (int x = 0; x < 3; ++x) {
+        std::array<double, 3> w{};
+        for (int d = 0; d < 3; ++d) w[static_cast<std::size_t>(d)] = d == x ? q : o;
+        normalise(w);
+        for (int n = 0; n < runs; ++n) {
+            const int beta = x * runs + n;
+            b.success[static_cast<std::size_t>(beta)] = (w[0] * sd[0] + w[1] * sd[1]) + w[2] * sd[2];
+            for (int d = 0; d < 3; ++d) w[static_cast<std::size_t>(d)] *= 1.0 - sd[d];
+            normalise(w);
+            if (n + 1 < runs) {
+                b.fail_to[static_cast<std::size_t>(beta)] = beta + 1;
+            } else {
+                b.fail_to[static_cast<std::size_t>(beta)] = -1;
+                b.cap[static_cast<std::size_t>(beta)] = w;
+            }
+        }
+        b.arrival[static_cast<std::size_t>(x)] = x * runs;
+    }
+    for (int d = 0; d < 3; ++d) {
+        const int beta = 3 * runs + d;
+        b.success[static_cast<std::size_t>(beta)] = sd[d];
+        b.fail_to[static_cast<std::size_t>(beta)] = beta;  // a known difficulty stays known
+    }
+    b.choice = {0, runs, 2 * runs, 3 * runs, 3 * runs + 1, 3 * runs + 2};
+    b.start = 3 * runs + m.start_difficulty;
+    return b;
+}
+
+// E[max of K independent draws] of a finite distribution, exactly:
+// with the values sorted, z_1 + sum over m >= 2 of (z_m - z_{m-1}) P(max > z_{m-1}),
+// P(max > z) = 1 - F(z)^K (docs/solver.md, "Candidate sites").
+double expected_max(std::vector<std::pair<double, double>> &vp, int K) {
+    std::sort(vp.begin(), vp.end());
+    double total = 0.0;
+    for (const auto &x : vp) total += x.second;
+    double F = 0.0, e = vp.front().first;
+    for (std::size_t r = 1; r < vp.size(); ++r) {
+        F += vp[r - 1].second;
+        e += (vp[r].first - vp[r - 1].first) * (1.0 - std::pow(std::min(1.0, F / total), K));
+    }
+    return e;
+}
 
 // One primitive action as the battery and the clock see it.
 struct ActionSpec {
@@ -170,10 +261,13 @@ void check_options(const Model &m, const SolverOptions &o) {
     if (o.actions != ActionSet::macro && o.actions != ActionSet::primitive) {
         fail(ROVER_E_INVALID_ARGUMENT, "unknown action set");
     }
-    if (m.candidate_sites != 1 || m.candidate_importance_correlation != 0.0 || m.hidden_difficulty != 0) {
+    if (m.candidate_importance_correlation != 0.0) {
         fail(ROVER_E_INVALID_ARGUMENT,
-             "the solver covers the base model only: candidate_sites = 1, candidate_importance_correlation = 0 and "
-             "hidden_difficulty = 0 (docs/model.md, \"What applies to the variants\")");
+             "the solver needs candidate_importance_correlation = 0 (with a correlation the value of a departure "
+             "depends on the importance of the site left, which the solver's departure value does not carry)");
+    }
+    if (m.hidden_difficulty != 0 && !(o.belief_runs >= 1 && o.belief_runs <= 64)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "belief_runs = " + std::to_string(o.belief_runs) + " is outside [1, 64]");
     }
     if (o.actions == ActionSet::macro && m.max_spectrometer_runs != 0) {
         fail(ROVER_E_INVALID_ARGUMENT,
@@ -225,13 +319,19 @@ std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o) {
     const std::uint64_t NS = static_cast<std::uint64_t>(m.storage_capacity) + 1;
     const std::uint64_t cells = static_cast<std::uint64_t>(g.nT) * g.nB * NS;
     const bool prim = o.actions == ActionSet::primitive;
-    const std::uint64_t locals = prim ? kPrimitiveLocals : kMacroLocals;
-    const std::uint64_t choices = prim ? kPrimitiveLocals : kMacroChoices;
+    const std::uint64_t nb = static_cast<std::uint64_t>(m.hidden_difficulty ? 3 * o.belief_runs + 3 : 3);
+    const std::uint64_t locals = (prim ? 60 : 30) * nb;
+    const std::uint64_t choices = prim ? locals : 10 * (m.hidden_difficulty ? 6 : 3);
     const std::uint64_t slot = static_cast<std::uint64_t>(g.nB) * NS * locals * sizeof(double);
     std::uint64_t bytes = (static_cast<std::uint64_t>(ring_slots(m, g)) + 1) * slot;  // ring + scratch
     bytes += cells * choices;                                                           // the policy
     bytes += cells * sizeof(double) * (prim ? 1 : 2);                                   // W (and LW)
     bytes += static_cast<std::uint64_t>(g.nB) * NS * sizeof(double) * (prim ? 2 : 4);   // scratch W, CL (LW)
+    if (m.candidate_sites > 1) {
+        // The arrival values per type: a ring + scratch for the bound, a float table for the policy.
+        bytes += (static_cast<std::uint64_t>(ring_slots(m, g)) + 1) * g.nB * NS * kTypes * sizeof(double);
+        bytes += cells * kTypes * sizeof(float);
+    }
     return bytes;
 }
 
@@ -245,8 +345,13 @@ Solution solve(const Model &m, const SolverOptions &o) {
     const Geometry g = geometry(m, o);
     const bool prim = o.actions == ActionSet::primitive;
     const int NS = m.storage_capacity + 1;
-    const int NL = prim ? kPrimitiveLocals : kMacroLocals;
-    const int NC = prim ? kPrimitiveLocals : kMacroChoices;
+    const Beliefs bel = make_beliefs(m, o.belief_runs);
+    const int NBel = bel.n;
+    // Strides of the local index: primitive l = ((p * 2 + g) * NBel + beta) * 10 + i,
+    // macro (investigating, g = no) l = (p * NBel + beta) * 10 + i.
+    const int NL = prim ? 60 * NBel : 30 * NBel;
+    const int NC = prim ? NL : 10 * static_cast<int>(bel.choice.size());
+    const int K = m.candidate_sites;
     const int R = ring_slots(m, g);
     const std::size_t slot = static_cast<std::size_t>(g.nB) * NS * NL;
     const std::size_t per_slice = static_cast<std::size_t>(g.nB) * NS;
@@ -256,12 +361,33 @@ Solution solve(const Model &m, const SolverOptions &o) {
     sol.grid = SolverGrid{g.h, g.a, g.nT, g.nB, NS, NC};
     sol.model_fingerprint = m.params.fingerprint();
     sol.memory_bytes = bytes;
+    sol.candidates = K;
+    sol.hidden = bel.hidden;
+    sol.indication_accuracy = bel.hidden ? m.difficulty_indication_accuracy : 0.0;
+    sol.belief_runs = bel.runs;
+    sol.beliefs = NBel;
     sol.policy.assign(static_cast<std::size_t>(g.nT) * per_slice * NC, 0);
     sol.arrival_value.assign(static_cast<std::size_t>(g.nT) * per_slice, 0.0);
     std::vector<double> ring(static_cast<std::size_t>(R) * slot, 0.0), scratch(slot, 0.0);
     std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice, 0.0);
     std::vector<double> W_new(per_slice), LW_new(prim ? 0 : per_slice), CL(per_slice);
     auto U = [&](int mcell) { return ring.data() + static_cast<std::size_t>(mcell % R) * slot; };
+    // K > 1: the arrival value per type, kept for the slices a drive reaches.
+    const std::size_t tslot = K > 1 ? per_slice * kTypes : 0;
+    std::vector<double> Aring(static_cast<std::size_t>(R) * tslot, 0.0), A_new(tslot, 0.0);
+    if (K > 1) sol.type_value.assign(static_cast<std::size_t>(g.nT) * per_slice * kTypes, 0.0f);
+    auto Aslice = [&](int mcell) { return Aring.data() + static_cast<std::size_t>(mcell % R) * tslot; };
+    // The failed run's successor of local l (belief beta) in per-local values M:
+    // the next belief, or at the cap the posterior's average of the known
+    // difficulties (docs/solver.md, "Hidden difficulty").
+    auto failed = [&](const double *M, int l, int beta) {
+        const int to = bel.fail_to[static_cast<std::size_t>(beta)];
+        if (to >= 0) return M[l + (to - beta) * 10];
+        const auto &w = bel.cap[static_cast<std::size_t>(beta)];
+        double v = 0.0;
+        for (int d = 0; d < 3; ++d) v += w[static_cast<std::size_t>(d)] * M[l + (bel.known(d) - beta) * 10];
+        return v;
+    };
     double *const W = sol.arrival_value.data();
 
     // References, not structured bindings: C++17 lambdas cannot capture those.
@@ -327,13 +453,44 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 const auto &KN = kernels[j];
                 const Kernel &KL = KN[0], &KP = KN[1], &KS = KN[2], &KW = KN[3];
                 std::vector<double> Ms(static_cast<std::size_t>(NS) * NL), Qw(NL), Qp(NL), Qs(NL), tmp(NL);
+                std::vector<std::pair<double, double>> outcomes;
                 for (int s = 0; s < NS; ++s) {
                     const std::size_t c = static_cast<std::size_t>(j) * NS + s;
                     double cl = 0.0;
-                    for (const Entry &e : KL.entries) {
-                        double v = e.m_hi < 0 ? 0.0 : table_max(W, W_old.data(), e, s);
-                        if (e.end) v = std::max(v, 0.0);
-                        cl += e.p * v;
+                    if (K == 1) {
+                        for (const Entry &e : KL.entries) {
+                            double v = e.m_hi < 0 ? 0.0 : table_max(W, W_old.data(), e, s);
+                            if (e.end) v = std::max(v, 0.0);
+                            cl += e.p * v;
+                        }
+                    } else {
+                        // K iid candidates: the expected maximum over them of each
+                        // one's bound, per piece and the type the rover sees.
+                        outcomes.clear();
+                        for (const Entry &e : KL.entries) {
+                            std::array<double, kTypes> v;
+                            v.fill(e.m_hi < 0 ? 0.0 : kNegInf);
+                            for (int mc = e.m_lo; e.m_hi >= 0 && mc <= e.m_hi; ++mc) {
+                                const double *am = Aslice(mc);
+                                for (int jj = e.j_lo; jj <= e.j_hi; ++jj) {
+                                    const double *src = am + (static_cast<std::size_t>(jj) * NS + s) * kTypes;
+                                    for (int t = 0; t < kTypes; ++t) v[t] = std::max(v[t], src[t]);
+                                }
+                            }
+                            if (e.end) {
+                                for (double &x : v) x = std::max(x, 0.0);
+                            }
+                            if (!bel.hidden) {
+                                for (int t = 0; t < kTypes; ++t) outcomes.emplace_back(v[t], e.p / kTypes);
+                            } else {
+                                // The candidates' difficulties are not seen: the
+                                // indication of the one chosen is uniform, whatever the choice.
+                                for (int i = 0; i < 10; ++i) {
+                                    outcomes.emplace_back(((v[i] + v[10 + i]) + v[20 + i]) / 3.0, e.p / 10.0);
+                                }
+                            }
+                        }
+                        cl = expected_max(outcomes, K);
                     }
                     CL[c] = cl;
                     if (!prim) {
@@ -376,7 +533,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                     if (prim) {
                         // de[l]: what the day's end pays at the site (the action has no effect).
                         auto de = [&](int l) {
-                            const int i = l % 10, pg = l / 30;
+                            const int i = l % 10, pg = l / (10 * NBel);
                             return i * m.reward[pg / 2][pg % 2];
                         };
                         auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
@@ -386,8 +543,8 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         if (s > 0 && KP.affordable) {
                             accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
                                 for (int l = 0; l < NL; ++l) {
-                                    const int p = l / 60;
-                                    const int lp = l + (p < 2 ? 60 : 0);
+                                    const int p = l / (20 * NBel);
+                                    const int lp = l + (p < 2 ? 20 * NBel : 0);
                                     Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[lp]) + q * X(e, l, Mless[lp]));
                                 }
                             }, Qp);
@@ -395,10 +552,12 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         if (KS.affordable) {
                             accumulate(KS, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
                                 for (int l = 0; l < NL; ++l) {
-                                    const int g1 = (l / 30) % 2, d = (l / 10) % 3;
-                                    const double ps = m.spectrometer_success[d];
-                                    const int ls = g1 ? l : l + 30;
-                                    Q[l] += e.p * (ps * X(e, l, Mcur[ls]) + (1.0 - ps) * X(e, l, Mcur[l]));
+                                    const int g1 = (l / (10 * NBel)) % 2, beta = (l / 10) % NBel;
+                                    const double ps = bel.success[static_cast<std::size_t>(beta)];
+                                    const int ls = g1 ? l : l + 10 * NBel;
+                                    // With satisfactory data the belief no longer matters.
+                                    const double fv = g1 ? Mcur[l] : failed(Mcur, l, beta);
+                                    Q[l] += e.p * (ps * X(e, l, Mcur[ls]) + (1.0 - ps) * X(e, l, fv));
                                 }
                             }, Qs);
                         }
@@ -428,19 +587,26 @@ Solution solve(const Model &m, const SolverOptions &o) {
                             pol[static_cast<std::size_t>(s) * NC + l] = static_cast<std::uint8_t>(arg);
                         }
                         double w = 0.0;
-                        for (int l = 0; l < 30; ++l) w += out[static_cast<std::size_t>(s) * NL + l];
+                        for (int a = 0; a < 3; ++a) {
+                            for (int i = 0; i < 10; ++i) {
+                                const double v = out[static_cast<std::size_t>(s) * NL + bel.arrival[a] * 10 + i];
+                                w += v;
+                                if (K > 1) A_new[c * kTypes + a * 10 + i] = v;
+                            }
+                        }
                         W_new[c] = w / 30.0;
                     } else {
                         // Investigating states (p, d, i) with g = no; l = (p * 3 + d) * 10 + i.
-                        auto de = [&](int l) { return (l % 10) * m.reward[l / 30][0]; };
+                        auto de = [&](int l) { return (l % 10) * m.reward[l / (10 * NBel)][0]; };
                         auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
                         accumulate(KW, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
                             for (int l = 0; l < NL; ++l) Q[l] += e.p * X(e, l, Mcur[l]);
                         }, Qw);
                         if (s > 0 && KP.affordable) {
                             accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
-                                for (int l = 0; l < 60; ++l) {  // p < 2
-                                    Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[l + 30]) + q * X(e, l, Mless[l + 30]));
+                                for (int l = 0; l < 20 * NBel; ++l) {  // p < 2
+                                    const int up = l + 10 * NBel;
+                                    Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[up]) + q * X(e, l, Mless[up]));
                                 }
                             }, Qp);
                         }
@@ -452,14 +618,15 @@ Solution solve(const Model &m, const SolverOptions &o) {
                                 else block_max(nullptr, e, s, tmp.data());
                                 const double lw = all_end ? kNegInf : table_max(LW.data(), LW_old.data(), e, s);
                                 for (int l = 0; l < NL; ++l) {
-                                    const int p = l / 30, d = (l / 10) % 3, i = l % 10;
-                                    const double ps = m.spectrometer_success[d];
-                                    Qs[l] += e.p * (ps * X(e, l, i * m.reward[p][1] + lw) + (1.0 - ps) * X(e, l, tmp[l]));
+                                    const int p = l / (10 * NBel), beta = (l / 10) % NBel, i = l % 10;
+                                    const double ps = bel.success[static_cast<std::size_t>(beta)];
+                                    Qs[l] += e.p * (ps * X(e, l, i * m.reward[p][1] + lw) +
+                                                    (1.0 - ps) * X(e, l, failed(tmp.data(), l, beta)));
                                 }
                             }
                         }
                         for (int l = 0; l < NL; ++l) {
-                            const int p = l / 30;
+                            const int p = l / (10 * NBel);
                             double v = kNegInf;
                             if (p < 2 && s > 0) {
                                 if (KP.affordable) v = Qp[l];
@@ -470,15 +637,24 @@ Solution solve(const Model &m, const SolverOptions &o) {
                             }
                             out[static_cast<std::size_t>(s) * NL + l] = v;
                         }
+                        // Arrival choices: on arrival (the first 3 belief states of
+                        // bel.choice, whose values make W) and, hidden, with the
+                        // difficulty known (the start site).
                         double w = 0.0;
-                        for (int l = 0; l < 30; ++l) {
-                            const int i = l % 10;
-                            const double left = i * m.reward[0][0] + LW_new[c];
-                            const double inv = out[static_cast<std::size_t>(s) * NL + l];
-                            const bool investigate = inv > left;
-                            pol[static_cast<std::size_t>(s) * NC + l] =
-                                static_cast<std::uint8_t>(investigate ? Choice::investigate : Choice::leave);
-                            w += investigate ? inv : left;
+                        for (int a = 0; a < static_cast<int>(bel.choice.size()); ++a) {
+                            for (int i = 0; i < 10; ++i) {
+                                const int l = bel.choice[static_cast<std::size_t>(a)] * 10 + i;
+                                const double left = i * m.reward[0][0] + LW_new[c];
+                                const double inv = out[static_cast<std::size_t>(s) * NL + l];
+                                const bool investigate = inv > left;
+                                pol[static_cast<std::size_t>(s) * NC + a * 10 + i] =
+                                    static_cast<std::uint8_t>(investigate ? Choice::investigate : Choice::leave);
+                                if (a < 3) {
+                                    const double v = investigate ? inv : left;
+                                    w += v;
+                                    if (K > 1) A_new[c * kTypes + a * 10 + i] = v;
+                                }
+                            }
                         }
                         W_new[c] = w / 30.0;
                     }
@@ -496,12 +672,22 @@ Solution solve(const Model &m, const SolverOptions &o) {
                     std::copy_n(LW_new.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
                                 LW_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
                 }
+                if (K > 1) {
+                    std::copy_n(A_new.begin() + static_cast<std::ptrdiff_t>(top * NS * kTypes), NS * kTypes,
+                                A_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS * kTypes));
+                }
                 std::uint8_t *pol = sol.policy.data() + static_cast<std::size_t>(k) * per_slice * NC;
                 std::copy_n(pol + top * NS * NC, NS * NC, pol + static_cast<std::size_t>(j) * NS * NC);
             }
             std::copy(scratch.begin(), scratch.end(), Uk);
             std::copy(W_new.begin(), W_new.end(), Wk);
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
+            if (K > 1) {
+                std::copy(A_new.begin(), A_new.end(), Aslice(k));
+                std::transform(A_new.begin(), A_new.end(),
+                               sol.type_value.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * tslot),
+                               [](double v) { return static_cast<float>(v); });
+            }
         }
         if (o.progress && !o.progress(static_cast<double>(k + 1) / g.nT)) {
             fail(ROVER_E_CANCELLED, "the solve was cancelled by the progress callback");
@@ -511,12 +697,12 @@ Solution solve(const Model &m, const SolverOptions &o) {
     // The start state: T = L (the last time cell), the initial battery, full storage.
     const int k0 = g.nT - 1, j0 = sol.grid.battery_cell(m.battery_initial), s0 = m.storage_capacity;
     const std::size_t c0 = static_cast<std::size_t>(j0) * NS + s0;
-    const int d0 = m.start_difficulty, i0 = m.start_importance;
+    const int b0 = bel.start, i0 = m.start_importance;
     if (prim) {
-        sol.upper = U(k0)[c0 * NL + static_cast<std::size_t>(primitive_local(0, 0, d0, i0))];
+        sol.upper = U(k0)[c0 * NL + static_cast<std::size_t>(primitive_local(0, 0, b0, i0, NBel))];
     } else {
         const double left = i0 * m.reward[0][0] + LW[static_cast<std::size_t>(k0) * per_slice + c0];
-        const double inv = U(k0)[c0 * NL + static_cast<std::size_t>(d0 * 10 + i0)];
+        const double inv = U(k0)[c0 * NL + static_cast<std::size_t>(b0 * 10 + i0)];
         sol.upper = std::max(left, inv);
     }
     return sol;
@@ -525,6 +711,9 @@ Solution solve(const Model &m, const SolverOptions &o) {
 std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max_states) {
     if (o.actions != ActionSet::primitive) {
         fail(ROVER_E_INVALID_ARGUMENT, "the export covers the primitive action set only");
+    }
+    if (m.candidate_sites != 1 || m.hidden_difficulty != 0) {
+        fail(ROVER_E_INVALID_ARGUMENT, "the export covers the base model only (candidate_sites = 1, hidden_difficulty = 0)");
     }
     check_options(m, o);
     const Geometry g = geometry(m, o);

@@ -28,6 +28,10 @@ struct SolverOptions {
     double battery_step = 0.1;      // Ah
     unsigned threads = 0;           // 0: one per core
     std::uint64_t memory_limit = 2000000000ull;  // bytes; refused before allocation above it
+    // Hidden difficulty: the failed spectrometer runs the local state counts
+    // before the bound reveals the difficulty (docs/solver.md, "Hidden
+    // difficulty"); more is tighter and costs 3 belief states per run.
+    int belief_runs = 6;
     // Called after each time slice with the fraction done; returning false cancels (ROVER_E_CANCELLED).
     std::function<bool(double)> progress;
 };
