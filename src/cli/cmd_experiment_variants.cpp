@@ -1,7 +1,7 @@
 // experiment variants: the value of choice and the value of information
 // (docs/variants.md). Over candidate_sites K x {difficulty observed, hidden}:
 // the best threshold policy, the paper's Monte Carlo learner, and the
-// solver's bracket where the solver applies (K = 1, observed).
+// solver's bracket (macro action set) in every cell the solver covers.
 #define ROVER_MDP_EXPERIMENTAL
 #include "rover-mdp/experimental.h"
 
@@ -41,6 +41,7 @@ struct Cell {
     std::vector<int> learned_thresholds;
     rover_summary learner{};
     bool solved = false;
+    std::string not_solved;  // why the solver does not cover the cell (its message)
     double upper = 0;
     rover_summary lower{};
 };
@@ -88,7 +89,7 @@ Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episod
     c.learned_thresholds = policy_thresholds(learned.get());
     c.learner = evaluate(model.get(), learned.get(), episodes, fresh, threads);
 
-    if (!o.no_solver && k == 1 && !hidden) {
+    if (!o.no_solver) {
         progress_line(label + ": solving");
         rover_solver_options opts = ROVER_SOLVER_OPTIONS_INIT;
         opts.actions = ROVER_SOLVER_MACRO;
@@ -96,7 +97,15 @@ Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episod
         opts.battery_step = battery_step;
         opts.threads = threads;
         rover_solver *sraw = nullptr;
-        check(rover_solver_create(&sraw, model.get(), &opts), "cannot create the solver");
+        // A model the solver does not cover (a correlated importance from
+        // --params) leaves the cell without a bracket; any other failure is an error.
+        const int rc = rover_solver_create(&sraw, model.get(), &opts);
+        if (rc == ROVER_E_INVALID_ARGUMENT && std::string(rover_last_error()).find("solver needs") != std::string::npos) {
+            c.not_solved = rover_last_error();
+            progress_done();
+            return c;
+        }
+        check(rc, "cannot create the solver");
         Solver solver(sraw);
         check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
         check(rover_solver_upper(solver.get(), &c.upper), "cannot read the bound");
@@ -122,13 +131,14 @@ ojson summary_with_episodes(const rover_summary &s) {
     return j;
 }
 
-// A certified upper bound on a cell's optimum, if one is known: the solver's
-// for the base model, and the same for the base model with the difficulty
-// hidden, since hiding it cannot raise the optimum (an observing rover can
+// A certified upper bound on a cell's optimum, if one is known: the cell's
+// own solve, or for a hidden cell the observed cell's with the same K, since
+// hiding the difficulty cannot raise the optimum (an observing rover can
 // draw the indication itself and ignore the rest). NaN when none is known.
 double upper_of(const Cell &c, const std::vector<Cell> &cells) {
+    if (c.solved) return c.upper;
     for (const Cell &s : cells) {
-        if (s.solved && s.k == c.k) return s.upper;
+        if (s.solved && s.k == c.k && c.hidden && !s.hidden) return s.upper;
     }
     return NAN;
 }
@@ -203,6 +213,7 @@ int run_variants(const VariantsOptions &o) {
                                {"time_step", time_step}, {"battery_step", battery_step}};
             } else {
                 r["solver"] = nullptr;
+                if (!c.not_solved.empty()) r["solver_refused"] = c.not_solved;
             }
             rows.push_back(r);
         }
@@ -242,12 +253,11 @@ int run_variants(const VariantsOptions &o) {
                  {"learner_se", "se", "%6.2f", kAll, " "},
                  {"solver bracket", "", "%-s", kAll, "    "}});
     for (const Cell &c : cells) {
-        std::string solver = "(solver: base model only)";
+        std::string solver = o.no_solver ? "(--no-solver)" : "(not covered by the solver)";
         if (c.solved) solver = strf("[%.2f (%.2f), %.2f]", c.lower.mean, c.lower.se, c.upper);
         if (!c.solved && !std::isnan(upper_of(c, cells))) {
             solver = strf("[%.2f, %.2f] (found; observed upper)", best_found(c).mean, upper_of(c, cells));
         }
-        if (o.no_solver && c.k == 1 && !c.hidden) solver = "(--no-solver)";
         table.row({c.k, c.hidden ? "hidden" : "observed", strf("k=%d", c.best_threshold), c.threshold.mean,
                    c.threshold.se, c.learner.mean, c.learner.se, solver});
     }
@@ -267,8 +277,9 @@ int run_variants(const VariantsOptions &o) {
         outf("  K=%d  %+8.2f (se %.2f)  bounds %s\n", k, d["difference"].get<double>(), d["se"].get<double>(),
              bounds_text(d).c_str());
     }
-    outf("bounds: certified by the solver's upper bound where one applies, up to the Monte Carlo error of the\n"
-         "policies found; the solver covers the base model only (docs/variants.md)\n");
+    outf("bounds: [found(a) - upper(b), upper(a) - found(b)], at least 0 (more candidates and more information\n"
+         "cannot lower the optimum); certified by the solver's upper bounds up to the Monte Carlo error of the\n"
+         "policies found (docs/variants.md)\n");
     return kExitOk;
 }
 
@@ -296,7 +307,7 @@ void register_experiment_variants(CLI::App &experiment, Action &action) {
                     "Solver battery cell in Ah (default: " + shown(o->battery_step) + ")")
         ->type_name("A")
         ->transform(RealNumber(0.0, HUGE_VAL, true, false));
-    sub->add_flag("--no-solver", o->no_solver, "Do not run the solver on the base model");
+    sub->add_flag("--no-solver", o->no_solver, "Do not run the solver");
     add_params_option(sub, o->params);
     add_format_option(sub, o->format, {"table", "json"});
     sub->callback([o, &action] {

@@ -385,7 +385,10 @@ Solution solve(const Model &m, const SolverOptions &o) {
         if (to >= 0) return M[l + (to - beta) * 10];
         const auto &w = bel.cap[static_cast<std::size_t>(beta)];
         double v = 0.0;
-        for (int d = 0; d < 3; ++d) v += w[static_cast<std::size_t>(d)] * M[l + (bel.known(d) - beta) * 10];
+        for (int d = 0; d < 3; ++d) {
+            // A difficulty the runs have ruled out adds nothing (not 0 x -inf).
+            if (w[static_cast<std::size_t>(d)] != 0.0) v += w[static_cast<std::size_t>(d)] * M[l + (bel.known(d) - beta) * 10];
+        }
         return v;
     };
     double *const W = sol.arrival_value.data();

@@ -307,15 +307,13 @@ static void calls_that_need_a_variant(void **state) {
     EXPECT_ERROR(rover_sim_belief(sim, NULL, 3), ROVER_E_INVALID_ARGUMENT, "out");
     rover_sim_destroy(sim);
     rover_model_destroy(m);
-    /* The solver covers the base model only. */
-    m = TEST_MODEL({"candidate_sites", 2});
+    /* The solver covers K candidates and the hidden difficulty
+       (test_solver_variants), not yet a correlated importance. */
+    m = TEST_MODEL({"candidate_sites", 2}, {"candidate_importance_correlation", 0.5});
     rover_solver_options o;
     CHECK_OK(rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION));
     rover_solver *s = NULL;
-    EXPECT_ERROR(rover_solver_create(&s, m, &o), ROVER_E_INVALID_ARGUMENT, "base model only");
-    rover_model_destroy(m);
-    m = TEST_MODEL({"hidden_difficulty", 1});
-    EXPECT_ERROR(rover_solver_create(&s, m, &o), ROVER_E_INVALID_ARGUMENT, "base model only");
+    EXPECT_ERROR(rover_solver_create(&s, m, &o), ROVER_E_INVALID_ARGUMENT, "candidate_importance_correlation = 0");
     rover_model_destroy(m);
 }
 
@@ -538,8 +536,8 @@ static void hidden_state_save_restore(void **state) {
     rover_model_destroy(m);
 }
 
-/* A solver policy decides for the base model: evaluation and rover_policy_act
-   refuse it on a variant. */
+/* A solver policy decides for the model variant it was solved for: evaluation
+   and rover_policy_act refuse a base-model solver policy on a variant. */
 static void solver_policy_refuses_the_variants(void **state) {
     (void)state;
     rover_model *base = NULL;
@@ -562,10 +560,10 @@ static void solver_policy_refuses_the_variants(void **state) {
         rover_model *m = NULL;
         CHECK_OK(rover_model_create(&m));
         CHECK_OK(rover_model_set(m, variant[i], value[i]));
-        EXPECT_ERROR(rover_evaluate(m, p, 100, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "base model");
+        EXPECT_ERROR(rover_evaluate(m, p, 100, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "solved for");
         rover_sim *sim = new_sim(m, 1);
         int a = -1;
-        EXPECT_ERROR(rover_policy_act(p, sim, &a), ROVER_E_MISMATCH, "base model");
+        EXPECT_ERROR(rover_policy_act(p, sim, &a), ROVER_E_MISMATCH, "solved for");
         rover_sim_destroy(sim);
         rover_model_destroy(m);
     }

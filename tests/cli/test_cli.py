@@ -839,11 +839,12 @@ def group_variants():
         summary_ok(c.get("best_threshold", {}), where + " best_threshold")
         summary_ok(c.get("mc_learner", {}), where + " mc_learner")
         check(c.get("best_threshold", {}).get("threshold") in range(10), f"{where}: threshold")
-        solved = c.get("candidate_sites") == 1 and c.get("difficulty") == "observed"
-        check((c.get("solver") is not None) == solved, f"{where}: solver {c.get('solver')}")
-        if solved:
-            sv = c["solver"]
-            check(sv["upper"] >= sv["lower"]["mean"] - 3 * sv["lower"]["se"], f"{where}: upper below lower: {sv}")
+        check(c.get("solver") is not None, f"{where}: solver {c.get('solver')}")
+        sv = c.get("solver") or {"upper": math.inf, "lower": {"mean": 0, "se": 0}}
+        check(sv["upper"] >= sv["lower"]["mean"] - 3 * sv["lower"]["se"], f"{where}: upper below lower: {sv}")
+        for policy in ("best_threshold", "mc_learner"):
+            s = c.get(policy, {})
+            check(sv["upper"] >= s.get("mean", 0) - 4 * s.get("se", 0), f"{where}: {policy} above the upper bound")
     # the differences are those of the best policies found in the cells
     def found(k, d):
         c = next(c for c in cells if c["candidate_sites"] == k and c["difficulty"] == d)
@@ -853,7 +854,8 @@ def group_variants():
         k = v["candidate_sites"]
         check(math.isclose(v["difference"], found(k, "observed") - found(k, "hidden"), abs_tol=1e-9),
               f"value of information K={k}: {v}")
-        check(v["lower_bound"] >= 0 and (v["upper_bound"] is None) == (k != 1), f"value of information bounds: {v}")
+        check(v["lower_bound"] >= 0 and v["upper_bound"] is not None and v["upper_bound"] >= v["lower_bound"],
+              f"value of information bounds: {v}")
     for v in j.get("value_of_choice", []):
         d = v["difficulty"]
         check(math.isclose(v["difference"], found(2, d) - found(1, d), abs_tol=1e-9), f"value of choice: {v}")
@@ -863,6 +865,19 @@ def group_variants():
     table = ok(*small, "--no-solver")
     check("value of choice" in table and "value of information" in table and "--no-solver" in table,
           f"experiment variants table: {table!r}")
+    # a correlated importance is not covered by the solver: the cell says why
+    rho = write("rho.json", json.dumps({"candidate_importance_correlation": 0.5}))
+    jr = ok_json("experiment", "variants", "--candidates", "2", "--episodes", "200", "--learn-episodes", "1000",
+                 "--time-step", "0.1", "--battery-step", "0.4", "--params", rho)
+    for c in jr.get("cells", []):
+        check(c.get("solver") is None and "candidate_importance_correlation" in c.get("solver_refused", ""),
+              f"variants with a correlation: {c}")
+    # solve on the variants: more candidates cannot lower the bound, hiding the difficulty cannot raise it
+    coarse = ["solve", "--actions", "macro", "--time-step", "0.1", "--battery-step", "0.4", "--episodes", "200"]
+    ups = {}
+    for name, params in (("base", {}), ("k2", {"candidate_sites": 2}), ("hidden", {"hidden_difficulty": 1})):
+        ups[name] = ok_json(*coarse, "--params", write(name + ".json", json.dumps(params)))["upper"]
+    check(ups["k2"] >= ups["base"] >= ups["hidden"], f"solve on the variants: uppers {ups}")
     fails(2, ["experiment", "variants", "--candidates", "9"], "--candidates")
     fails(2, ["experiment", "variants", "--candidates", "0,2"], "--candidates")
     fails(2, ["experiment"], "experiment")

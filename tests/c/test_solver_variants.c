@@ -1,0 +1,189 @@
+/*
+ * The solver on the model variants (docs/solver.md, "The variants"): K
+ * candidate sites and the hidden difficulty. Only properties that must hold
+ * are checked: the orderings of the bounds that the arguments of
+ * docs/solver.md prove (more candidates cannot lower the bound, hiding the
+ * difficulty cannot raise it), the lower bound below the upper, no threshold
+ * policy significantly above the variant's upper bound, and the policy's
+ * fit to its own variant only. Coarse grids keep it fast.
+ */
+#define ROVER_MDP_EXPERIMENTAL
+#include "test_common.h"
+
+#include <rover-mdp/experimental.h>
+
+#define EPISODES 2000
+
+typedef struct bracket {
+    double upper;
+    rover_summary lower;
+} bracket;
+
+static rover_model *variant(int k, int hidden) {
+    rover_model *m = NULL;
+    CHECK_OK(rover_model_create(&m));
+    CHECK_OK(rover_model_set(m, "candidate_sites", k));
+    CHECK_OK(rover_model_set(m, "hidden_difficulty", hidden));
+    return m;
+}
+
+static rover_solver *solved(const rover_model *m, int actions, uint32_t threads) {
+    rover_solver_options o;
+    CHECK_OK(rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION));
+    o.actions = actions;
+    o.time_step = 0.1;
+    o.battery_step = 0.4;
+    o.threads = threads;
+    rover_solver *s = NULL;
+    CHECK_OK(rover_solver_create(&s, m, &o));
+    CHECK_OK(rover_solver_run(s, NULL, NULL));
+    return s;
+}
+
+static bracket solve_bracket(int k, int hidden, int actions) {
+    rover_model *m = variant(k, hidden);
+    rover_solver *s = solved(m, actions, 2);
+    bracket b;
+    CHECK_OK(rover_solver_upper(s, &b.upper));
+    CHECK_OK(rover_solver_lower(s, EPISODES, 5, 2, &b.lower));
+    rover_solver_destroy(s);
+    rover_model_destroy(m);
+    return b;
+}
+
+/* Rounding of the sums, far below any difference that matters. */
+#define SLACK(x) (1e-9 * fabs(x))
+
+static void orderings(int actions) {
+    const bracket b1 = solve_bracket(1, 0, actions), b2 = solve_bracket(2, 0, actions);
+    const bracket h1 = solve_bracket(1, 1, actions), h2 = solve_bracket(2, 1, actions);
+    /* More candidates: the expected maximum of K bounds is at least one's. */
+    assert_true(b2.upper >= b1.upper - SLACK(b1.upper));
+    assert_true(h2.upper >= h1.upper - SLACK(h1.upper));
+    /* Hiding the difficulty: the belief's bound is at most the belief's
+       average of the observed bounds. */
+    assert_true(h1.upper <= b1.upper + SLACK(b1.upper));
+    assert_true(h2.upper <= b2.upper + SLACK(b2.upper));
+    /* The greedy policy chooses the candidate: its K = 2 value is above the
+       K = 1 value (by about 40 on this grid, against standard errors of 0.6). */
+    assert_true(b2.lower.mean > b1.lower.mean + 4 * hypot(b1.lower.se, b2.lower.se));
+    assert_true(h2.lower.mean > h1.lower.mean + 4 * hypot(h1.lower.se, h2.lower.se));
+    const bracket *all[] = {&b1, &b2, &h1, &h2};
+    for (int i = 0; i < 4; ++i) assert_true(all[i]->lower.mean <= all[i]->upper + 4 * all[i]->lower.se);
+}
+
+static void macro_orderings(void **state) {
+    (void)state;
+    orderings(ROVER_SOLVER_MACRO);
+}
+
+static void primitive_orderings(void **state) {
+    (void)state;
+    orderings(ROVER_SOLVER_PRIMITIVE);
+}
+
+/* The upper bound holds for every policy, so for each threshold policy (on
+   the default candidate) up to its Monte Carlo error. */
+static void no_threshold_above_the_bound(void **state) {
+    (void)state;
+    static const int ks[] = {2, 4, 1};
+    static const int hs[] = {0, 1, 1};
+    for (int v = 0; v < 3; ++v) {
+        rover_model *m = variant(ks[v], hs[v]);
+        rover_solver *s = solved(m, ROVER_SOLVER_MACRO, 2);
+        double upper = NAN;
+        CHECK_OK(rover_solver_upper(s, &upper));
+        for (int t = 0; t <= 9; ++t) {
+            rover_policy *p = NULL;
+            CHECK_OK(rover_policy_create_threshold(&p, t));
+            rover_summary sum;
+            CHECK_OK(rover_evaluate(m, p, EPISODES / 2, 11 + (uint64_t)t, 2, &sum, NULL, 0));
+            assert_true(sum.mean <= upper + 4 * sum.se);
+            rover_policy_destroy(p);
+        }
+        rover_solver_destroy(s);
+        rover_model_destroy(m);
+    }
+}
+
+/* One cell per thread in a fixed order: the bound does not depend on the
+   thread count, on the variants too. */
+static void threads_do_not_change_the_bound(void **state) {
+    (void)state;
+    rover_model *m = variant(3, 1);
+    rover_solver *a = solved(m, ROVER_SOLVER_PRIMITIVE, 1), *b = solved(m, ROVER_SOLVER_PRIMITIVE, 2);
+    double ua = NAN, ub = NAN;
+    CHECK_OK(rover_solver_upper(a, &ua));
+    CHECK_OK(rover_solver_upper(b, &ub));
+    assert_true(ua == ub);
+    rover_summary la, lb;
+    CHECK_OK(rover_solver_lower(a, 500, 3, 1, &la));
+    CHECK_OK(rover_solver_lower(b, 500, 3, 2, &lb));
+    assert_true(la.mean == lb.mean);
+    rover_solver_destroy(a);
+    rover_solver_destroy(b);
+    rover_model_destroy(m);
+}
+
+/* A variant's solver policy acts on its own variant only, and its file
+   format (version 1) has no room for the variant. */
+static void policy_fits_its_variant(void **state) {
+    (void)state;
+    rover_model *h = variant(2, 1), *base = variant(1, 0);
+    rover_solver *s = solved(h, ROVER_SOLVER_PRIMITIVE, 2);
+    rover_policy *p = NULL;
+    CHECK_OK(rover_solver_policy(s, &p));
+    rover_sim *sim = NULL;
+    CHECK_OK(rover_sim_create(&sim, h, 1));
+    int a = -1;
+    CHECK_OK(rover_policy_act(p, sim, &a));
+    assert_true(a >= ROVER_ACTION_LEAVE && a <= ROVER_ACTION_WAIT);
+    rover_sim_destroy(sim);
+    CHECK_OK(rover_sim_create(&sim, base, 1));
+    EXPECT_ERROR(rover_policy_act(p, sim, &a), ROVER_E_MISMATCH, "solved for");
+    rover_summary sum;
+    EXPECT_ERROR(rover_evaluate(base, p, 10, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "solved for");
+    rover_model *q = variant(2, 1);
+    CHECK_OK(rover_model_set(q, "difficulty_indication_accuracy", 0.9));
+    EXPECT_ERROR(rover_evaluate(q, p, 10, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "difficulty_indication_accuracy");
+    EXPECT_ERROR(rover_policy_save(p, h, "solver-variant-policy.bin"), ROVER_E_INVALID_ARGUMENT, "cannot be saved");
+    EXPECT_ERROR(rover_solver_export(s, "solver-variant.mdp"), ROVER_E_INVALID_ARGUMENT, "base model only");
+    rover_sim_destroy(sim);
+    rover_policy_destroy(p);
+    rover_solver_destroy(s);
+    rover_model_destroy(q);
+    rover_model_destroy(h);
+    rover_model_destroy(base);
+}
+
+/* An indication that is always right (q = 1) makes the hidden model the
+   observed one: every belief is certain, a failed run leaves it so, and the
+   cap's revealing reveals nothing. The bounds agree (with K = 1: with more
+   candidates the hidden solve's choice does not see the candidates'
+   difficulties, which the rover with q = 1 only learns on arrival). */
+static void certain_indication_is_the_observed_model(void **state) {
+    (void)state;
+    rover_model *h = variant(1, 1), *b = variant(1, 0);
+    CHECK_OK(rover_model_set(h, "difficulty_indication_accuracy", 1.0));
+    rover_solver *sh = solved(h, ROVER_SOLVER_MACRO, 2), *sb = solved(b, ROVER_SOLVER_MACRO, 2);
+    double uh = NAN, ub = NAN;
+    CHECK_OK(rover_solver_upper(sh, &uh));
+    CHECK_OK(rover_solver_upper(sb, &ub));
+    CHECK_NEAR(uh, ub, SLACK(ub));
+    rover_solver_destroy(sh);
+    rover_solver_destroy(sb);
+    rover_model_destroy(h);
+    rover_model_destroy(b);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(macro_orderings),
+        cmocka_unit_test(primitive_orderings),
+        cmocka_unit_test(no_threshold_above_the_bound),
+        cmocka_unit_test(threads_do_not_change_the_bound),
+        cmocka_unit_test(policy_fits_its_variant),
+        cmocka_unit_test(certain_indication_is_the_observed_model),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
