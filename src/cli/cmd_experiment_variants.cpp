@@ -97,8 +97,9 @@ Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episod
         opts.battery_step = battery_step;
         opts.threads = threads;
         rover_solver *sraw = nullptr;
-        // A model the solver does not cover (a correlated importance from
-        // --params) leaves the cell without a bracket; any other failure is an error.
+        // A model the solver does not cover (a spectrometer run limit from
+        // --params, for the macro set) leaves the cell without a bracket; any
+        // other failure is an error.
         const int rc = rover_solver_create(&sraw, model.get(), &opts);
         if (rc == ROVER_E_INVALID_ARGUMENT && std::string(rover_last_error()).find("solver needs") != std::string::npos) {
             c.not_solved = rover_last_error();

@@ -42,13 +42,14 @@ void check_fits(const Model &m, const Policy &p) {
         // nothing else (docs/model.md, "Variants").
         const Solution &s = *sp->solution;
         const bool hidden = m.hidden_difficulty != 0;
-        if (s.candidates != m.candidate_sites || m.candidate_importance_correlation != 0.0 || s.hidden != hidden ||
-            (hidden && s.indication_accuracy != m.difficulty_indication_accuracy)) {
+        if (s.candidates != m.candidate_sites || m.candidate_importance_correlation != s.importance_correlation ||
+            s.hidden != hidden || (hidden && s.indication_accuracy != m.difficulty_indication_accuracy)) {
             fail(ROVER_E_MISMATCH,
                  "the solver policy was solved for candidate_sites = " + std::to_string(s.candidates) +
                      ", hidden_difficulty = " + std::to_string(s.hidden ? 1 : 0) +
                      (s.hidden ? ", difficulty_indication_accuracy = " + format_double(s.indication_accuracy) : "") +
-                     ", candidate_importance_correlation = 0; the model has " + std::to_string(m.candidate_sites) +
+                     ", candidate_importance_correlation = " + format_double(s.importance_correlation) +
+                     "; the model has " + std::to_string(m.candidate_sites) +
                      ", " + std::to_string(hidden ? 1 : 0) +
                      (hidden ? ", " + format_double(m.difficulty_indication_accuracy) : "") + ", " +
                      format_double(m.candidate_importance_correlation));

@@ -78,10 +78,10 @@ std::string origin_of(const std::string &path) { return "'" + path + "'"; }
 
 void save_solution(const Solution &s, const Model &m, const std::string &path) {
     static_assert(sizeof(double) == 8, "the payload stores IEEE doubles");
-    if (s.candidates != 1 || s.hidden) {
+    if (s.candidates != 1 || s.hidden || s.importance_correlation != 0.0) {
         // Version 1 of the file has no fields for the variant (docs/solver.md, "The variants").
         fail(ROVER_E_INVALID_ARGUMENT,
-             "a solver policy of a model variant (candidate_sites > 1 or hidden_difficulty) cannot be saved: the "
+             "a solver policy of a model variant (candidate_sites > 1, a correlated importance or hidden_difficulty) cannot be saved: the "
              "solver-policy file covers the base model only");
     }
     const std::string rle = rle_encode(s.policy);

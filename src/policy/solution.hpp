@@ -63,6 +63,7 @@ struct Solution {
     // The model variant solved (docs/solver.md, "The variants"); the
     // defaults are the base model, whose solutions carry nothing more.
     int candidates = 1;      // candidate_sites K
+    double importance_correlation = 0.0;  // candidate_importance_correlation rho
     bool hidden = false;     // hidden_difficulty
     double indication_accuracy = 0.0;  // difficulty_indication_accuracy (hidden only)
     // Hidden difficulty: the failed spectrometer runs the local state
@@ -70,7 +71,7 @@ struct Solution {
     // 3 x belief_runs (indication, runs) plus 3 with the difficulty known.
     int belief_runs = 0;
     int beliefs = 3;         // belief states per (p, g, i): 3 observed difficulties, or the above
-    // K > 1: the upper bound on the arrival value per (k, j, s) and type
+    // K > 1 or rho > 0: the upper bound on the arrival value per (k, j, s) and type
     // t = a * 10 + i (a the difficulty, or with the difficulty hidden the
     // indication), in float: only the greedy policy's choice of candidate
     // reads it, never the bound.

@@ -98,17 +98,29 @@ Beliefs make_beliefs(const Model &m, int runs) {
     return b;
 }
 
-// E[max of K independent draws] of a finite distribution, exactly:
-// with the values sorted, z_1 + sum over m >= 2 of (z_m - z_{m-1}) P(max > z_{m-1}),
-// P(max > z) = 1 - F(z)^K (docs/solver.md, "Candidate sites").
-double expected_max(std::vector<std::pair<double, double>> &vp, int K) {
-    std::sort(vp.begin(), vp.end());
+// An outcome of one candidate: its bound, its probability with the
+// importance uniform, and its importance.
+struct Outcome {
+    double v, p;
+    int i;
+    bool operator<(const Outcome &o) const { return v < o.v || (v == o.v && (p < o.p || (p == o.p && i < o.i))); }
+};
+
+// E[max of K independent draws] of a finite distribution, given sorted,
+// exactly: z_1 + sum over m >= 2 of (z_m - z_{m-1}) P(max > z_{m-1}),
+// P(max > z) = 1 - F(z)^K (docs/solver.md, "Candidate sites"). With i0 >= 0
+// the importance is that of the site left (i0) with probability rho: each
+// outcome's probability is scaled by (1 - rho) + 10 rho [i = i0].
+double expected_max(const std::vector<Outcome> &vp, int K, double rho, int i0) {
+    auto weight = [&](const Outcome &x) {
+        return i0 < 0 ? x.p : x.p * ((1.0 - rho) + (x.i == i0 ? 10.0 * rho : 0.0));
+    };
     double total = 0.0;
-    for (const auto &x : vp) total += x.second;
-    double F = 0.0, e = vp.front().first;
+    for (const auto &x : vp) total += weight(x);
+    double F = 0.0, e = vp.front().v;
     for (std::size_t r = 1; r < vp.size(); ++r) {
-        F += vp[r - 1].second;
-        e += (vp[r].first - vp[r - 1].first) * (1.0 - std::pow(std::min(1.0, F / total), K));
+        F += weight(vp[r - 1]);
+        e += (vp[r].v - vp[r - 1].v) * (1.0 - std::pow(std::min(1.0, F / total), K));
     }
     return e;
 }
@@ -261,11 +273,6 @@ void check_options(const Model &m, const SolverOptions &o) {
     if (o.actions != ActionSet::macro && o.actions != ActionSet::primitive) {
         fail(ROVER_E_INVALID_ARGUMENT, "unknown action set");
     }
-    if (m.candidate_importance_correlation != 0.0) {
-        fail(ROVER_E_INVALID_ARGUMENT,
-             "the solver needs candidate_importance_correlation = 0 (with a correlation the value of a departure "
-             "depends on the importance of the site left, which the solver's departure value does not carry)");
-    }
     if (m.hidden_difficulty != 0 && !(o.belief_runs >= 1 && o.belief_runs <= 64)) {
         fail(ROVER_E_INVALID_ARGUMENT, "belief_runs = " + std::to_string(o.belief_runs) + " is outside [1, 64]");
     }
@@ -325,9 +332,11 @@ std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o) {
     const std::uint64_t slot = static_cast<std::uint64_t>(g.nB) * NS * locals * sizeof(double);
     std::uint64_t bytes = (static_cast<std::uint64_t>(ring_slots(m, g)) + 1) * slot;  // ring + scratch
     bytes += cells * choices;                                                           // the policy
-    bytes += cells * sizeof(double) * (prim ? 1 : 2);                                   // W (and LW)
-    bytes += static_cast<std::uint64_t>(g.nB) * NS * sizeof(double) * (prim ? 2 : 4);   // scratch W, CL (LW)
-    if (m.candidate_sites > 1) {
+    // A correlated importance: the departure's values (CL, LW) per importance of the site left.
+    const std::uint64_t ni = m.candidate_importance_correlation > 0.0 ? 10 : 1;
+    bytes += cells * sizeof(double) * (prim ? 1 : 1 + ni);                                // W (and LW)
+    bytes += static_cast<std::uint64_t>(g.nB) * NS * sizeof(double) * (prim ? 1 + ni : 1 + 3 * ni);  // scratch W, CL (LW)
+    if (m.candidate_sites > 1 || ni > 1) {
         // The arrival values per type: a ring + scratch for the bound, a float table for the policy.
         bytes += (static_cast<std::uint64_t>(ring_slots(m, g)) + 1) * g.nB * NS * kTypes * sizeof(double);
         bytes += cells * kTypes * sizeof(float);
@@ -352,6 +361,13 @@ Solution solve(const Model &m, const SolverOptions &o) {
     const int NL = prim ? 60 * NBel : 30 * NBel;
     const int NC = prim ? NL : 10 * static_cast<int>(bel.choice.size());
     const int K = m.candidate_sites;
+    // A correlated importance (rho > 0): the candidates' importance depends on
+    // the site left's, and so do the departure's values CL and LW, kept per
+    // importance i0 of the site left (NI = 10).
+    const double rho = m.candidate_importance_correlation;
+    const int NI = rho > 0.0 ? 10 : 1;
+    // The departure from the arrival values per type (K > 1 or rho > 0), not W.
+    const bool typed = K > 1 || NI > 1;
     const int R = ring_slots(m, g);
     const std::size_t slot = static_cast<std::size_t>(g.nB) * NS * NL;
     const std::size_t per_slice = static_cast<std::size_t>(g.nB) * NS;
@@ -362,6 +378,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
     sol.model_fingerprint = m.params.fingerprint();
     sol.memory_bytes = bytes;
     sol.candidates = K;
+    sol.importance_correlation = rho;
     sol.hidden = bel.hidden;
     sol.indication_accuracy = bel.hidden ? m.difficulty_indication_accuracy : 0.0;
     sol.belief_runs = bel.runs;
@@ -369,13 +386,13 @@ Solution solve(const Model &m, const SolverOptions &o) {
     sol.policy.assign(static_cast<std::size_t>(g.nT) * per_slice * NC, 0);
     sol.arrival_value.assign(static_cast<std::size_t>(g.nT) * per_slice, 0.0);
     std::vector<double> ring(static_cast<std::size_t>(R) * slot, 0.0), scratch(slot, 0.0);
-    std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice, 0.0);
-    std::vector<double> W_new(per_slice), LW_new(prim ? 0 : per_slice), CL(per_slice);
+    std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice * NI, 0.0);
+    std::vector<double> W_new(per_slice), LW_new(prim ? 0 : per_slice * NI), CL(per_slice * NI);
     auto U = [&](int mcell) { return ring.data() + static_cast<std::size_t>(mcell % R) * slot; };
-    // K > 1: the arrival value per type, kept for the slices a drive reaches.
-    const std::size_t tslot = K > 1 ? per_slice * kTypes : 0;
+    // K > 1 or rho > 0: the arrival value per type, kept for the slices a drive reaches.
+    const std::size_t tslot = typed ? per_slice * kTypes : 0;
     std::vector<double> Aring(static_cast<std::size_t>(R) * tslot, 0.0), A_new(tslot, 0.0);
-    if (K > 1) sol.type_value.assign(static_cast<std::size_t>(g.nT) * per_slice * kTypes, 0.0f);
+    if (typed) sol.type_value.assign(static_cast<std::size_t>(g.nT) * per_slice * kTypes, 0.0f);
     auto Aslice = [&](int mcell) { return Aring.data() + static_cast<std::size_t>(mcell % R) * tslot; };
     // The failed run's successor of local l (belief beta) in per-local values M:
     // the next belief, or at the cap the posterior's average of the known
@@ -415,7 +432,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
         }
         double *Uk = U(k);
         double *Wk = W + static_cast<std::size_t>(k) * per_slice;
-        double *LWk = prim ? nullptr : LW.data() + static_cast<std::size_t>(k) * per_slice;
+        double *LWk = prim ? nullptr : LW.data() + static_cast<std::size_t>(k) * per_slice * NI;
         // The block maximum over successor cells, one value per local state.
         auto block_max = [&](const double *base_of_slice_unused, const Entry &e, int s, double *out) {
             (void)base_of_slice_unused;
@@ -428,12 +445,15 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 }
             }
         };
-        // The same over a per-cell table (W or LW), for storage s.
-        auto table_max = [&](const double *table, const double *own_old, const Entry &e, int s) {
+        // The same over a per-cell table (W, or LW with ni values per cell), for storage s.
+        auto table_max = [&](const double *table, const double *own_old, const Entry &e, int s, int ni = 1,
+                             int i = 0) {
             double v = kNegInf;
             for (int mc = e.m_lo; mc <= e.m_hi; ++mc) {
-                const double *tm = mc == k ? own_old : table + static_cast<std::size_t>(mc) * per_slice;
-                for (int jj = e.j_lo; jj <= e.j_hi; ++jj) v = std::max(v, tm[static_cast<std::size_t>(jj) * NS + s]);
+                const double *tm = mc == k ? own_old : table + static_cast<std::size_t>(mc) * per_slice * ni;
+                for (int jj = e.j_lo; jj <= e.j_hi; ++jj) {
+                    v = std::max(v, tm[(static_cast<std::size_t>(jj) * NS + s) * ni + i]);
+                }
             }
             return v;
         };
@@ -443,8 +463,8 @@ Solution solve(const Model &m, const SolverOptions &o) {
             // slice are independent, so the order (and the thread count)
             // does not change any value.
             const std::vector<double> W_old(Wk, Wk + per_slice);
-            std::vector<double> LW_old(prim ? 0 : per_slice);
-            if (!prim) std::copy(LWk, LWk + per_slice, LW_old.begin());
+            std::vector<double> LW_old(prim ? 0 : per_slice * NI);
+            if (!prim) std::copy(LWk, LWk + per_slice * NI, LW_old.begin());
             // Inside the solar window the battery does not matter: every
             // battery cell of the slice has the same kernel (always
             // affordable, battery full after the action) and so the same
@@ -456,16 +476,17 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 const auto &KN = kernels[j];
                 const Kernel &KL = KN[0], &KP = KN[1], &KS = KN[2], &KW = KN[3];
                 std::vector<double> Ms(static_cast<std::size_t>(NS) * NL), Qw(NL), Qp(NL), Qs(NL), tmp(NL);
-                std::vector<std::pair<double, double>> outcomes;
+                std::vector<Outcome> outcomes;
                 for (int s = 0; s < NS; ++s) {
                     const std::size_t c = static_cast<std::size_t>(j) * NS + s;
-                    double cl = 0.0;
-                    if (K == 1) {
+                    if (!typed) {
+                        double cl = 0.0;
                         for (const Entry &e : KL.entries) {
                             double v = e.m_hi < 0 ? 0.0 : table_max(W, W_old.data(), e, s);
                             if (e.end) v = std::max(v, 0.0);
                             cl += e.p * v;
                         }
+                        CL[c] = cl;
                     } else {
                         // K iid candidates: the expected maximum over them of each
                         // one's bound, per piece and the type the rover sees.
@@ -484,31 +505,35 @@ Solution solve(const Model &m, const SolverOptions &o) {
                                 for (double &x : v) x = std::max(x, 0.0);
                             }
                             if (!bel.hidden) {
-                                for (int t = 0; t < kTypes; ++t) outcomes.emplace_back(v[t], e.p / kTypes);
+                                for (int t = 0; t < kTypes; ++t) outcomes.push_back({v[t], e.p / kTypes, t % 10});
                             } else {
                                 // The candidates' difficulties are not seen: the
                                 // indication of the one chosen is uniform, whatever the choice.
                                 for (int i = 0; i < 10; ++i) {
-                                    outcomes.emplace_back(((v[i] + v[10 + i]) + v[20 + i]) / 3.0, e.p / 10.0);
+                                    outcomes.push_back({((v[i] + v[10 + i]) + v[20 + i]) / 3.0, e.p / 10.0, i});
                                 }
                             }
                         }
-                        cl = expected_max(outcomes, K);
-                    }
-                    CL[c] = cl;
-                    if (!prim) {
-                        double lw = kNegInf;
-                        if (KL.affordable) lw = cl;
-                        if (KL.unaffordable) {
-                            double wv = 0.0;
-                            for (const Entry &e : KW.entries) {
-                                double v = e.m_hi < 0 ? 0.0 : table_max(LW.data(), LW_old.data(), e, s);
-                                if (e.end) v = std::max(v, 0.0);
-                                wv += e.p * v;
-                            }
-                            lw = std::max(lw, wv);
+                        std::sort(outcomes.begin(), outcomes.end());
+                        for (int i0 = 0; i0 < NI; ++i0) {
+                            CL[c * NI + i0] = expected_max(outcomes, K, rho, NI > 1 ? i0 : -1);
                         }
-                        LW_new[c] = lw;
+                    }
+                    if (!prim) {
+                        for (int i0 = 0; i0 < NI; ++i0) {
+                            double lw = kNegInf;
+                            if (KL.affordable) lw = CL[c * NI + i0];
+                            if (KL.unaffordable) {
+                                double wv = 0.0;
+                                for (const Entry &e : KW.entries) {
+                                    double v = e.m_hi < 0 ? 0.0 : table_max(LW.data(), LW_old.data(), e, s, NI, i0);
+                                    if (e.end) v = std::max(v, 0.0);
+                                    wv += e.p * v;
+                                }
+                                lw = std::max(lw, wv);
+                            }
+                            LW_new[c * NI + i0] = lw;
+                        }
                     }
                 }
                 // Expected successor value of an action: for each entry, the
@@ -574,7 +599,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                                 }
                             };
                             double vl = kNegInf;
-                            if (KL.affordable) vl = de(l) + CL[c];
+                            if (KL.affordable) vl = de(l) + CL[c * NI + (NI > 1 ? l % 10 : 0)];
                             if (KL.unaffordable) vl = std::max(vl, Qw[l]);
                             offer(vl, Action::leave);
                             double vp = kNegInf;
@@ -594,7 +619,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                             for (int i = 0; i < 10; ++i) {
                                 const double v = out[static_cast<std::size_t>(s) * NL + bel.arrival[a] * 10 + i];
                                 w += v;
-                                if (K > 1) A_new[c * kTypes + a * 10 + i] = v;
+                                if (typed) A_new[c * kTypes + a * 10 + i] = v;
                             }
                         }
                         W_new[c] = w / 30.0;
@@ -619,11 +644,15 @@ Solution solve(const Model &m, const SolverOptions &o) {
                                 const bool all_end = e.m_hi < 0;
                                 if (all_end) std::fill(tmp.begin(), tmp.end(), kNegInf);
                                 else block_max(nullptr, e, s, tmp.data());
-                                const double lw = all_end ? kNegInf : table_max(LW.data(), LW_old.data(), e, s);
+                                // The leave mode after satisfactory data, per importance of the site (rho > 0).
+                                std::array<double, 10> lw;
+                                for (int i0 = 0; i0 < NI; ++i0) {
+                                    lw[i0] = all_end ? kNegInf : table_max(LW.data(), LW_old.data(), e, s, NI, i0);
+                                }
                                 for (int l = 0; l < NL; ++l) {
                                     const int p = l / (10 * NBel), beta = (l / 10) % NBel, i = l % 10;
                                     const double ps = bel.success[static_cast<std::size_t>(beta)];
-                                    Qs[l] += e.p * (ps * X(e, l, i * m.reward[p][1] + lw) +
+                                    Qs[l] += e.p * (ps * X(e, l, i * m.reward[p][1] + lw[NI > 1 ? i : 0]) +
                                                     (1.0 - ps) * X(e, l, failed(tmp.data(), l, beta)));
                                 }
                             }
@@ -647,7 +676,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         for (int a = 0; a < static_cast<int>(bel.choice.size()); ++a) {
                             for (int i = 0; i < 10; ++i) {
                                 const int l = bel.choice[static_cast<std::size_t>(a)] * 10 + i;
-                                const double left = i * m.reward[0][0] + LW_new[c];
+                                const double left = i * m.reward[0][0] + LW_new[c * NI + (NI > 1 ? i : 0)];
                                 const double inv = out[static_cast<std::size_t>(s) * NL + l];
                                 const bool investigate = inv > left;
                                 pol[static_cast<std::size_t>(s) * NC + a * 10 + i] =
@@ -655,7 +684,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                                 if (a < 3) {
                                     const double v = investigate ? inv : left;
                                     w += v;
-                                    if (K > 1) A_new[c * kTypes + a * 10 + i] = v;
+                                    if (typed) A_new[c * kTypes + a * 10 + i] = v;
                                 }
                             }
                         }
@@ -669,13 +698,13 @@ Solution solve(const Model &m, const SolverOptions &o) {
                             scratch.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS * NL));
                 std::copy_n(W_new.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
                             W_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
-                std::copy_n(CL.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
-                            CL.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
+                std::copy_n(CL.begin() + static_cast<std::ptrdiff_t>(top * NS * NI), NS * NI,
+                            CL.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS * NI));
                 if (!prim) {
-                    std::copy_n(LW_new.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
-                                LW_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
+                    std::copy_n(LW_new.begin() + static_cast<std::ptrdiff_t>(top * NS * NI), NS * NI,
+                                LW_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS * NI));
                 }
-                if (K > 1) {
+                if (typed) {
                     std::copy_n(A_new.begin() + static_cast<std::ptrdiff_t>(top * NS * kTypes), NS * kTypes,
                                 A_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS * kTypes));
                 }
@@ -685,7 +714,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
             std::copy(scratch.begin(), scratch.end(), Uk);
             std::copy(W_new.begin(), W_new.end(), Wk);
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
-            if (K > 1) {
+            if (typed) {
                 std::copy(A_new.begin(), A_new.end(), Aslice(k));
                 std::transform(A_new.begin(), A_new.end(),
                                sol.type_value.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * tslot),
@@ -704,7 +733,8 @@ Solution solve(const Model &m, const SolverOptions &o) {
     if (prim) {
         sol.upper = U(k0)[c0 * NL + static_cast<std::size_t>(primitive_local(0, 0, b0, i0, NBel))];
     } else {
-        const double left = i0 * m.reward[0][0] + LW[static_cast<std::size_t>(k0) * per_slice + c0];
+        const double left =
+            i0 * m.reward[0][0] + LW[(static_cast<std::size_t>(k0) * per_slice + c0) * NI + (NI > 1 ? i0 : 0)];
         const double inv = U(k0)[c0 * NL + static_cast<std::size_t>(b0 * 10 + i0)];
         sol.upper = std::max(left, inv);
     }
@@ -715,7 +745,7 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
     if (o.actions != ActionSet::primitive) {
         fail(ROVER_E_INVALID_ARGUMENT, "the export covers the primitive action set only");
     }
-    if (m.candidate_sites != 1 || m.hidden_difficulty != 0) {
+    if (m.candidate_sites != 1 || m.hidden_difficulty != 0 || m.candidate_importance_correlation != 0.0) {
         fail(ROVER_E_INVALID_ARGUMENT, "the export covers the base model only (candidate_sites = 1, hidden_difficulty = 0)");
     }
     check_options(m, o);

@@ -86,10 +86,12 @@ static void primitive_orderings(void **state) {
    the default candidate) up to its Monte Carlo error. */
 static void no_threshold_above_the_bound(void **state) {
     (void)state;
-    static const int ks[] = {2, 4, 1};
-    static const int hs[] = {0, 1, 1};
-    for (int v = 0; v < 3; ++v) {
+    static const int ks[] = {2, 4, 1, 3};
+    static const int hs[] = {0, 1, 1, 0};
+    static const double rhos[] = {0, 0, 0.5, 0.7};
+    for (int v = 0; v < 4; ++v) {
         rover_model *m = variant(ks[v], hs[v]);
+        CHECK_OK(rover_model_set(m, "candidate_importance_correlation", rhos[v]));
         rover_solver *s = solved(m, ROVER_SOLVER_MACRO, 2);
         double upper = NAN;
         CHECK_OK(rover_solver_upper(s, &upper));
@@ -146,6 +148,9 @@ static void policy_fits_its_variant(void **state) {
     rover_model *q = variant(2, 1);
     CHECK_OK(rover_model_set(q, "difficulty_indication_accuracy", 0.9));
     EXPECT_ERROR(rover_evaluate(q, p, 10, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "difficulty_indication_accuracy");
+    CHECK_OK(rover_model_set(q, "difficulty_indication_accuracy", 0.6));
+    CHECK_OK(rover_model_set(q, "candidate_importance_correlation", 0.25));
+    EXPECT_ERROR(rover_evaluate(q, p, 10, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "candidate_importance_correlation");
     EXPECT_ERROR(rover_policy_save(p, h, "solver-variant-policy.bin"), ROVER_E_INVALID_ARGUMENT, "cannot be saved");
     EXPECT_ERROR(rover_solver_export(s, "solver-variant.mdp"), ROVER_E_INVALID_ARGUMENT, "base model only");
     rover_sim_destroy(sim);
@@ -176,6 +181,26 @@ static void certain_indication_is_the_observed_model(void **state) {
     rover_model_destroy(b);
 }
 
+/* rho = 1: every candidate has the importance of the site left, so from a
+   start site of importance 0 every site of the day is worth nothing: the
+   bound (through the correlated departure values) is exactly 0. */
+static void full_correlation_from_a_worthless_site(void **state) {
+    (void)state;
+    static const int ks[] = {1, 3};
+    for (int v = 0; v < 2; ++v) {
+        rover_model *m = variant(ks[v], 0);
+        CHECK_OK(rover_model_set(m, "candidate_importance_correlation", 1.0));
+        for (int actions = ROVER_SOLVER_MACRO; actions <= ROVER_SOLVER_PRIMITIVE; ++actions) {
+            rover_solver *s = solved(m, actions, 2);
+            double upper = NAN;
+            CHECK_OK(rover_solver_upper(s, &upper));
+            assert_true(upper == 0.0);
+            rover_solver_destroy(s);
+        }
+        rover_model_destroy(m);
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(macro_orderings),
@@ -184,6 +209,7 @@ int main(void) {
         cmocka_unit_test(threads_do_not_change_the_bound),
         cmocka_unit_test(policy_fits_its_variant),
         cmocka_unit_test(certain_indication_is_the_observed_model),
+        cmocka_unit_test(full_correlation_from_a_worthless_site),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

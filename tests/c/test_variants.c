@@ -307,13 +307,13 @@ static void calls_that_need_a_variant(void **state) {
     EXPECT_ERROR(rover_sim_belief(sim, NULL, 3), ROVER_E_INVALID_ARGUMENT, "out");
     rover_sim_destroy(sim);
     rover_model_destroy(m);
-    /* The solver covers K candidates and the hidden difficulty
-       (test_solver_variants), not yet a correlated importance. */
-    m = TEST_MODEL({"candidate_sites", 2}, {"candidate_importance_correlation", 0.5});
+    /* The solver covers every variant (test_solver_variants). */
+    m = TEST_MODEL({"candidate_sites", 2}, {"candidate_importance_correlation", 0.5}, {"hidden_difficulty", 1});
     rover_solver_options o;
     CHECK_OK(rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION));
     rover_solver *s = NULL;
-    EXPECT_ERROR(rover_solver_create(&s, m, &o), ROVER_E_INVALID_ARGUMENT, "candidate_importance_correlation = 0");
+    CHECK_OK(rover_solver_create(&s, m, &o));
+    rover_solver_destroy(s);
     rover_model_destroy(m);
 }
 

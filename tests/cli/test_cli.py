@@ -865,13 +865,19 @@ def group_variants():
     table = ok(*small, "--no-solver")
     check("value of choice" in table and "value of information" in table and "--no-solver" in table,
           f"experiment variants table: {table!r}")
-    # a correlated importance is not covered by the solver: the cell says why
+    # a model the macro solver does not cover (a spectrometer run limit): the cell says why
+    runs = write("runs.json", json.dumps({"investigate_max_spectrometer_runs": 2}))
+    jr = ok_json("experiment", "variants", "--candidates", "2", "--episodes", "200", "--learn-episodes", "1000",
+                 "--time-step", "0.1", "--battery-step", "0.4", "--params", runs)
+    for c in jr.get("cells", []):
+        check(c.get("solver") is None and "investigate_max_spectrometer_runs" in c.get("solver_refused", ""),
+              f"variants with a run limit: {c}")
+    # a correlated importance is covered
     rho = write("rho.json", json.dumps({"candidate_importance_correlation": 0.5}))
     jr = ok_json("experiment", "variants", "--candidates", "2", "--episodes", "200", "--learn-episodes", "1000",
                  "--time-step", "0.1", "--battery-step", "0.4", "--params", rho)
     for c in jr.get("cells", []):
-        check(c.get("solver") is None and "candidate_importance_correlation" in c.get("solver_refused", ""),
-              f"variants with a correlation: {c}")
+        check(c.get("solver") is not None, f"variants with a correlation: {c}")
     # solve on the variants: more candidates cannot lower the bound, hiding the difficulty cannot raise it
     coarse = ["solve", "--actions", "macro", "--time-step", "0.1", "--battery-step", "0.4", "--episodes", "200"]
     ups = {}
