@@ -223,13 +223,17 @@ class Solver:
         action (0 leave, 1 picture, 2 spectrometer, 3 wait) of shape (time,
         battery, storage, pictures 3, spectrometer 2, difficulty 3, importance
         10). Macro: a choice (0 leave, 1 investigate) on arrival, of shape
-        (time, battery, storage, difficulty 3, importance 10). Needs NumPy."""
+        (time, battery, storage, difficulty 3, importance 10). With the
+        difficulty hidden, the difficulty axis holds the belief states
+        (docs/solver.md, "Hidden difficulty"): 3 N + 3 primitive, 6 arrival
+        choices macro. Needs NumPy."""
         if np is None:
             raise RuntimeError("policy_table() needs NumPy")
         nt, nb, ns, nl = self.grid
         a = np.empty(nt * nb * ns * nl, dtype=np.uint8)
         check(lib.rover_solver_policy_table(self._handle(), a.ctypes.data_as(POINTER(c_uint8)), a.size))
-        tail = (3, 2, 3, 10) if nl == 180 else (3, 10)
+        # Primitive tables have 180 (N + 1) local states, macro ones 30 or 60.
+        tail = (3, 2, nl // 60, 10) if nl % 180 == 0 else (nl // 10, 10)
         return a.reshape((nt, nb, ns) + tail)
 
 
