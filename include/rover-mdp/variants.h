@@ -20,6 +20,7 @@
 
 #include "rover-mdp/common.h"
 #include "rover-mdp/model.h"
+#include "rover-mdp/policy.h"
 #include "rover-mdp/sim.h"
 
 #if defined(ROVER_MDP_EXPERIMENTAL)
@@ -108,6 +109,25 @@ ROVER_API int rover_sim_candidates(const rover_sim *sim, double *out, size_t len
  *         failure.
  */
 ROVER_API int rover_sim_leave_to(rover_sim *sim, size_t candidate, double *reward, int *done);
+
+/**
+ * @brief The candidate a policy drives to, while the rover is choosing.
+ *
+ * A solver policy of a model with candidate_sites > 1 chooses the candidate
+ * of largest bound on its arrival value (docs/solver.md, "Candidate
+ * sites"), as the evaluation engine runs it; every other policy drives to
+ * the default candidate (the most important, the lowest index among equals),
+ * as rover_sim_step(ROVER_ACTION_LEAVE) does. Stepping a policy with
+ * rover_policy_act(), a leave is then rover_sim_depart() followed by
+ * rover_sim_leave_to() of this candidate.
+ * @param policy The policy.
+ * @param sim The simulator; it must be choosing. The simulator is not changed.
+ * @param[out] out Receives the candidate's index.
+ * @return ROVER_OK; ROVER_E_STATE if the rover is not choosing;
+ *         ROVER_E_MISMATCH for a solver policy solved for another model
+ *         variant; ROVER_E_INVALID_ARGUMENT (NULL).
+ */
+ROVER_API int rover_policy_candidate(const rover_policy *policy, const rover_sim *sim, size_t *out);
 
 /**
  * @brief The rover's posterior over the current site's difficulty.

@@ -102,6 +102,19 @@ int rover_sim_leave_to(rover_sim *sim, size_t candidate, double *reward, int *do
     });
 }
 
+int rover_policy_candidate(const rover_policy *policy, const rover_sim *sim, size_t *out) {
+    return guard(__func__, [&] {
+        const Policy &p = require(policy, "policy").policy;
+        const Simulator &s = require(sim, "sim").sim;
+        require(out, "out");
+        need_choosing(s);
+        const auto *sp = std::get_if<SolverPolicy>(&p);
+        if (sp) check_fits(s.model(), p);
+        const int c = sp && sp->chooses_candidates() ? sp->candidate(s) : s.default_candidate();
+        *out = static_cast<std::size_t>(c);
+    });
+}
+
 int rover_sim_belief(const rover_sim *sim, double *out, size_t len) {
     return guard(__func__, [&] {
         const Simulator &s = require(sim, "sim").sim;

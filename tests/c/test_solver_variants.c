@@ -201,6 +201,69 @@ static void full_correlation_from_a_worthless_site(void **state) {
     }
 }
 
+/* rover_policy_candidate: stepping a K = 3 primitive solver policy through
+   the C API (act, depart, candidate, leave_to) reproduces the evaluation
+   engine's returns episode by episode; a threshold policy names the default
+   candidate (the most important, the lowest index). */
+static void candidate_choice_through_the_api(void **state) {
+    (void)state;
+    rover_model *m = variant(3, 1);
+    rover_solver *s = solved(m, ROVER_SOLVER_PRIMITIVE, 2);
+    rover_policy *p = NULL, *t = NULL;
+    CHECK_OK(rover_solver_policy(s, &p));
+    CHECK_OK(rover_policy_create_threshold(&t, 4));
+    double engine[20];
+    rover_summary sum;
+    CHECK_OK(rover_evaluate(m, p, 20, 9, 1, &sum, engine, 20));
+    rover_sim *sim = NULL;
+    CHECK_OK(rover_sim_create(&sim, m, 9));
+    size_t c = 99;
+    EXPECT_ERROR(rover_policy_candidate(p, sim, &c), ROVER_E_STATE, "not choosing");
+    int chosen_other = 0;
+    for (uint64_t e = 0; e < 20; ++e) {
+        CHECK_OK(rover_sim_reset(sim, 9, e));
+        double total = 0.0, r = 0.0;
+        int done = 0;
+        while (!done) {
+            int a = -1;
+            CHECK_OK(rover_policy_act(p, sim, &a));
+            if (a != ROVER_ACTION_LEAVE) {
+                CHECK_OK(rover_sim_step(sim, a, &r, &done));
+                total += r;
+                continue;
+            }
+            int departed = 0;
+            CHECK_OK(rover_sim_depart(sim, &departed, &r, &done));
+            total += r;
+            if (!departed) continue;
+            double cand[ROVER_MAX_CANDIDATES * ROVER_CANDIDATE_SIZE];
+            size_t n = 0, dflt = 0, mine = 0;
+            CHECK_OK(rover_sim_candidates(sim, cand, sizeof cand / sizeof cand[0], &n));
+            for (size_t i = 1; i < n; ++i) {
+                if (cand[i * ROVER_CANDIDATE_SIZE + ROVER_CANDIDATE_IMPORTANCE] >
+                    cand[dflt * ROVER_CANDIDATE_SIZE + ROVER_CANDIDATE_IMPORTANCE]) {
+                    dflt = i;
+                }
+            }
+            CHECK_OK(rover_policy_candidate(t, sim, &c));
+            assert_int_equal(c, dflt);
+            CHECK_OK(rover_policy_candidate(p, sim, &mine));
+            assert_true(mine < n);
+            chosen_other += mine != dflt;
+            CHECK_OK(rover_sim_leave_to(sim, mine, &r, &done));
+            total += r;
+        }
+        assert_true(total == engine[e]);
+    }
+    /* The solver's choice is not the default rule's. */
+    assert_true(chosen_other > 0);
+    rover_sim_destroy(sim);
+    rover_policy_destroy(t);
+    rover_policy_destroy(p);
+    rover_solver_destroy(s);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(macro_orderings),
@@ -210,6 +273,7 @@ int main(void) {
         cmocka_unit_test(policy_fits_its_variant),
         cmocka_unit_test(certain_indication_is_the_observed_model),
         cmocka_unit_test(full_correlation_from_a_worthless_site),
+        cmocka_unit_test(candidate_choice_through_the_api),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
