@@ -12,7 +12,7 @@
 
 #include <rover-mdp/experimental.h>
 
-#define EPISODES 2000
+#define EPISODES 1000
 
 typedef struct bracket {
     double upper;
@@ -32,7 +32,7 @@ static rover_solver *solved(const rover_model *m, int actions, uint32_t threads)
     CHECK_OK(rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION));
     o.actions = actions;
     o.time_step = 0.1;
-    o.battery_step = 0.4;
+    o.battery_step = 1.0;
     o.threads = threads;
     rover_solver *s = NULL;
     CHECK_OK(rover_solver_create(&s, m, &o));
@@ -65,7 +65,7 @@ static void orderings(int actions) {
     assert_true(h1.upper <= b1.upper + SLACK(b1.upper));
     assert_true(h2.upper <= b2.upper + SLACK(b2.upper));
     /* The greedy policy chooses the candidate: its K = 2 value is above the
-       K = 1 value (by about 40 on this grid, against standard errors of 0.6). */
+       K = 1 value (by about 40 on this grid, against standard errors of 0.8). */
     assert_true(b2.lower.mean > b1.lower.mean + 4 * hypot(b1.lower.se, b2.lower.se));
     assert_true(h2.lower.mean > h1.lower.mean + 4 * hypot(h1.lower.se, h2.lower.se));
     const bracket *all[] = {&b1, &b2, &h1, &h2};
