@@ -40,15 +40,15 @@ double run_episode(Simulator &sim, const Pol &policy, std::uint64_t seed, std::u
     return sim.total_reward();
 }
 
-// A primitive solver policy steps the four actions; a macro one decides on arrival.
 // A solver policy of a model with K > 1 candidates also chooses the
 // candidate of each departure (SolverPolicy::candidate); every other policy
-// drives to the default candidate.
+// drives to the default candidate. A leave that cannot start is depart()'s wait.
 inline void solver_leave_step(Simulator &sim, const SolverPolicy &policy) {
     double r;
     if (sim.depart(&r)) sim.drive_to(policy.candidate(sim));
 }
 
+// A primitive solver policy steps the four actions; a macro one decides on arrival.
 inline double run_episode(Simulator &sim, const SolverPolicy &policy, std::uint64_t seed, std::uint64_t episode) {
     sim.reset(seed, episode);
     if (policy.chooses_candidates()) {

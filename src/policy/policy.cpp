@@ -1,7 +1,6 @@
 #include "policy/policy.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <string>
 
 #include "util/error.hpp"
@@ -69,10 +68,8 @@ Action SolverPolicy::act(const State &s) const {
 int SolverPolicy::candidate(const Simulator &sim) const {
     const Solution &sol = *solution;
     const SolverGrid &g = sol.grid;
-    int best = sim.default_candidate();
-    double best_value = -INFINITY;
-    // Each candidate's drive on a copy (its own random stream is not
-    // touched): the bound on the arrival value there, 0 if the day ends.
+    // Each candidate's drive made on a copy (the simulator's own stream is
+    // not touched): the bound on the arrival value there, 0 if the day ends.
     auto value = [&](int c) {
         Simulator trial = sim;
         trial.drive_to(c);
@@ -83,7 +80,8 @@ int SolverPolicy::candidate(const Simulator &sim) const {
         if (!sol.hidden) return static_cast<double>(v[sim.candidate(c).difficulty * 10 + i]);
         return (static_cast<double>(v[i]) + v[10 + i] + v[20 + i]) / 3.0;
     };
-    best_value = value(best);
+    int best = sim.default_candidate();
+    double best_value = value(best);
     for (int c = 0; c < sim.candidate_count(); ++c) {
         if (c == best) continue;
         const double v = value(c);

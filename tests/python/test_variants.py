@@ -74,6 +74,22 @@ def test_leave_drives_to_the_most_important_candidate():
         assert drives >= 3
 
 
+def test_policy_candidate():
+    """A threshold policy names the default candidate; a K = 3 solver policy
+    its own, which the engine's lower bound follows (docs/solver.md)."""
+    model = rm.Model(candidate_sites=3)
+    solver = rm.Solver(model, actions="macro", time_step=0.1, battery_step=1.0)
+    solver.run()
+    mine = solver.policy()
+    with rm.Simulator(model, seed=4) as sim:
+        with pytest.raises(rm.RoverError):
+            variants.policy_candidate(rm.ThresholdPolicy(3), sim)  # not choosing
+        assert variants.depart(sim)
+        c = variants.candidates(sim)
+        assert variants.policy_candidate(rm.ThresholdPolicy(3), sim) == max(range(3), key=lambda k: (c[k][0], -k))
+        assert 0 <= variants.policy_candidate(mine, sim) < 3
+
+
 def test_belief_is_a_distribution_and_refused_when_observed():
     with rm.Simulator(rm.Model(hidden_difficulty=1), seed=2) as sim:
         assert variants.belief(sim) == (1.0, 0.0, 0.0)  # the start site (easy) is known

@@ -14,6 +14,7 @@ and the belief over the difficulty:
     >>> variants.depart(sim)            # True: the candidates are drawn
     >>> variants.candidates(sim)        # [(importance, difficulty or -1, traverse time), ...]
     >>> variants.leave_to(sim, 2)       # (reward, done)
+    >>> variants.policy_candidate(policy, sim)  # a policy's candidate, while choosing
     >>> variants.belief(sim)            # (p_easy, p_medium, p_hard)
 
 The ctypes prototypes live here, so that the experimental family stays out
@@ -36,6 +37,7 @@ _PROTOTYPES = {
     "rover_sim_leave_to": (c_int, [c_void_p, c_size_t, POINTER(c_double), POINTER(c_int)]),
     "rover_sim_belief": (c_int, [c_void_p, POINTER(c_double), c_size_t]),
     "rover_sim_spectrometer_runs": (c_int, [c_void_p, POINTER(c_uint32), POINTER(c_uint32)]),
+    "rover_policy_candidate": (c_int, [c_void_p, c_void_p, POINTER(c_size_t)]),
 }
 for _name, (_res, _args) in _PROTOTYPES.items():
     _fn = getattr(lib, _name)
@@ -94,3 +96,12 @@ def spectrometer_runs(sim: Any) -> Tuple[int, int]:
     f, g = c_uint32(), c_uint32()
     check(lib.rover_sim_spectrometer_runs(sim._handle(), byref(f), byref(g)))
     return f.value, g.value
+
+
+def policy_candidate(policy: Any, sim: Any) -> int:
+    """The candidate a policy drives to while the rover is choosing
+    (rover_policy_candidate): a solver policy's own choice with K > 1
+    candidates (docs/solver.md, "Candidate sites"), else the default one."""
+    out = c_size_t()
+    check(lib.rover_policy_candidate(policy._handle(), sim._handle(), byref(out)))
+    return out.value
