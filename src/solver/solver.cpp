@@ -746,7 +746,8 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
         fail(ROVER_E_INVALID_ARGUMENT, "the export covers the primitive action set only");
     }
     if (m.candidate_sites != 1 || m.hidden_difficulty != 0 || m.candidate_importance_correlation != 0.0) {
-        fail(ROVER_E_INVALID_ARGUMENT, "the export covers the base model only (candidate_sites = 1, hidden_difficulty = 0)");
+        fail(ROVER_E_INVALID_ARGUMENT, "the export covers the base model only (candidate_sites = 1, candidate_importance_correlation = 0, "
+                                       "hidden_difficulty = 0)");
     }
     check_options(m, o);
     const Geometry g = geometry(m, o);
