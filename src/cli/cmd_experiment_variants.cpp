@@ -101,8 +101,9 @@ Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episod
         // --params, for the macro set) leaves the cell without a bracket; any
         // other failure is an error.
         const int rc = rover_solver_create(&sraw, model.get(), &opts);
-        if (rc == ROVER_E_INVALID_ARGUMENT && std::string(rover_last_error()).find("solver needs") != std::string::npos) {
-            c.not_solved = rover_last_error();
+        const std::string why = rc == ROVER_OK ? "" : rover_last_error();
+        if (rc == ROVER_E_INVALID_ARGUMENT && why.find("solver needs") != std::string::npos) {
+            c.not_solved = why;
             progress_done();
             return c;
         }

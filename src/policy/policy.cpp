@@ -47,7 +47,8 @@ Choice SolverPolicy::choose(const State &s) const {
     // Hidden difficulty: the choice on arrival (indication a = 0..2) or at
     // the start site, whose difficulty is known (a = 3 + d).
     const int a = sol.hidden && s.start_site ? 3 + s.difficulty : s.difficulty;
-    return static_cast<Choice>(sol.policy[solver_cell(g, s) * g.locals + static_cast<std::size_t>(a * 10 + s.importance)]);
+    const std::size_t l = static_cast<std::size_t>(a * 10 + s.importance);
+    return static_cast<Choice>(sol.policy[solver_cell(g, s) * g.locals + l]);
 }
 
 Action SolverPolicy::act(const State &s) const {

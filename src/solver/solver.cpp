@@ -335,7 +335,8 @@ std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o) {
     // A correlated importance: the departure's values (CL, LW) per importance of the site left.
     const std::uint64_t ni = m.candidate_importance_correlation > 0.0 ? 10 : 1;
     bytes += cells * sizeof(double) * (prim ? 1 : 1 + ni);                                // W (and LW)
-    bytes += static_cast<std::uint64_t>(g.nB) * NS * sizeof(double) * (prim ? 1 + ni : 1 + 3 * ni);  // scratch W, CL (LW)
+    // Scratch W, CL (and LW).
+    bytes += static_cast<std::uint64_t>(g.nB) * NS * sizeof(double) * (prim ? 1 + ni : 1 + 3 * ni);
     if (m.candidate_sites > 1 || ni > 1) {
         // The arrival values per type: a ring + scratch for the bound, a float table for the policy.
         bytes += (static_cast<std::uint64_t>(ring_slots(m, g)) + 1) * g.nB * NS * kTypes * sizeof(double);
@@ -404,7 +405,8 @@ Solution solve(const Model &m, const SolverOptions &o) {
         double v = 0.0;
         for (int d = 0; d < 3; ++d) {
             // A difficulty the runs have ruled out adds nothing (not 0 x -inf).
-            if (w[static_cast<std::size_t>(d)] != 0.0) v += w[static_cast<std::size_t>(d)] * M[l + (bel.known(d) - beta) * 10];
+            const double wd = w[static_cast<std::size_t>(d)];
+            if (wd != 0.0) v += wd * M[l + (bel.known(d) - beta) * 10];
         }
         return v;
     };
@@ -716,8 +718,8 @@ Solution solve(const Model &m, const SolverOptions &o) {
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
             if (typed) {
                 std::copy(A_new.begin(), A_new.end(), Aslice(k));
-                std::transform(A_new.begin(), A_new.end(),
-                               sol.type_value.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * tslot),
+                const auto at = static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * tslot);
+                std::transform(A_new.begin(), A_new.end(), sol.type_value.begin() + at,
                                [](double v) { return static_cast<float>(v); });
             }
         }
@@ -746,8 +748,9 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
         fail(ROVER_E_INVALID_ARGUMENT, "the export covers the primitive action set only");
     }
     if (m.candidate_sites != 1 || m.hidden_difficulty != 0 || m.candidate_importance_correlation != 0.0) {
-        fail(ROVER_E_INVALID_ARGUMENT, "the export covers the base model only (candidate_sites = 1, candidate_importance_correlation = 0, "
-                                       "hidden_difficulty = 0)");
+        fail(ROVER_E_INVALID_ARGUMENT,
+             "the export covers the base model only (candidate_sites = 1, candidate_importance_correlation = 0, "
+             "hidden_difficulty = 0)");
     }
     check_options(m, o);
     const Geometry g = geometry(m, o);
