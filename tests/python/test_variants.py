@@ -90,6 +90,17 @@ def test_policy_candidate():
         assert 0 <= variants.policy_candidate(mine, sim) < 3
 
 
+def test_solver_tables_of_the_hidden_difficulty():
+    """With the difficulty hidden the solver's difficulty axis holds the belief
+    states: 3 N + 3 = 21 (N = 6) primitive, 6 arrival choices macro."""
+    model = rm.Model(hidden_difficulty=1)
+    for actions, tail in (("primitive", (3, 2, 21, 10)), ("macro", (6, 10))):
+        s = rm.Solver(model, actions=actions, time_step=0.1, battery_step=1.0)
+        s.run()
+        nt, nb, ns, _ = s.grid
+        assert s.policy_table().shape == (nt, nb, ns) + tail
+
+
 def test_belief_is_a_distribution_and_refused_when_observed():
     with rm.Simulator(rm.Model(hidden_difficulty=1), seed=2) as sim:
         assert variants.belief(sim) == (1.0, 0.0, 0.0)  # the start site (easy) is known
