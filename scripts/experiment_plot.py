@@ -28,11 +28,17 @@ BOUND_COLOR = {"macro": "0.35", "primitive": "0.0"}
 
 def plot_learners(doc, png):
     fig, ax = plt.subplots(figsize=(9, 6))
+    # One colour per learner over both action sets (the line style tells the
+    # set): its name without "-primitive", so that a learner with its own
+    # options ("mc-primitive(time=12,...)") is not drawn like the plain one.
+    def colour_key(learner):
+        name = learner.get("name", learner.get("algorithm", ""))
+        return name.replace("-primitive", "", 1) if learner.get("actions") == "primitive" else name
+
     algorithms = []
     for learner in doc.get("learners", []):
-        alg = learner.get("algorithm", learner.get("name"))
-        if alg not in algorithms:
-            algorithms.append(alg)
+        if colour_key(learner) not in algorithms:
+            algorithms.append(colour_key(learner))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for learner in doc.get("learners", []):
         curve = learner.get("curve", [])
@@ -41,8 +47,7 @@ def plot_learners(doc, png):
         xs = [p["episodes"] for p in curve]
         means = [p["mean"] for p in curve]
         half = [p.get("ci95", 0.0) for p in curve]
-        alg = learner.get("algorithm", learner.get("name"))
-        color = colors[algorithms.index(alg) % len(colors)]
+        color = colors[algorithms.index(colour_key(learner)) % len(colors)]
         style = ACTION_STYLE.get(learner.get("actions"), "-")
         ax.plot(xs, means, style, marker="o", markersize=3, color=color, label=learner.get("name"))
         ax.fill_between(xs, [m - h for m, h in zip(means, half)], [m + h for m, h in zip(means, half)],

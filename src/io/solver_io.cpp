@@ -28,7 +28,7 @@ std::uint64_t fnv1a(const char *p, std::size_t n) {
 
 // Runs of equal bytes as (value, LEB128 length): the greedy table is made
 // of large regions of one action, so this keeps files far under the limit.
-std::string rle_encode(const std::vector<std::uint8_t> &v) {
+std::string rle_encode(const PolicyTable &v) {
     std::string out;
     for (std::size_t i = 0; i < v.size();) {
         std::size_t j = i;
@@ -46,9 +46,9 @@ std::string rle_encode(const std::vector<std::uint8_t> &v) {
     return out;
 }
 
-std::vector<std::uint8_t> rle_decode(const char *p, std::size_t n, std::size_t expect, unsigned max_value,
-                                     const std::string &origin) {
-    std::vector<std::uint8_t> out;
+PolicyTable rle_decode(const char *p, std::size_t n, std::size_t expect, unsigned max_value,
+                        const std::string &origin) {
+    PolicyTable out;
     out.reserve(expect);
     std::size_t i = 0;
     while (i < n) {

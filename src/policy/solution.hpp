@@ -10,11 +10,38 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace rover {
 
 enum class ActionSet : int { macro = 0, primitive = 1 };
+
+// An allocator whose resize() leaves new elements default-initialised (for
+// bytes: not written), so that the solver's largest table is not zeroed
+// serially before its parallel sweep fills every entry; the first touch of
+// its pages then happens on the threads that compute them.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    DefaultInitAllocator() = default;
+    template <class U>
+    DefaultInitAllocator(const DefaultInitAllocator<U> &) noexcept {}
+    template <class U>
+    void construct(U *p) noexcept(std::is_nothrow_default_constructible<U>::value) {
+        ::new (static_cast<void *>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U *p, Args &&...args) {
+        ::new (static_cast<void *>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
+using PolicyTable = std::vector<std::uint8_t, DefaultInitAllocator<std::uint8_t>>;
 
 // The grid: time cell k covers time remaining (k h, min((k+1) h, L)],
 // battery cell j covers [j a, min((j+1) a, capacity)) (the last one closed).
@@ -58,7 +85,7 @@ struct Solution {
     std::uint64_t model_fingerprint;
     // Primitive: the Action per (k, j, s, local); macro: the Choice on
     // arrival per (k, j, s, d * 10 + i).
-    std::vector<std::uint8_t> policy;
+    PolicyTable policy;
     // Upper bound on the value at arrival at a site (before its type is
     // drawn), per (k, j, s): the weak coupling's W.
     std::vector<double> arrival_value;

@@ -384,7 +384,10 @@ Solution solve(const Model &m, const SolverOptions &o) {
     sol.indication_accuracy = bel.hidden ? m.difficulty_indication_accuracy : 0.0;
     sol.belief_runs = bel.runs;
     sol.beliefs = NBel;
-    sol.policy.assign(static_cast<std::size_t>(g.nT) * per_slice * NC, 0);
+    // Not zeroed here: each cell zeroes and fills its own entries in the
+    // parallel sweep (the in-window copies included), so every entry is
+    // written before it is read.
+    sol.policy.resize(static_cast<std::size_t>(g.nT) * per_slice * NC);
     sol.arrival_value.assign(static_cast<std::size_t>(g.nT) * per_slice, 0.0);
     std::vector<double> ring(static_cast<std::size_t>(R) * slot, 0.0), scratch(slot, 0.0);
     std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice * NI, 0.0);
@@ -420,18 +423,22 @@ Solution solve(const Model &m, const SolverOptions &o) {
     const unsigned threads = resolve_threads(o.threads);
     std::vector<std::array<Kernel, 4>> kernels(g.nB);
 
+    // The parts of each local state l, looked up instead of divided in the
+    // inner loops (the divisors depend on the belief states at run time).
+    // Primitive: l = ((p * 2 + g) * NBel + beta) * 10 + i, pg = p * 2 + g;
+    // macro: l = (p * NBel + beta) * 10 + i, pg = p. de: what the day's end
+    // pays at the site (the action has no effect), as the backups compute it.
+    const int B10 = 10 * NBel;
+    std::vector<int> l_pg(static_cast<std::size_t>(NL)), l_beta(static_cast<std::size_t>(NL));
+    std::vector<double> l_de(static_cast<std::size_t>(NL));
+    for (int l = 0; l < NL; ++l) {
+        const int i = l % 10, pg = l / B10;
+        l_pg[static_cast<std::size_t>(l)] = pg;
+        l_beta[static_cast<std::size_t>(l)] = (l / 10) % NBel;
+        l_de[static_cast<std::size_t>(l)] = prim ? i * m.reward[pg / 2][pg % 2] : i * m.reward[pg][0];
+    }
+
     for (int k = 0; k < g.nT; ++k) {
-        parallel_blocks(static_cast<std::uint64_t>(g.nB), threads, [&](std::uint64_t jb) {
-            const int j = static_cast<int>(jb);
-            kernels[j] = {build_kernel(g, k, j, leave, R), build_kernel(g, k, j, picture, R),
-                          build_kernel(g, k, j, spectro, R), build_kernel(g, k, j, wait, R)};
-        });
-        for (auto &ks : kernels) {
-            for (auto &kn : ks) {
-                // check_options() refuses a time step longer than the shortest duration.
-                if (kn.self) fail(ROVER_E_INTERNAL, "an action ends in the time cell it started from");
-            }
-        }
         double *Uk = U(k);
         double *Wk = W + static_cast<std::size_t>(k) * per_slice;
         double *LWk = prim ? nullptr : LW.data() + static_cast<std::size_t>(k) * per_slice * NI;
@@ -475,6 +482,15 @@ Solution solve(const Model &m, const SolverOptions &o) {
             const int first = in_window ? g.nB - 1 : 0;
             parallel_blocks(static_cast<std::uint64_t>(g.nB - first), threads, [&](std::uint64_t jb) {
                 const int j = first + static_cast<int>(jb);
+                // The cell's kernels are built by the thread that uses them:
+                // one parallel region per slice, and none for the battery
+                // cells of a window slice, which are copies.
+                kernels[j] = {build_kernel(g, k, j, leave, R), build_kernel(g, k, j, picture, R),
+                              build_kernel(g, k, j, spectro, R), build_kernel(g, k, j, wait, R)};
+                for (const Kernel &kn : kernels[j]) {
+                    // check_options() refuses a time step longer than the shortest duration.
+                    if (kn.self) fail(ROVER_E_INTERNAL, "an action ends in the time cell it started from");
+                }
                 const auto &KN = kernels[j];
                 const Kernel &KL = KN[0], &KP = KN[1], &KS = KN[2], &KW = KN[3];
                 std::vector<double> Ms(static_cast<std::size_t>(NS) * NL), Qw(NL), Qp(NL), Qs(NL), tmp(NL);
@@ -556,16 +572,14 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 double *out = scratch.data() + static_cast<std::size_t>(j) * NS * NL;
                 std::uint8_t *pol = sol.policy.data() + (static_cast<std::size_t>(k) * per_slice +
                                                          static_cast<std::size_t>(j) * NS) * NC;
+                std::fill(pol, pol + static_cast<std::size_t>(NS) * NC, std::uint8_t{0});
                 for (int s = 0; s < NS; ++s) {
                     const std::size_t c = static_cast<std::size_t>(j) * NS + s;
                     const double *Mcur = Ms.data() + static_cast<std::size_t>(s) * NL;
                     const double *Mless = Ms.data() + static_cast<std::size_t>(std::max(0, s - 1)) * NL;
                     if (prim) {
                         // de[l]: what the day's end pays at the site (the action has no effect).
-                        auto de = [&](int l) {
-                            const int i = l % 10, pg = l / (10 * NBel);
-                            return i * m.reward[pg / 2][pg % 2];
-                        };
+                        auto de = [&](int l) { return l_de[static_cast<std::size_t>(l)]; };
                         auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
                         accumulate(KW, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
                             for (int l = 0; l < NL; ++l) Q[l] += e.p * X(e, l, Mcur[l]);
@@ -573,8 +587,8 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         if (s > 0 && KP.affordable) {
                             accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
                                 for (int l = 0; l < NL; ++l) {
-                                    const int p = l / (20 * NBel);
-                                    const int lp = l + (p < 2 ? 20 * NBel : 0);
+                                    const int p = l_pg[static_cast<std::size_t>(l)] / 2;
+                                    const int lp = l + (p < 2 ? 2 * B10 : 0);
                                     Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[lp]) + q * X(e, l, Mless[lp]));
                                 }
                             }, Qp);
@@ -582,9 +596,10 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         if (KS.affordable) {
                             accumulate(KS, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
                                 for (int l = 0; l < NL; ++l) {
-                                    const int g1 = (l / (10 * NBel)) % 2, beta = (l / 10) % NBel;
+                                    const int g1 = l_pg[static_cast<std::size_t>(l)] % 2;
+                                    const int beta = l_beta[static_cast<std::size_t>(l)];
                                     const double ps = bel.success[static_cast<std::size_t>(beta)];
-                                    const int ls = g1 ? l : l + 10 * NBel;
+                                    const int ls = g1 ? l : l + B10;
                                     // With satisfactory data the belief no longer matters.
                                     const double fv = g1 ? Mcur[l] : failed(Mcur, l, beta);
                                     Q[l] += e.p * (ps * X(e, l, Mcur[ls]) + (1.0 - ps) * X(e, l, fv));
@@ -627,15 +642,15 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         W_new[c] = w / 30.0;
                     } else {
                         // Investigating states (p, d, i) with g = no; l = (p * 3 + d) * 10 + i.
-                        auto de = [&](int l) { return (l % 10) * m.reward[l / (10 * NBel)][0]; };
+                        auto de = [&](int l) { return l_de[static_cast<std::size_t>(l)]; };
                         auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
                         accumulate(KW, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
                             for (int l = 0; l < NL; ++l) Q[l] += e.p * X(e, l, Mcur[l]);
                         }, Qw);
                         if (s > 0 && KP.affordable) {
                             accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
-                                for (int l = 0; l < 20 * NBel; ++l) {  // p < 2
-                                    const int up = l + 10 * NBel;
+                                for (int l = 0; l < 2 * B10; ++l) {  // p < 2
+                                    const int up = l + B10;
                                     Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[up]) + q * X(e, l, Mless[up]));
                                 }
                             }, Qp);
@@ -652,7 +667,8 @@ Solution solve(const Model &m, const SolverOptions &o) {
                                     lw[i0] = all_end ? kNegInf : table_max(LW.data(), LW_old.data(), e, s, NI, i0);
                                 }
                                 for (int l = 0; l < NL; ++l) {
-                                    const int p = l / (10 * NBel), beta = (l / 10) % NBel, i = l % 10;
+                                    const int p = l_pg[static_cast<std::size_t>(l)], i = l % 10;
+                                    const int beta = l_beta[static_cast<std::size_t>(l)];
                                     const double ps = bel.success[static_cast<std::size_t>(beta)];
                                     Qs[l] += e.p * (ps * X(e, l, i * m.reward[p][1] + lw[NI > 1 ? i : 0]) +
                                                     (1.0 - ps) * X(e, l, failed(tmp.data(), l, beta)));
@@ -660,7 +676,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                             }
                         }
                         for (int l = 0; l < NL; ++l) {
-                            const int p = l / (10 * NBel);
+                            const int p = l_pg[static_cast<std::size_t>(l)];
                             double v = kNegInf;
                             if (p < 2 && s > 0) {
                                 if (KP.affordable) v = Qp[l];
