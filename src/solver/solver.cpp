@@ -389,10 +389,14 @@ Solution solve(const Model &m, const SolverOptions &o) {
     // written before it is read.
     sol.policy.resize(static_cast<std::size_t>(g.nT) * per_slice * NC);
     sol.arrival_value.assign(static_cast<std::size_t>(g.nT) * per_slice, 0.0);
-    std::vector<double> ring(static_cast<std::size_t>(R) * slot, 0.0), scratch(slot, 0.0);
+    // The last R slices of U, and the slice being computed: a finished slice
+    // is swapped into the ring (no copy), taking the place of the slice that
+    // no successor reaches any more.
+    std::vector<std::vector<double>> ring(static_cast<std::size_t>(R), std::vector<double>(slot, 0.0));
+    std::vector<double> scratch(slot, 0.0);
     std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice * NI, 0.0);
     std::vector<double> W_new(per_slice), LW_new(prim ? 0 : per_slice * NI), CL(per_slice * NI);
-    auto U = [&](int mcell) { return ring.data() + static_cast<std::size_t>(mcell % R) * slot; };
+    auto U = [&](int mcell) { return ring[static_cast<std::size_t>(mcell % R)].data(); };
     // K > 1 or rho > 0: the arrival value per type, kept for the slices a drive reaches.
     const std::size_t tslot = typed ? per_slice * kTypes : 0;
     std::vector<double> Aring(static_cast<std::size_t>(R) * tslot, 0.0), A_new(tslot, 0.0);
@@ -439,7 +443,6 @@ Solution solve(const Model &m, const SolverOptions &o) {
     }
 
     for (int k = 0; k < g.nT; ++k) {
-        double *Uk = U(k);
         double *Wk = W + static_cast<std::size_t>(k) * per_slice;
         double *LWk = prim ? nullptr : LW.data() + static_cast<std::size_t>(k) * per_slice * NI;
         // The block maximum over successor cells, one value per local state.
@@ -729,7 +732,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 std::uint8_t *pol = sol.policy.data() + static_cast<std::size_t>(k) * per_slice * NC;
                 std::copy_n(pol + top * NS * NC, NS * NC, pol + static_cast<std::size_t>(j) * NS * NC);
             }
-            std::copy(scratch.begin(), scratch.end(), Uk);
+            ring[static_cast<std::size_t>(k % R)].swap(scratch);
             std::copy(W_new.begin(), W_new.end(), Wk);
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
             if (typed) {
