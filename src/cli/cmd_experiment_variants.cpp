@@ -42,6 +42,7 @@ struct Cell {
     rover_summary threshold{};  // the best threshold, re-evaluated on fresh episodes
     std::vector<int> learned_thresholds;
     rover_summary learner{};
+    rover_summary primitive{};  // the primitive-action learner (kPrimitiveLearner)
     bool solved = false;
     std::string not_solved;  // why the solver does not cover the cell (its message)
     double upper = 0;
@@ -52,6 +53,12 @@ struct Cell {
 // of the threshold, so that the best threshold's figure is not biased upwards
 // by the selection.
 constexpr std::uint64_t kFreshSeedOffset = 1000003;
+
+// The best learner of `experiment learners` at its budget (docs/learners.md):
+// first-visit Monte Carlo over the primitive actions with the battery in the
+// abstraction and epsilon 0.1, here with the difficulty bins too (the
+// indication when it is hidden), as the paper's learner of this experiment.
+const char *const kPrimitiveLearner = "mc-primitive(time=12,battery=4,difficulty=3,epsilon=0.1)";
 
 Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episodes, std::uint64_t learn_episodes,
               std::uint64_t seed, std::uint32_t threads, double time_step, double battery_step) {
@@ -90,6 +97,18 @@ Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episod
     Policy learned(raw);
     c.learned_thresholds = policy_thresholds(learned.get());
     c.learner = evaluate(model.get(), learned.get(), episodes, fresh, threads);
+
+    progress_line(label + ": learning over the primitive actions");
+    LearnSettings ps = ls;
+    ps.actions = ROVER_ACTIONS_PRIMITIVE;
+    ps.time_bins = 12;
+    ps.battery_bins = 4;
+    ps.epsilon = 0.1;
+    Learner prim = learn(model.get(), ps, nullptr, 0);
+    rover_policy *praw = nullptr;
+    check(rover_learner_policy(prim.get(), &praw), "cannot read the learned policy");
+    Policy prim_policy(praw);
+    c.primitive = evaluate(model.get(), prim_policy.get(), episodes, fresh, threads);
 
     if (!o.no_solver) {
         progress_line(label + ": solving");
@@ -213,6 +232,9 @@ int run_variants(const VariantsOptions &o) {
             ojson l = summary_with_episodes(c.learner);
             l["thresholds_per_time_bin"] = c.learned_thresholds;
             r["mc_learner"] = l;
+            ojson pl = summary_with_episodes(c.primitive);
+            pl["learner"] = kPrimitiveLearner;
+            r["primitive_learner"] = pl;
             if (c.solved) {
                 r["solver"] = {{"upper", c.upper}, {"lower", summary_with_episodes(c.lower)},
                                {"time_step", time_step}, {"battery_step", battery_step}};
@@ -258,6 +280,8 @@ int run_variants(const VariantsOptions &o) {
                  {"threshold_se", "se", "%6.2f", kAll, " "},
                  {"learner_mean", "MC learner", "%10.2f", kAll, "   "},
                  {"learner_se", "se", "%6.2f", kAll, " "},
+                 {"primitive_mean", "prim. learner", "%13.2f", kAll, "   "},
+                 {"primitive_se", "se", "%6.2f", kAll, " "},
                  {"solver bracket", "", "%-s", kAll, "    "}});
     for (const Cell &c : cells) {
         std::string solver = o.no_solver ? "(--no-solver)" : "(not covered by the solver)";
@@ -266,9 +290,12 @@ int run_variants(const VariantsOptions &o) {
             solver = strf("[%.2f, %.2f] (found; observed upper)", best_found(c).mean, upper_of(c, cells));
         }
         table.row({c.k, c.hidden ? "hidden" : "observed", strf("k=%d", c.best_threshold), c.threshold.mean,
-                   c.threshold.se, c.learner.mean, c.learner.se, solver});
+                   c.threshold.se, c.learner.mean, c.learner.se, c.primitive.mean, c.primitive.se, solver});
     }
     out(table.text());
+    outf("(prim. learner: %s, %llu episodes, the default candidate; not in the bounds below, which are\n"
+         "the two-action view's)\n",
+         kPrimitiveLearner, static_cast<unsigned long long>(learn_episodes));
     outf("\nvalue of choice (best policy found with K candidates minus with %d):\n", ks.front());
     for (int k : ks) {
         if (k == ks.front()) continue;

@@ -838,6 +838,9 @@ def group_variants():
         where = f"variants K={c.get('candidate_sites')} {c.get('difficulty')}"
         summary_ok(c.get("best_threshold", {}), where + " best_threshold")
         summary_ok(c.get("mc_learner", {}), where + " mc_learner")
+        summary_ok(c.get("primitive_learner", {}), where + " primitive_learner")
+        check(c.get("primitive_learner", {}).get("learner") == "mc-primitive(time=12,battery=4,difficulty=3,epsilon=0.1)",
+              f"{where}: primitive_learner {c.get('primitive_learner')}")
         check(c.get("best_threshold", {}).get("threshold") in range(10), f"{where}: threshold")
         check(c.get("solver") is not None, f"{where}: solver {c.get('solver')}")
         sv = c.get("solver") or {"upper": math.inf, "lower": {"mean": 0, "se": 0}}
