@@ -15,6 +15,7 @@
 --   local cands = variants.candidates(sim)     -- cands[c + 1] = {importance =, difficulty = (-1: hidden), traverse_time =}
 --   local reward, done = variants.leave_to(sim, 2)   -- candidate 2 (0-based, as in C): cands[3]
 --   local easy, medium, hard = variants.belief(sim)
+--   local c = variants.policy_candidate(policy, sim)   -- where `policy` would drive
 --
 -- Candidate indices are the C library's (0-based); Lua arrays hold candidate
 -- c at index c + 1, as the stable binding holds state s at s + 1.
@@ -29,6 +30,7 @@ int rover_sim_candidates(const rover_sim *sim, double *out, size_t len, size_t *
 int rover_sim_leave_to(rover_sim *sim, size_t candidate, double *reward, int *done);
 int rover_sim_belief(const rover_sim *sim, double *out, size_t len);
 int rover_sim_spectrometer_runs(const rover_sim *sim, uint32_t *failed, uint32_t *satisfactory);
+int rover_policy_candidate(const rover_policy *policy, const rover_sim *sim, size_t *out);
 ]]
 
 local M = {}
@@ -86,6 +88,17 @@ function M.leave_to(sim, candidate)
   local reward, done = double1(), int1()
   check(C.rover_sim_leave_to(sim:_h(), candidate, reward, done))
   return reward[0], done[0] ~= 0
+end
+
+--- The candidate (0-based) that `policy` drives to while the rover is
+-- choosing: a solver policy of a model with several candidates chooses by
+-- its bound (docs/solver.md), every other policy the default candidate (the
+-- most important, the lowest index among equals). Stepping a policy by
+-- hand, a leave is depart(sim) then leave_to(sim, policy_candidate(policy, sim)).
+function M.policy_candidate(policy, sim)
+  local out = ffi.new("size_t[1]")
+  check(C.rover_policy_candidate(policy:_h(), sim:_h(), out))
+  return tonumber(out[0])
 end
 
 --- The posterior over the current site's difficulty: p_easy, p_medium, p_hard

@@ -50,7 +50,7 @@ echo
 echo "## 3. Calls in the compiled hot loops (objdump)"
 echo
 objdump -d --no-show-raw-insn -C "$PROBE" > "$tmp/dis"
-for f in "measured_episode" "measured_step" "measured_investigate" "rover::McLearner::learn_episode()" "<rover_sim_step>"; do
+for f in "measured_episode" "measured_step" "measured_investigate" "rover::Learner::learn_episode()" "<rover_sim_step>"; do
   body=$(awk -v f="$f" 'index($0,f) && /^[0-9a-f]+ </ {p=1; next} p && /^$/ {p=0} p' "$tmp/dis")
   ind=$(printf '%s\n' "$body" | grep -cE 'call +\*|jmp +\*' || true)
   calls=$(printf '%s\n' "$body" | { grep -E '\bcall ' || true; } | sed 's/.*call *[0-9a-f]* //' | sort -u | tr '\n' ' ')

@@ -251,7 +251,7 @@ for d, name, label in (
         (core, "BM_Core_Leave", "leave decision alone (C++ core)"),
         (capi, "BM_CApi_SimInvestigate", "rover_sim_investigate + rover_sim_decide(leave)"),
         (capi, "BM_CApi_ThresholdEpisodeDecide", "threshold episode through rover_sim_observe/rover_sim_decide"),
-        (core, "BM_Core_LearnEpisode", "McLearner::learn_episode (episode + first-visit update)"),
+        (core, "BM_Core_LearnEpisode", "Learner::learn_episode (episode + first-visit update)"),
         (core, "BM_Core_Evaluate1M/1", "rover::evaluate 1M episodes, 1 thread (C++ core)"),
         (core, "BM_Core_Evaluate1M/2", "rover::evaluate 1M episodes, 2 threads (C++ core)"),
         (capi, "BM_CApi_BatchStep256/0", "rover_batch_step, 256 envs, primitive actions, all outputs"),

@@ -154,5 +154,48 @@ test("hidden difficulty: belief and spectrometer runs", function()
   assert(nf >= 0 and ns >= 0)
 end)
 
+test("policy_candidate: the default candidate, or the solver policy's choice", function()
+  local solver_mod = require("rover_mdp_solver")
+  local model = rover.Model{ candidate_sites = 3 }
+  local threshold = rover.ThresholdPolicy(3)
+  local solver = solver_mod.Solver(model, { actions = "macro", time_step = 0.1, battery_step = 0.4 })
+  solver:run()
+  local solved = solver:policy()
+  local sim = rover.Simulator(model, 9)
+  raises("ROVER_E_STATE", variants.policy_candidate, threshold, sim)
+  local choices, differ = 0, 0
+  for episode = 0, 19 do
+    sim:reset(9, episode)
+    while not sim:done() do
+      local departed = variants.depart(sim)
+      if departed then
+        local cands = variants.candidates(sim)
+        local default = 0
+        for c = 2, #cands do
+          if cands[c].importance > cands[default + 1].importance then default = c - 1 end
+        end
+        assert(variants.policy_candidate(threshold, sim) == default, "a threshold policy drives to the default candidate")
+        local chosen = variants.policy_candidate(solved, sim)
+        assert(chosen >= 0 and chosen < #cands, "candidate " .. chosen)
+        assert(variants.choosing(sim), "policy_candidate changed the simulator")
+        choices = choices + 1
+        if chosen ~= default then differ = differ + 1 end
+        variants.leave_to(sim, chosen)
+        -- a spectrometer run before the next leave, while the day lasts
+        if not sim:done() then sim:step(SPECTROMETER) end
+      end
+    end
+  end
+  assert(choices > 20, "departures: " .. choices)
+  -- the solver weighs traversal time and difficulty too, so it does not always take the most important
+  assert(differ > 0, "the solver policy always drove to the default candidate")
+  -- a solver policy of another variant
+  local other = solver_mod.Solver(rover.Model{ candidate_sites = 2 }, { actions = "macro", time_step = 0.1, battery_step = 0.4 })
+  other:run()
+  sim:reset(9, 0)
+  assert(variants.depart(sim), "the first leave of a day is affordable")
+  raises("ROVER_E_MISMATCH", variants.policy_candidate, other:policy(), sim)
+end)
+
 print(passed .. " passed, " .. failed .. " failed")
 os.exit(failed == 0 and 0 or 1)
