@@ -8,12 +8,16 @@
 #include "util/json.hpp"
 #include "util/error.hpp"
 #include "model/params.hpp"
+#include "sim/simulator.hpp"
 
 namespace rover::io {
 
 namespace {
 
+// Version 1: the base model; version 2: a model variant, with its fields and
+// the arrival values per site type (docs/solver.md, "The solver-policy file").
 constexpr std::uint64_t kSolverVersion = 1;
+constexpr std::uint64_t kSolverVariantVersion = 2;
 using json = nlohmann::json;
 using ojson = nlohmann::ordered_json;
 
@@ -77,30 +81,37 @@ std::string origin_of(const std::string &path) { return "'" + path + "'"; }
 }  // namespace
 
 void save_solution(const Solution &s, const Model &m, const std::string &path) {
-    static_assert(sizeof(double) == 8, "the payload stores IEEE doubles");
-    if (s.candidates != 1 || s.hidden || s.importance_correlation != 0.0) {
-        // Version 1 of the file has no fields for the variant (docs/solver.md, "The variants").
-        fail(ROVER_E_INVALID_ARGUMENT,
-             "a solver policy of a model variant (candidate_sites > 1, a correlated importance or hidden_difficulty) cannot be saved: the "
-             "solver-policy file covers the base model only");
-    }
+    static_assert(sizeof(double) == 8 && sizeof(float) == 4, "the payload stores IEEE doubles and floats");
+    // A base model's file stays version 1, byte for byte.
+    const bool variant = s.candidates != 1 || s.hidden || s.importance_correlation != 0.0;
     const std::string rle = rle_encode(s.policy);
     std::string values(s.arrival_value.size() * sizeof(double), '\0');
     // Little-endian on every platform this library is built for (x86-64, aarch64).
     std::memcpy(values.data(), s.arrival_value.data(), values.size());
-    const std::string payload = rle + values;
+    std::string types(s.type_value.size() * sizeof(float), '\0');
+    if (!types.empty()) std::memcpy(types.data(), s.type_value.data(), types.size());
+    const std::string payload = rle + values + types;
     ojson doc;
     doc["format"] = kSolverPolicyFormat;
-    doc["version"] = kSolverVersion;
+    doc["version"] = variant ? kSolverVariantVersion : kSolverVersion;
     doc["model_fingerprint"] = fingerprint_hex(m.params.fingerprint());
     doc["actions"] = s.actions == ActionSet::primitive ? "primitive" : "macro";
     doc["grid"] = {{"time_step", s.grid.time_step},         {"battery_step", s.grid.battery_step},
                    {"time_cells", s.grid.time_cells},       {"battery_cells", s.grid.battery_cells},
                    {"storage_levels", s.grid.storage_levels}, {"locals", s.grid.locals}};
+    if (variant) {
+        doc["variant"] = {{"candidate_sites", s.candidates},
+                          {"candidate_importance_correlation", s.importance_correlation},
+                          {"hidden_difficulty", s.hidden ? 1 : 0},
+                          {"difficulty_indication_accuracy", s.indication_accuracy},
+                          {"belief_runs", s.belief_runs},
+                          {"beliefs", s.beliefs}};
+    }
     doc["upper"] = s.upper;
     doc["payload"] = {{"policy_rle_bytes", rle.size()},
-                      {"arrival_values", s.arrival_value.size()},
-                      {"fnv1a64", fingerprint_hex(fnv1a(payload.data(), payload.size()))}};
+                      {"arrival_values", s.arrival_value.size()}};
+    if (variant) doc["payload"]["type_values"] = s.type_value.size();
+    doc["payload"]["fnv1a64"] = fingerprint_hex(fnv1a(payload.data(), payload.size()));
     write_atomic(path, doc.dump() + "\n" + payload);
 }
 
@@ -126,10 +137,11 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
         fail(ROVER_E_PARSE, origin + ": field \"format\" is not \"" + kSolverPolicyFormat + "\"");
     }
     const std::uint64_t v = get_uint(doc, "version", origin);
-    if (v != kSolverVersion) {
-        fail(ROVER_E_PARSE, origin + ": format version " + std::to_string(v) + " is not supported (this library reads version " +
-                                std::to_string(kSolverVersion) + ")");
+    if (v != kSolverVersion && v != kSolverVariantVersion) {
+        fail(ROVER_E_PARSE, origin + ": format version " + std::to_string(v) + " is not supported (this library reads versions " +
+                                std::to_string(kSolverVersion) + " and " + std::to_string(kSolverVariantVersion) + ")");
     }
+    const bool variant = v == kSolverVariantVersion;
     const std::string actions = get_member(doc, "actions", json::value_t::string, origin).get<std::string>();
     if (actions != "primitive" && actions != "macro") fail(ROVER_E_PARSE, origin + ": \"actions\" must be \"primitive\" or \"macro\"");
     const bool prim = actions == "primitive";
@@ -147,8 +159,40 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
     s.grid.time_cells = dim("time_cells", 1u << 30);
     s.grid.battery_cells = dim("battery_cells", 1u << 30);
     s.grid.storage_levels = dim("storage_levels", 65);
-    s.grid.locals = dim("locals", 180);
-    if (s.grid.locals != (prim ? 180 : 30)) fail(ROVER_E_PARSE, origin + ": grid.locals does not match the action set");
+    if (variant) {
+        const json &w = get_member(doc, "variant", json::value_t::object, origin);
+        auto whole = [&](const char *key, std::uint64_t lo, std::uint64_t hi) {
+            const std::uint64_t x = get_uint(w, key, origin);
+            if (x < lo || x > hi) {
+                fail(ROVER_E_PARSE, origin + ": variant." + key + " = " + std::to_string(x) + " is outside [" + std::to_string(lo) +
+                                        ", " + std::to_string(hi) + "]");
+            }
+            return static_cast<int>(x);
+        };
+        auto unit = [&](const char *key) {
+            const double x = get_number(w, key, origin);
+            if (!(x >= 0.0 && x <= 1.0)) fail(ROVER_E_PARSE, origin + ": variant." + key + " must be in [0, 1]");
+            return x;
+        };
+        s.candidates = whole("candidate_sites", 1, kMaxCandidates);
+        s.importance_correlation = unit("candidate_importance_correlation");
+        s.hidden = whole("hidden_difficulty", 0, 1) == 1;
+        s.indication_accuracy = unit("difficulty_indication_accuracy");
+        s.belief_runs = whole("belief_runs", 0, 64);
+        s.beliefs = whole("beliefs", 3, 3 * 64 + 3);
+        if (s.hidden ? (s.belief_runs < 1 || s.beliefs != 3 * s.belief_runs + 3) : (s.belief_runs != 0 || s.beliefs != 3)) {
+            fail(ROVER_E_PARSE, origin + ": variant.belief_runs and variant.beliefs do not match hidden_difficulty");
+        }
+        if (s.candidates == 1 && !s.hidden && s.importance_correlation == 0.0) {
+            fail(ROVER_E_PARSE, origin + ": a version 2 file holds a model variant, and this one is the base model");
+        }
+    }
+    // Local states per cell: primitive 60 per belief state; macro 10 per
+    // arrival choice (3 difficulties or indications, and hidden 3 more with
+    // the difficulty known).
+    const int locals = prim ? 60 * s.beliefs : (s.hidden ? 60 : 30);
+    s.grid.locals = dim("locals", 60 * (3 * 64 + 3));
+    if (s.grid.locals != locals) fail(ROVER_E_PARSE, origin + ": grid.locals does not match the action set");
     if (!(std::isfinite(s.grid.time_step) && s.grid.time_step > 0 && std::isfinite(s.grid.battery_step) && s.grid.battery_step > 0)) {
         fail(ROVER_E_PARSE, origin + ": the grid steps must be positive and finite");
     }
@@ -167,10 +211,15 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
     const json &p = get_member(doc, "payload", json::value_t::object, origin);
     const std::uint64_t rle_bytes = get_uint(p, "policy_rle_bytes", origin);
     const std::uint64_t nvalues = get_uint(p, "arrival_values", origin);
+    const std::uint64_t ntypes = variant ? get_uint(p, "type_values", origin) : 0;
     const std::string sum = get_member(p, "fnv1a64", json::value_t::string, origin).get<std::string>();
     const std::size_t cells = static_cast<std::size_t>(s.grid.time_cells) * s.grid.battery_cells * s.grid.storage_levels;
     const std::size_t payload = text.size() - nl - 1;
-    if (nvalues != cells || rle_bytes > payload || payload - rle_bytes != nvalues * sizeof(double)) {
+    // The arrival values per type exist when the departure chooses among
+    // candidates or depends on the site left (K > 1 or rho > 0).
+    const bool typed = s.candidates > 1 || s.importance_correlation > 0.0;
+    if (nvalues != cells || ntypes != (typed ? cells * 30 : 0) || rle_bytes > payload ||
+        payload - rle_bytes != nvalues * sizeof(double) + ntypes * sizeof(float)) {
         fail(ROVER_E_PARSE, origin + ": the payload's size does not match its header");
     }
     const char *body = text.data() + nl + 1;
@@ -178,6 +227,8 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
     s.policy = rle_decode(body, rle_bytes, cells * s.grid.locals, prim ? 3u : 1u, origin);
     s.arrival_value.resize(cells);
     std::memcpy(s.arrival_value.data(), body + rle_bytes, cells * sizeof(double));
+    s.type_value.resize(static_cast<std::size_t>(ntypes));
+    if (ntypes) std::memcpy(s.type_value.data(), body + rle_bytes + cells * sizeof(double), ntypes * sizeof(float));
     const std::string fp = get_member(doc, "model_fingerprint", json::value_t::string, origin).get<std::string>();
     const std::string mine = fingerprint_hex(m.params.fingerprint());
     std::uint64_t fpv = 0;

@@ -127,8 +127,7 @@ static void threads_do_not_change_the_bound(void **state) {
     rover_model_destroy(m);
 }
 
-/* A variant's solver policy acts on its own variant only, and its file
-   format (version 1) has no room for the variant. */
+/* A variant's solver policy acts on its own variant only. */
 static void policy_fits_its_variant(void **state) {
     (void)state;
     rover_model *h = variant(2, 1), *base = variant(1, 0);
@@ -151,7 +150,6 @@ static void policy_fits_its_variant(void **state) {
     CHECK_OK(rover_model_set(q, "difficulty_indication_accuracy", 0.6));
     CHECK_OK(rover_model_set(q, "candidate_importance_correlation", 0.25));
     EXPECT_ERROR(rover_evaluate(q, p, 10, 1, 1, &sum, NULL, 0), ROVER_E_MISMATCH, "candidate_importance_correlation");
-    EXPECT_ERROR(rover_policy_save(p, h, "solver-variant-policy.bin"), ROVER_E_INVALID_ARGUMENT, "cannot be saved");
     EXPECT_ERROR(rover_solver_export(s, "solver-variant.mdp"), ROVER_E_INVALID_ARGUMENT, "base model only");
     rover_sim_destroy(sim);
     rover_policy_destroy(p);
@@ -159,6 +157,40 @@ static void policy_fits_its_variant(void **state) {
     rover_model_destroy(q);
     rover_model_destroy(h);
     rover_model_destroy(base);
+}
+
+/* A variant's solver policy saves (solver-policy file version 2) and loads
+   back to the same policy: the same returns on the same episodes, with
+   several candidates (the choice reads the values per type), a correlated
+   importance and the hidden difficulty; the file refuses another model. */
+static void variant_policy_file_round_trip(void **state) {
+    (void)state;
+    const int cases[][3] = {{3, 0, 0}, {1, 1, 0}, {2, 1, 1}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; ++c) {
+        rover_model *m = variant(cases[c][0], cases[c][1]);
+        if (cases[c][2]) CHECK_OK(rover_model_set(m, "candidate_importance_correlation", 0.5));
+        for (int actions = ROVER_SOLVER_MACRO; actions <= ROVER_SOLVER_PRIMITIVE; ++actions) {
+            rover_solver *s = solved(m, actions, 1);
+            rover_policy *p = NULL, *back = NULL;
+            CHECK_OK(rover_solver_policy(s, &p));
+            CHECK_OK(rover_policy_save(p, m, "solver-variant-policy.bin"));
+            CHECK_OK(rover_policy_load(&back, m, "solver-variant-policy.bin", 0));
+            double ra[300], rb[300];
+            rover_summary sa, sb;
+            CHECK_OK(rover_evaluate(m, p, 300, 17, 1, &sa, ra, 300));
+            CHECK_OK(rover_evaluate(m, back, 300, 17, 1, &sb, rb, 300));
+            assert_memory_equal(ra, rb, sizeof ra);
+            rover_model *base = variant(1, 0);
+            rover_policy *wrong = NULL;
+            EXPECT_ERROR(rover_policy_load(&wrong, base, "solver-variant-policy.bin", 0), ROVER_E_MISMATCH, "fingerprint");
+            assert_null(wrong);
+            rover_model_destroy(base);
+            rover_policy_destroy(back);
+            rover_policy_destroy(p);
+            rover_solver_destroy(s);
+        }
+        rover_model_destroy(m);
+    }
 }
 
 /* An indication that is always right (q = 1) makes the hidden model the
@@ -271,6 +303,7 @@ int main(void) {
         cmocka_unit_test(no_threshold_above_the_bound),
         cmocka_unit_test(threads_do_not_change_the_bound),
         cmocka_unit_test(policy_fits_its_variant),
+        cmocka_unit_test(variant_policy_file_round_trip),
         cmocka_unit_test(certain_indication_is_the_observed_model),
         cmocka_unit_test(full_correlation_from_a_worthless_site),
         cmocka_unit_test(candidate_choice_through_the_api),
