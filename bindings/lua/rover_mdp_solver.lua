@@ -21,6 +21,7 @@ typedef struct rover_solver_options {
     double battery_step;
     uint32_t threads;
     uint64_t memory_limit;
+    uint32_t belief_runs;
 } rover_solver_options;
 typedef int (*rover_solver_progress_fn)(double fraction, void *user_data);
 int rover_solver_options_init(rover_solver_options *opts, unsigned int version);
@@ -37,7 +38,7 @@ int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out)
 ]]
 
 local M = {}
-local OPTIONS_VERSION = 1
+local OPTIONS_VERSION = 2
 local ACTIONS = { macro = 0, primitive = 1 }
 
 local function check(status)
@@ -60,6 +61,7 @@ M.Solver = setmetatable({}, { __call = function(_, model, opts)
   if opts.battery_step then o.battery_step = opts.battery_step end
   if opts.threads then o.threads = opts.threads end
   if opts.memory_limit then o.memory_limit = opts.memory_limit end
+  if opts.belief_runs then o.belief_runs = opts.belief_runs end
   local pp = ffi.new("rover_solver *[1]")
   check(C.rover_solver_create(pp, model:_h(), o))
   return setmetatable({ _p = ffi.gc(pp[0], C.rover_solver_destroy), actions = actions }, Solver)

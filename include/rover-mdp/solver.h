@@ -37,8 +37,8 @@ typedef enum rover_solver_actions {
     ROVER_SOLVER_PRIMITIVE = 1 /**< The four primitive actions at every step. */
 } rover_solver_actions;
 
-/** The version of rover_solver_options this header describes. */
-#define ROVER_SOLVER_OPTIONS_VERSION 1
+/** The version of rover_solver_options this header describes (2: with belief_runs). */
+#define ROVER_SOLVER_OPTIONS_VERSION 2
 
 /**
  * Options of a solve. Initialise with ROVER_SOLVER_OPTIONS_INIT or
@@ -52,15 +52,22 @@ typedef struct rover_solver_options {
     double battery_step;  /**< Battery cell width in Ah, positive and finite. */
     uint32_t threads;     /**< Threads, 0 (one per core) to ROVER_MAX_THREADS; results do not depend on it. */
     uint64_t memory_limit; /**< A grid whose estimate exceeds this many bytes is refused before allocation. */
+    /** Version 2: with hidden_difficulty, the failed spectrometer runs the
+        belief counts before the bound reveals the difficulty (docs/solver.md,
+        "Hidden difficulty"), 1 to 64; ignored otherwise. A caller built
+        against version 1 gets 6. */
+    uint32_t belief_runs;
 } rover_solver_options;
 
-/** Default options: primitive actions, 1/32 h x 0.1 Ah cells, one thread per core, 2 GB. */
-#define ROVER_SOLVER_OPTIONS_INIT {ROVER_SOLVER_OPTIONS_VERSION, ROVER_SOLVER_PRIMITIVE, 0.03125, 0.1, 0u, 2000000000ull}
+/** Default options: primitive actions, 1/32 h x 0.1 Ah cells, one thread per core, 2 GB, 6 belief runs. */
+#define ROVER_SOLVER_OPTIONS_INIT {ROVER_SOLVER_OPTIONS_VERSION, ROVER_SOLVER_PRIMITIVE, 0.03125, 0.1, 0u, 2000000000ull, 6u}
 
 /**
  * @brief Fill @p opts with the defaults of ROVER_SOLVER_OPTIONS_INIT.
- * @param[out] opts The options to initialise.
- * @param version ROVER_SOLVER_OPTIONS_VERSION.
+ * @param[out] opts The options to initialise: a struct of @p version's
+ *             layout (version 1 writes only the fields of version 1).
+ * @param version ROVER_SOLVER_OPTIONS_VERSION, or 1 (a caller built against
+ *                the first header).
  * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, unknown version).
  */
 ROVER_API int rover_solver_options_init(rover_solver_options *opts, unsigned int version);

@@ -24,11 +24,15 @@ struct rover_solver {
 
 namespace {
 
+// Version 1 of the struct ends before belief_runs: a version 1 caller's
+// struct is read (and written) only up to its own last field.
+constexpr unsigned kSolverOptionsV1 = 1;
+
 SolverOptions from_c(const rover_solver_options &o) {
-    if (o.version != ROVER_SOLVER_OPTIONS_VERSION) {
+    if (o.version != ROVER_SOLVER_OPTIONS_VERSION && o.version != kSolverOptionsV1) {
         fail(ROVER_E_INVALID_ARGUMENT, "opts->version = " + std::to_string(o.version) +
-                                           " is not ROVER_SOLVER_OPTIONS_VERSION (" +
-                                           std::to_string(ROVER_SOLVER_OPTIONS_VERSION) + ")");
+                                           " is neither ROVER_SOLVER_OPTIONS_VERSION (" +
+                                           std::to_string(ROVER_SOLVER_OPTIONS_VERSION) + ") nor 1");
     }
     if (o.actions != ROVER_SOLVER_MACRO && o.actions != ROVER_SOLVER_PRIMITIVE) {
         fail(ROVER_E_INVALID_ARGUMENT, "opts->actions = " + std::to_string(o.actions) +
@@ -41,6 +45,12 @@ SolverOptions from_c(const rover_solver_options &o) {
     s.battery_step = o.battery_step;
     s.threads = o.threads;
     s.memory_limit = o.memory_limit;
+    if (o.version >= 2) {
+        if (o.belief_runs < 1 || o.belief_runs > 64) {
+            fail(ROVER_E_INVALID_ARGUMENT, "opts->belief_runs = " + std::to_string(o.belief_runs) + " is outside [1, 64]");
+        }
+        s.belief_runs = static_cast<int>(o.belief_runs);
+    }
     return s;
 }
 
@@ -61,11 +71,22 @@ extern "C" {
 int rover_solver_options_init(rover_solver_options *opts, unsigned int version) {
     return guard(__func__, [&] {
         require(opts, "opts");
-        if (version != ROVER_SOLVER_OPTIONS_VERSION) {
-            fail(ROVER_E_INVALID_ARGUMENT, "version = " + std::to_string(version) + " is not ROVER_SOLVER_OPTIONS_VERSION (" +
-                                               std::to_string(ROVER_SOLVER_OPTIONS_VERSION) + ")");
+        if (version != ROVER_SOLVER_OPTIONS_VERSION && version != kSolverOptionsV1) {
+            fail(ROVER_E_INVALID_ARGUMENT, "version = " + std::to_string(version) + " is neither ROVER_SOLVER_OPTIONS_VERSION (" +
+                                               std::to_string(ROVER_SOLVER_OPTIONS_VERSION) + ") nor 1");
         }
-        *opts = rover_solver_options ROVER_SOLVER_OPTIONS_INIT;
+        const rover_solver_options d = ROVER_SOLVER_OPTIONS_INIT;
+        if (version == kSolverOptionsV1) {
+            // Field by field: the caller's struct may end before belief_runs.
+            opts->version = kSolverOptionsV1;
+            opts->actions = d.actions;
+            opts->time_step = d.time_step;
+            opts->battery_step = d.battery_step;
+            opts->threads = d.threads;
+            opts->memory_limit = d.memory_limit;
+            return;
+        }
+        *opts = d;
     });
 }
 

@@ -31,6 +31,7 @@ struct SolveOptions {
         battery_step = d.battery_step;
         threads = d.threads;
         memory_mb = d.memory_limit / 1000000u;
+        belief_runs = d.belief_runs;
     }
     std::string params;
     std::string actions;
@@ -40,6 +41,7 @@ struct SolveOptions {
     std::uint64_t episodes = kDefaultEpisodes;
     std::uint64_t seed = kDefaultSeed;
     std::uint64_t memory_mb = 0;
+    std::uint32_t belief_runs = 0;
     std::string out;
     std::string export_path;
     std::string format = "table";
@@ -59,8 +61,10 @@ int run_solve(const SolveOptions &o) {
     opts.threads = o.threads;
     const std::uint64_t episodes = o.episodes, seed = o.seed;
     opts.memory_limit = o.memory_mb * 1000000ull;
+    opts.belief_runs = o.belief_runs;
     const std::string &format = o.format;
     Model model = load_model(o.params);
+    const bool hidden = model_param(model.get(), "hidden_difficulty") != 0.0;
 
     rover_solver *raw = nullptr;
     check(rover_solver_create(&raw, model.get(), &opts), "cannot create the solver");
@@ -102,8 +106,10 @@ int run_solve(const SolveOptions &o) {
                                   .add("battery_cells", dims[1])
                                   .add("storage_levels", dims[2])
                                   .json())
-            .add("upper", upper)
-            .add_json("lower", lo)
+            .add("upper", upper);
+        // Only a hidden difficulty's solve has the cap: other outputs stay as they were.
+        if (hidden) r.add("belief_runs", opts.belief_runs);
+        r.add_json("lower", lo)
             .add("gap", gap)
             .add("gap_fraction", upper > 0 ? gap / upper : 0.0)
             .add("seconds", seconds)
@@ -145,6 +151,11 @@ void register_solve(CLI::App &app, Action &action) {
                     "Battery cell width in Ah, positive (default: " + shown(o->battery_step) + ")")
         ->type_name("A")
         ->transform(RealNumber(0.0, HUGE_VAL, true, false));
+    sub->add_option("--belief-runs", o->belief_runs,
+                    "With hidden_difficulty: the failed spectrometer runs the belief counts before the bound reveals "
+                    "the difficulty, 1 to 64 (default: " + std::to_string(o->belief_runs) + "; docs/solver.md)")
+        ->type_name("N")
+        ->transform(WholeNumber(1, 64));
     add_threads_option(sub, o->threads);
     add_episodes_option(sub, o->episodes, "Episodes simulated for the lower bound");
     add_seed_option(sub, o->seed, " of the lower bound's episodes");

@@ -70,7 +70,7 @@ static void test_refusals(void **state) {
     o.actions = 7;
     EXPECT_ERROR(rover_solver_create(&s, m, &o), ROVER_E_INVALID_ARGUMENT, "actions");
     o = (rover_solver_options)ROVER_SOLVER_OPTIONS_INIT;
-    o.version = 2;
+    o.version = 3;
     EXPECT_ERROR(rover_solver_create(&s, m, &o), ROVER_E_INVALID_ARGUMENT, "version");
     /* Too fine for the memory: refused at once with the estimate (a grid of
        1e-4 h x 1e-4 Ah would need terabytes; nothing is allocated). */

@@ -193,6 +193,56 @@ static void variant_policy_file_round_trip(void **state) {
     }
 }
 
+/* Options version 2 carries the cap N of the hidden difficulty's belief;
+   a version 1 caller's struct is neither read nor written past its end and
+   gets N = 6. */
+static void belief_runs_option(void **state) {
+    (void)state;
+    union {
+        rover_solver_options o;
+        unsigned char bytes[sizeof(rover_solver_options)];
+    } u;
+    memset(u.bytes, 0xab, sizeof u.bytes);
+    CHECK_OK(rover_solver_options_init(&u.o, 1));
+    assert_int_equal(u.o.version, 1);
+    assert_true(u.o.time_step == 0.03125);
+    const size_t end = offsetof(rover_solver_options, belief_runs);
+    for (size_t i = end; i < end + sizeof u.o.belief_runs; ++i) assert_int_equal(u.bytes[i], 0xab);
+    rover_solver_options o2;
+    CHECK_OK(rover_solver_options_init(&o2, ROVER_SOLVER_OPTIONS_VERSION));
+    assert_int_equal(o2.version, 2);
+    assert_int_equal(o2.belief_runs, 6);
+    EXPECT_ERROR(rover_solver_options_init(&o2, 3), ROVER_E_INVALID_ARGUMENT, "version");
+
+    rover_model *h = variant(1, 1);
+    u.o.actions = o2.actions = ROVER_SOLVER_MACRO;
+    u.o.time_step = o2.time_step = 0.1;
+    u.o.battery_step = o2.battery_step = 1.0;
+    rover_solver *v1 = NULL, *v2 = NULL, *n1 = NULL, *bad = NULL;
+    CHECK_OK(rover_solver_create(&v1, h, &u.o));  /* belief_runs holds 0xabababab: not read */
+    CHECK_OK(rover_solver_create(&v2, h, &o2));
+    o2.belief_runs = 1;
+    CHECK_OK(rover_solver_create(&n1, h, &o2));
+    double a = NAN, b = NAN, c = NAN;
+    CHECK_OK(rover_solver_run(v1, NULL, NULL));
+    CHECK_OK(rover_solver_run(v2, NULL, NULL));
+    CHECK_OK(rover_solver_run(n1, NULL, NULL));
+    CHECK_OK(rover_solver_upper(v1, &a));
+    CHECK_OK(rover_solver_upper(v2, &b));
+    CHECK_OK(rover_solver_upper(n1, &c));
+    assert_true(a == b);  /* version 1 solves with N = 6 */
+    assert_true(c != b);  /* N is used */
+    o2.belief_runs = 0;
+    EXPECT_ERROR(rover_solver_create(&bad, h, &o2), ROVER_E_INVALID_ARGUMENT, "belief_runs");
+    o2.belief_runs = 65;
+    EXPECT_ERROR(rover_solver_create(&bad, h, &o2), ROVER_E_INVALID_ARGUMENT, "belief_runs");
+    assert_null(bad);
+    rover_solver_destroy(v1);
+    rover_solver_destroy(v2);
+    rover_solver_destroy(n1);
+    rover_model_destroy(h);
+}
+
 /* An indication that is always right (q = 1) makes the hidden model the
    observed one: every belief is certain, a failed run leaves it so, and the
    cap's revealing reveals nothing. The bounds agree (with K = 1: with more
@@ -304,6 +354,7 @@ int main(void) {
         cmocka_unit_test(threads_do_not_change_the_bound),
         cmocka_unit_test(policy_fits_its_variant),
         cmocka_unit_test(variant_policy_file_round_trip),
+        cmocka_unit_test(belief_runs_option),
         cmocka_unit_test(certain_indication_is_the_observed_model),
         cmocka_unit_test(full_correlation_from_a_worthless_site),
         cmocka_unit_test(candidate_choice_through_the_api),

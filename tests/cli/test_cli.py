@@ -827,6 +827,15 @@ def group_hardening():
 
 def group_variants():
     """experiment variants (a smoke run) and the variants through thresholds."""
+    # solve --belief-runs: the cap of the hidden difficulty's belief, in the JSON only when it applies
+    hidden = write("hidden.json", json.dumps({"hidden_difficulty": 1}))
+    coarse = ["solve", "--actions", "macro", "--time-step", "0.1", "--battery-step", "1", "--episodes", "50"]
+    h1 = ok_json(*coarse, "--params", hidden, "--belief-runs", "1")
+    h6 = ok_json(*coarse, "--params", hidden)
+    check(h1.get("belief_runs") == 1 and h6.get("belief_runs") == 6 and h1.get("upper") != h6.get("upper"),
+          f"solve --belief-runs: {h1.get('belief_runs')} {h6.get('belief_runs')} {h1.get('upper')} {h6.get('upper')}")
+    check("belief_runs" not in ok_json(*coarse, "--belief-runs", "3"), "solve of the base model reports belief_runs")
+    fails(2, [*coarse, "--belief-runs", "0"], "--belief-runs")
     small = ["experiment", "variants", "--candidates", "1,2", "--episodes", "500", "--learn-episodes", "3000",
              "--time-step", "0.1", "--battery-step", "0.4"]
     j = ok_json(*small)

@@ -101,6 +101,23 @@ def test_solver_tables_of_the_hidden_difficulty():
         assert s.policy_table().shape == (nt, nb, ns) + tail
 
 
+def test_solver_belief_runs():
+    """belief_runs (options version 2) sets the cap N: the tables follow it,
+    the bound changes with it, and a value outside 1..64 is refused."""
+    model = rm.Model(hidden_difficulty=1)
+    uppers = []
+    for n in (1, 2):
+        s = rm.Solver(model, actions="primitive", time_step=0.1, battery_step=1.0, belief_runs=n)
+        s.run()
+        nt, nb, ns, _ = s.grid
+        assert s.policy_table().shape == (nt, nb, ns, 3, 2, 3 * n + 3, 10)
+        uppers.append(s.upper)
+    assert uppers[0] != uppers[1]
+    for bad in (0, 65):
+        with pytest.raises(rm.InvalidArgument, match="belief_runs"):
+            rm.Solver(model, actions="primitive", time_step=0.1, battery_step=1.0, belief_runs=bad)
+
+
 def test_belief_is_a_distribution_and_refused_when_observed():
     with rm.Simulator(rm.Model(hidden_difficulty=1), seed=2) as sim:
         assert variants.belief(sim) == (1.0, 0.0, 0.0)  # the start site (easy) is known

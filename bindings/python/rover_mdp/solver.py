@@ -26,7 +26,7 @@ from .evaluation import Summary
 from .model import Model
 from .policies import Policy
 
-OPTIONS_VERSION = 1
+OPTIONS_VERSION = 2
 MACRO = 0
 PRIMITIVE = 1
 POLICY_SOLVER = 3
@@ -43,6 +43,7 @@ class SolverOptions_c(Structure):
         ("battery_step", c_double),
         ("threads", c_uint32),
         ("memory_limit", c_uint64),
+        ("belief_runs", c_uint32),  # version 2
     ]
 
 
@@ -73,7 +74,7 @@ for _name, (_res, _args) in _PROTOTYPES.items():
     _fn.argtypes = _args
 
 
-def _options(actions, time_step, battery_step, threads, memory_limit):
+def _options(actions, time_step, battery_step, threads, memory_limit, belief_runs=None):
     if actions not in _ACTIONS:
         raise ValueError(f"actions = {actions!r} is neither 'macro' nor 'primitive'")
     o = SolverOptions_c()
@@ -84,6 +85,8 @@ def _options(actions, time_step, battery_step, threads, memory_limit):
     o.threads = int(threads)
     if memory_limit is not None:
         o.memory_limit = int(memory_limit)
+    if belief_runs is not None:
+        o.belief_runs = int(belief_runs)
     return o
 
 
@@ -105,11 +108,11 @@ class Solver:
     """
 
     def __init__(self, model, actions="primitive", time_step=0.03125, battery_step=0.1, threads=0,
-                 memory_limit=None):
+                 memory_limit=None, belief_runs=None):
         if not isinstance(model, Model):
             raise TypeError("Solver(model, ...): model must be a rover_mdp.Model")
         self.actions = actions
-        o = _options(actions, time_step, battery_step, threads, memory_limit)
+        o = _options(actions, time_step, battery_step, threads, memory_limit, belief_runs)
         h = c_void_p()
         check(lib.rover_solver_create(byref(h), model._handle(), byref(o)))
         self._h: Optional[c_void_p] = h
