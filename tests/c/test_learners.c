@@ -9,40 +9,12 @@
 #define ROVER_MDP_EXPERIMENTAL
 #include "rover-mdp/experimental.h"
 #include "test_common.h"
+#include "test_learner_helpers.h"
 
 static const int kAlgorithms[] = {ROVER_LEARNER_MC, ROVER_LEARNER_MC_EVERY, ROVER_LEARNER_Q, ROVER_LEARNER_SARSA,
                                   ROVER_LEARNER_HIERARCHICAL};
 #define ALGORITHM_COUNT 5
 
-static rover_learner *make(const rover_model *m, int algorithm, int actions, const rover_abstraction *a,
-                           uint64_t seed, double alpha, double epsilon) {
-    rover_learner_options o;
-    CHECK_OK(rover_learner_options_init(&o, ROVER_LEARNER_OPTIONS_VERSION));
-    o.algorithm = algorithm;
-    o.actions = actions;
-    o.abstraction = a;
-    o.seed = seed;
-    o.alpha = alpha;
-    o.epsilon = epsilon;
-    rover_learner *l = NULL;
-    CHECK_OK(rover_learner_create_ext(&l, m, &o));
-    return l;
-}
-
-static size_t values_of(const rover_learner *l) {
-    size_t s = 0, a = 0;
-    CHECK_OK(rover_learner_state_count(l, &s));
-    CHECK_OK(rover_learner_action_count(l, &a));
-    return s * a;
-}
-
-static double *q_of(const rover_learner *l) {
-    size_t n = values_of(l);
-    double *q = malloc(n * sizeof *q);
-    assert_non_null(q);
-    CHECK_OK(rover_learner_q(l, q, n));
-    return q;
-}
 
 /* FNV-1a over the bytes of the Q table. */
 static uint64_t q_hash(const rover_learner *l) {

@@ -10,36 +10,8 @@
 #define ROVER_MDP_EXPERIMENTAL
 #include "rover-mdp/experimental.h"
 #include "test_common.h"
+#include "test_learner_helpers.h"
 
-static rover_learner *make(const rover_model *m, int algorithm, int actions, const rover_abstraction *a,
-                           uint64_t seed, double alpha, double epsilon) {
-    rover_learner_options o;
-    CHECK_OK(rover_learner_options_init(&o, ROVER_LEARNER_OPTIONS_VERSION));
-    o.algorithm = algorithm;
-    o.actions = actions;
-    o.abstraction = a;
-    o.seed = seed;
-    o.alpha = alpha;
-    o.epsilon = epsilon;
-    rover_learner *l = NULL;
-    CHECK_OK(rover_learner_create_ext(&l, m, &o));
-    return l;
-}
-
-static size_t values_of(const rover_learner *l) {
-    size_t s = 0, a = 0;
-    CHECK_OK(rover_learner_state_count(l, &s));
-    CHECK_OK(rover_learner_action_count(l, &a));
-    return s * a;
-}
-
-static double *q_of(const rover_learner *l) {
-    size_t n = values_of(l);
-    double *q = malloc(n * sizeof *q);
-    assert_non_null(q);
-    CHECK_OK(rover_learner_q(l, q, n));
-    return q;
-}
 
 static rover_policy *solve(const rover_model *m, int actions, double time_step, double battery_step) {
     rover_solver_options o;
