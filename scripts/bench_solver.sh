@@ -1,7 +1,8 @@
 #!/bin/bash
 # The solver's performance figures of docs/performance.md ("The solver"):
 # a 1,000,000-episode learning run and the default solve of both action
-# sets on 1 and 2 threads, in the same run, each twice.
+# sets on 1 and 2 threads, in the same run, each twice; then the speed-up
+# from alternating rounds (below).
 # Usage: scripts/bench_solver.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 BUILD=${1:-build}
@@ -24,3 +25,32 @@ for rep in 1 2; do
   done
   uptime
 done
+
+# The speed-up, measured so that the machine's drift cannot favour either
+# count: 1- and 2-thread solves alternate, ROUNDS times (default 9), and the
+# medians of the solve's own time (the JSON "seconds") are compared. With
+# taskset, the 1-thread solve is also timed pinned to each CPU: a virtual
+# machine's CPUs need not run this code at the same speed, and the speed-up
+# is then bounded by the slower one (docs/performance.md).
+ROUNDS=${ROUNDS:-9}
+secs() { "$R" solve --actions "$1" --threads "$2" --episodes 10 --format json | grep -o '"seconds": [0-9.]*' | cut -d' ' -f2; }
+median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
+for a in macro primitive; do
+  : > "$TMP/t1"; : > "$TMP/t2"
+  for _ in $(seq "$ROUNDS"); do
+    secs "$a" 1 >> "$TMP/t1"
+    secs "$a" 2 >> "$TMP/t2"
+  done
+  m1=$(median < "$TMP/t1"); m2=$(median < "$TMP/t2")
+  echo "speed-up $a: 1 thread median $m1 s, 2 threads median $m2 s over $ROUNDS alternating rounds:" \
+    "$(awk -v a="$m1" -v b="$m2" 'BEGIN {printf "%.2fx", a / b}')"
+  if command -v taskset > /dev/null; then
+    for cpu in $(seq 0 $(( $(nproc) - 1 ))); do
+      : > "$TMP/tc"
+      for _ in 1 2 3; do taskset -c "$cpu" "$R" solve --actions "$a" --threads 1 --episodes 10 --format json |
+        grep -o '"seconds": [0-9.]*' | cut -d' ' -f2 >> "$TMP/tc"; done
+      echo "  1 thread pinned to CPU $cpu: median of 3 $(median < "$TMP/tc") s"
+    done
+  fi
+done
+uptime

@@ -372,6 +372,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
     const int R = ring_slots(m, g);
     const std::size_t slot = static_cast<std::size_t>(g.nB) * NS * NL;
     const std::size_t per_slice = static_cast<std::size_t>(g.nB) * NS;
+    const std::size_t row = static_cast<std::size_t>(NS) * NL;  // a battery cell's values in a slice
 
     Solution sol{};
     sol.actions = o.actions;
@@ -441,21 +442,51 @@ Solution solve(const Model &m, const SolverOptions &o) {
         l_beta[static_cast<std::size_t>(l)] = (l / 10) % NBel;
         l_de[static_cast<std::size_t>(l)] = prim ? i * m.reward[pg / 2][pg % 2] : i * m.reward[pg][0];
     }
+    // Where each local state's outcomes lead, in the same per-local values:
+    // a picture that adds one (l_pic; primitive with p < 2, macro always),
+    // a successful run (l_hit; primitive), a failed run (l_miss: the next
+    // belief, or -1 at the cap, which averages the known difficulties). The
+    // success probabilities as the backups use them: ps and 1 - ps.
+    std::vector<int> l_pic(static_cast<std::size_t>(NL)), l_hit(static_cast<std::size_t>(NL)),
+        l_miss(static_cast<std::size_t>(NL));
+    std::vector<double> l_ps(static_cast<std::size_t>(NL)), l_pf(static_cast<std::size_t>(NL));
+    for (int l = 0; l < NL; ++l) {
+        const auto u = static_cast<std::size_t>(l);
+        const int pg = l_pg[u], beta = l_beta[u];
+        const bool got = prim && pg % 2 == 1;  // satisfactory data already: the run changes nothing
+        const int p = prim ? pg / 2 : pg;
+        l_pic[u] = prim ? l + (p < 2 ? 2 * B10 : 0) : l + B10;
+        l_hit[u] = got ? l : l + B10;
+        const int to = bel.fail_to[static_cast<std::size_t>(beta)];
+        l_miss[u] = got ? l : (to >= 0 ? l + (to - beta) * 10 : -1);
+        l_ps[u] = bel.success[static_cast<std::size_t>(beta)];
+        l_pf[u] = 1.0 - l_ps[u];
+    }
 
+    // Started once: a slice's parallel work is short (about 2 ms at the default grid).
+    ThreadTeam team(threads);
     for (int k = 0; k < g.nT; ++k) {
         double *Wk = W + static_cast<std::size_t>(k) * per_slice;
         double *LWk = prim ? nullptr : LW.data() + static_cast<std::size_t>(k) * per_slice * NI;
-        // The block maximum over successor cells, one value per local state.
-        auto block_max = [&](const double *base_of_slice_unused, const Entry &e, int s, double *out) {
-            (void)base_of_slice_unused;
-            std::fill(out, out + NL, kNegInf);
+        // The block maximum over successor cells, for every storage level at
+        // once: a battery cell's storage levels and local states are
+        // contiguous in a slice. The first cell is copied, which is what the
+        // maximum with -inf gives, bit for bit.
+        auto block_max = [&](const Entry &e, double *out) {
+            bool first = true;
             for (int mc = e.m_lo; mc <= e.m_hi; ++mc) {
                 const double *um = U(mc);
                 for (int jj = e.j_lo; jj <= e.j_hi; ++jj) {
-                    const double *src = um + (static_cast<std::size_t>(jj) * NS + s) * NL;
-                    for (int l = 0; l < NL; ++l) out[l] = std::max(out[l], src[l]);
+                    const double *src = um + static_cast<std::size_t>(jj) * row;
+                    if (first) {
+                        std::copy(src, src + row, out);
+                        first = false;
+                    } else {
+                        for (std::size_t x = 0; x < row; ++x) out[x] = std::max(out[x], src[x]);
+                    }
                 }
             }
+            if (first) std::fill(out, out + row, kNegInf);
         };
         // The same over a per-cell table (W, or LW with ni values per cell), for storage s.
         auto table_max = [&](const double *table, const double *own_old, const Entry &e, int s, int ni = 1,
@@ -483,10 +514,10 @@ Solution solve(const Model &m, const SolverOptions &o) {
             // values, bit for bit. The top cell is computed and copied.
             const bool in_window = g.lo(k) >= g.wl + g.eps && g.hi(k) <= g.wh - g.eps;
             const int first = in_window ? g.nB - 1 : 0;
-            parallel_blocks(static_cast<std::uint64_t>(g.nB - first), threads, [&](std::uint64_t jb) {
+            team.run(static_cast<std::uint64_t>(g.nB - first), [&](std::uint64_t jb) {
                 const int j = first + static_cast<int>(jb);
                 // The cell's kernels are built by the thread that uses them:
-                // one parallel region per slice, and none for the battery
+                // one parallel round per slice, and none for the battery
                 // cells of a window slice, which are copies.
                 kernels[j] = {build_kernel(g, k, j, leave, R), build_kernel(g, k, j, picture, R),
                               build_kernel(g, k, j, spectro, R), build_kernel(g, k, j, wait, R)};
@@ -496,7 +527,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 }
                 const auto &KN = kernels[j];
                 const Kernel &KL = KN[0], &KP = KN[1], &KS = KN[2], &KW = KN[3];
-                std::vector<double> Ms(static_cast<std::size_t>(NS) * NL), Qw(NL), Qp(NL), Qs(NL), tmp(NL);
+                std::vector<double> Ms(row), Qw(row), Qp(row), Qs(row);
                 std::vector<Outcome> outcomes;
                 for (int s = 0; s < NS; ++s) {
                     const std::size_t c = static_cast<std::size_t>(j) * NS + s;
@@ -557,58 +588,77 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         }
                     }
                 }
-                // Expected successor value of an action: for each entry, the
-                // block maximum of U at the successor's storage and local state.
-                auto accumulate = [&](const Kernel &K, int s, bool less, auto &&combine, std::vector<double> &Q) {
+                // Expected successor value of an action, for every storage
+                // level: for each entry (in the kernel's order, so that every
+                // sum adds in the same order), the block maximum of U at the
+                // successor's storage and local state. combine(e, M, Q) adds
+                // the entry's share; with e.end the day may end, where the
+                // site pays de(l) (the action has no effect).
+                auto accumulate = [&](const Kernel &K, auto &&combine, std::vector<double> &Q) {
                     std::fill(Q.begin(), Q.end(), 0.0);
                     for (const Entry &e : K.entries) {
-                        const bool all_end = e.m_hi < 0;
-                        // Block maxima for storage s and s - 1 (pictures may fill a unit).
-                        for (int ss = less ? std::max(0, s - 1) : s; ss <= s; ++ss) {
-                            if (all_end) std::fill(Ms.begin() + static_cast<std::ptrdiff_t>(ss) * NL,
-                                                   Ms.begin() + static_cast<std::ptrdiff_t>(ss + 1) * NL, kNegInf);
-                            else block_max(nullptr, e, ss, Ms.data() + static_cast<std::size_t>(ss) * NL);
-                        }
-                        combine(e, Ms.data(), Q);
+                        if (e.m_hi < 0) std::fill(Ms.begin(), Ms.end(), kNegInf);
+                        else block_max(e, Ms.data());
+                        combine(e, Ms.data(), Q.data());
                     }
                 };
+                auto de = [&](int l) { return l_de[static_cast<std::size_t>(l)]; };
+                auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
+                // The wait: the same local state (both action sets).
+                accumulate(KW, [&](const Entry &e, const double *M, double *Q) {
+                    for (std::size_t x = 0; x < row; ++x) Q[x] += e.p * X(e, static_cast<int>(x % NL), M[x]);
+                }, Qw);
+                // A picture from storage s > 0 fills a unit with probability q.
+                const bool pictures = NS > 1 && KP.affordable;
+                if (pictures) {
+                    const int upto = prim ? NL : 2 * B10;  // macro: p < 2
+                    accumulate(KP, [&](const Entry &e, const double *M, double *Q) {
+                        for (int s = 1; s < NS; ++s) {
+                            const double *Mc = M + static_cast<std::size_t>(s) * NL, *Mf = Mc - NL;
+                            double *Qc = Q + static_cast<std::size_t>(s) * NL;
+                            for (int l = 0; l < upto; ++l) {
+                                const int lp = l_pic[static_cast<std::size_t>(l)];
+                                Qc[l] += e.p * ((1.0 - q) * X(e, l, Mc[lp]) + q * X(e, l, Mf[lp]));
+                            }
+                        }
+                    }, Qp);
+                }
+                if (KS.affordable) {
+                    accumulate(KS, [&](const Entry &e, const double *M, double *Q) {
+                        for (int s = 0; s < NS; ++s) {
+                            const double *Mc = M + static_cast<std::size_t>(s) * NL;
+                            double *Qc = Q + static_cast<std::size_t>(s) * NL;
+                            // The leave mode after satisfactory data (macro), per importance of the site (rho > 0).
+                            std::array<double, 10> lw{};
+                            if (!prim) {
+                                for (int i0 = 0; i0 < NI; ++i0) {
+                                    lw[static_cast<std::size_t>(i0)] =
+                                        e.m_hi < 0 ? kNegInf : table_max(LW.data(), LW_old.data(), e, s, NI, i0);
+                                }
+                            }
+                            for (int l = 0; l < NL; ++l) {
+                                const auto u = static_cast<std::size_t>(l);
+                                const int miss = l_miss[u];
+                                // With satisfactory data the belief no longer matters.
+                                const double fv = miss >= 0 ? Mc[miss] : failed(Mc, l, l_beta[u]);
+                                const double hit =
+                                    prim ? Mc[l_hit[u]]
+                                         : (l % 10) * m.reward[l_pg[u]][1] + lw[static_cast<std::size_t>(NI > 1 ? l % 10 : 0)];
+                                Qc[l] += e.p * (l_ps[u] * X(e, l, hit) + l_pf[u] * X(e, l, fv));
+                            }
+                        }
+                    }, Qs);
+                }
                 double *out = scratch.data() + static_cast<std::size_t>(j) * NS * NL;
                 std::uint8_t *pol = sol.policy.data() + (static_cast<std::size_t>(k) * per_slice +
                                                          static_cast<std::size_t>(j) * NS) * NC;
                 std::fill(pol, pol + static_cast<std::size_t>(NS) * NC, std::uint8_t{0});
                 for (int s = 0; s < NS; ++s) {
                     const std::size_t c = static_cast<std::size_t>(j) * NS + s;
-                    const double *Mcur = Ms.data() + static_cast<std::size_t>(s) * NL;
-                    const double *Mless = Ms.data() + static_cast<std::size_t>(std::max(0, s - 1)) * NL;
+                    const double *Qw_s = Qw.data() + static_cast<std::size_t>(s) * NL;
+                    const double *Qp_s = Qp.data() + static_cast<std::size_t>(s) * NL;
+                    const double *Qs_s = Qs.data() + static_cast<std::size_t>(s) * NL;
                     if (prim) {
-                        // de[l]: what the day's end pays at the site (the action has no effect).
-                        auto de = [&](int l) { return l_de[static_cast<std::size_t>(l)]; };
-                        auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
-                        accumulate(KW, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
-                            for (int l = 0; l < NL; ++l) Q[l] += e.p * X(e, l, Mcur[l]);
-                        }, Qw);
-                        if (s > 0 && KP.affordable) {
-                            accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
-                                for (int l = 0; l < NL; ++l) {
-                                    const int p = l_pg[static_cast<std::size_t>(l)] / 2;
-                                    const int lp = l + (p < 2 ? 2 * B10 : 0);
-                                    Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[lp]) + q * X(e, l, Mless[lp]));
-                                }
-                            }, Qp);
-                        }
-                        if (KS.affordable) {
-                            accumulate(KS, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
-                                for (int l = 0; l < NL; ++l) {
-                                    const int g1 = l_pg[static_cast<std::size_t>(l)] % 2;
-                                    const int beta = l_beta[static_cast<std::size_t>(l)];
-                                    const double ps = bel.success[static_cast<std::size_t>(beta)];
-                                    const int ls = g1 ? l : l + B10;
-                                    // With satisfactory data the belief no longer matters.
-                                    const double fv = g1 ? Mcur[l] : failed(Mcur, l, beta);
-                                    Q[l] += e.p * (ps * X(e, l, Mcur[ls]) + (1.0 - ps) * X(e, l, fv));
-                                }
-                            }, Qs);
-                        }
                         for (int l = 0; l < NL; ++l) {
                             double best = kNegInf;
                             int arg = 0;
@@ -620,17 +670,17 @@ Solution solve(const Model &m, const SolverOptions &o) {
                             };
                             double vl = kNegInf;
                             if (KL.affordable) vl = de(l) + CL[c * NI + (NI > 1 ? l % 10 : 0)];
-                            if (KL.unaffordable) vl = std::max(vl, Qw[l]);
+                            if (KL.unaffordable) vl = std::max(vl, Qw_s[l]);
                             offer(vl, Action::leave);
                             double vp = kNegInf;
-                            if (s > 0 && KP.affordable) vp = Qp[l];
-                            if (s == 0 || KP.unaffordable) vp = std::max(vp, Qw[l]);
+                            if (s > 0 && KP.affordable) vp = Qp_s[l];
+                            if (s == 0 || KP.unaffordable) vp = std::max(vp, Qw_s[l]);
                             offer(vp, Action::picture);
                             double vs = kNegInf;
-                            if (KS.affordable) vs = Qs[l];
-                            if (KS.unaffordable) vs = std::max(vs, Qw[l]);
+                            if (KS.affordable) vs = Qs_s[l];
+                            if (KS.unaffordable) vs = std::max(vs, Qw_s[l]);
                             offer(vs, Action::spectrometer);
-                            offer(Qw[l], Action::wait);
+                            offer(Qw_s[l], Action::wait);
                             out[static_cast<std::size_t>(s) * NL + l] = best;
                             pol[static_cast<std::size_t>(s) * NC + l] = static_cast<std::uint8_t>(arg);
                         }
@@ -645,48 +695,15 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         W_new[c] = w / 30.0;
                     } else {
                         // Investigating states (p, d, i) with g = no; l = (p * 3 + d) * 10 + i.
-                        auto de = [&](int l) { return l_de[static_cast<std::size_t>(l)]; };
-                        auto X = [&](const Entry &e, int l, double v) { return e.end ? std::max(de(l), v) : v; };
-                        accumulate(KW, s, false, [&](const Entry &e, const double *, std::vector<double> &Q) {
-                            for (int l = 0; l < NL; ++l) Q[l] += e.p * X(e, l, Mcur[l]);
-                        }, Qw);
-                        if (s > 0 && KP.affordable) {
-                            accumulate(KP, s, true, [&](const Entry &e, const double *, std::vector<double> &Q) {
-                                for (int l = 0; l < 2 * B10; ++l) {  // p < 2
-                                    const int up = l + B10;
-                                    Q[l] += e.p * ((1.0 - q) * X(e, l, Mcur[up]) + q * X(e, l, Mless[up]));
-                                }
-                            }, Qp);
-                        }
-                        if (KS.affordable) {
-                            std::fill(Qs.begin(), Qs.end(), 0.0);
-                            for (const Entry &e : KS.entries) {
-                                const bool all_end = e.m_hi < 0;
-                                if (all_end) std::fill(tmp.begin(), tmp.end(), kNegInf);
-                                else block_max(nullptr, e, s, tmp.data());
-                                // The leave mode after satisfactory data, per importance of the site (rho > 0).
-                                std::array<double, 10> lw;
-                                for (int i0 = 0; i0 < NI; ++i0) {
-                                    lw[i0] = all_end ? kNegInf : table_max(LW.data(), LW_old.data(), e, s, NI, i0);
-                                }
-                                for (int l = 0; l < NL; ++l) {
-                                    const int p = l_pg[static_cast<std::size_t>(l)], i = l % 10;
-                                    const int beta = l_beta[static_cast<std::size_t>(l)];
-                                    const double ps = bel.success[static_cast<std::size_t>(beta)];
-                                    Qs[l] += e.p * (ps * X(e, l, i * m.reward[p][1] + lw[NI > 1 ? i : 0]) +
-                                                    (1.0 - ps) * X(e, l, failed(tmp.data(), l, beta)));
-                                }
-                            }
-                        }
                         for (int l = 0; l < NL; ++l) {
                             const int p = l_pg[static_cast<std::size_t>(l)];
                             double v = kNegInf;
                             if (p < 2 && s > 0) {
-                                if (KP.affordable) v = Qp[l];
-                                if (KP.unaffordable) v = std::max(v, Qw[l]);
+                                if (KP.affordable) v = Qp_s[l];
+                                if (KP.unaffordable) v = std::max(v, Qw_s[l]);
                             } else {
-                                if (KS.affordable) v = Qs[l];
-                                if (KS.unaffordable) v = std::max(v, Qw[l]);
+                                if (KS.affordable) v = Qs_s[l];
+                                if (KS.unaffordable) v = std::max(v, Qw_s[l]);
                             }
                             out[static_cast<std::size_t>(s) * NL + l] = v;
                         }

@@ -7,12 +7,14 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <exception>
 #include <mutex>
 #include <new>
 #include <system_error>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace rover {
@@ -59,5 +61,51 @@ void parallel_blocks(std::uint64_t blocks, unsigned threads, Fn &&fn) {
     for (auto &th : pool) th.join();
     if (error) std::rethrow_exception(error);
 }
+
+// parallel_blocks for work of many short rounds (the solver's time slices,
+// hundreds per solve): the threads are started once and wait between
+// rounds, since starting and joining them in every round costs more than a
+// round's own imbalance. A round runs its blocks as parallel_blocks does
+// (any thread takes the next block; the first exception stops the round and
+// is rethrown in the caller), so results do not depend on the thread count
+// either. One caller at a time: a team is not shared between threads.
+class ThreadTeam {
+public:
+    explicit ThreadTeam(unsigned threads);  // fewer if the system cannot start them
+    ~ThreadTeam();
+    ThreadTeam(const ThreadTeam &) = delete;
+    ThreadTeam &operator=(const ThreadTeam &) = delete;
+
+    template <class Fn>
+    void run(std::uint64_t blocks, Fn &&fn) {
+        if (workers_.empty() || blocks <= 1) {
+            for (std::uint64_t b = 0; b < blocks; ++b) fn(b);
+            return;
+        }
+        using F = std::remove_reference_t<Fn>;
+        run_erased(blocks, [](void *f, std::uint64_t b) { (*static_cast<F *>(f))(b); },
+                   const_cast<void *>(static_cast<const void *>(&fn)));
+    }
+
+private:
+    using Call = void (*)(void *, std::uint64_t);
+    void run_erased(std::uint64_t blocks, Call call, void *fn);
+    void work();
+    void loop();
+
+    std::vector<std::thread> workers_;
+    std::mutex mutex_;
+    std::condition_variable go_, done_;
+    std::uint64_t round_ = 0;  // incremented to start a round
+    unsigned busy_ = 0;        // workers still in the current round
+    bool quit_ = false;
+    // The current round, written under the mutex before it starts.
+    std::uint64_t blocks_ = 0;
+    Call call_ = nullptr;
+    void *fn_ = nullptr;
+    std::atomic<std::uint64_t> next_{0};
+    std::atomic<bool> stop_{false};
+    std::exception_ptr error_;
+};
 
 }  // namespace rover

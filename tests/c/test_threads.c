@@ -1,11 +1,16 @@
 /*
  * Threads (issue 8.5): one model shared by several threads, each with its
  * own simulator, evaluation and learner, gives the single-threaded results;
- * the last-error message is per thread. Run under TSan with `ctest -L threads`.
+ * the last-error message is per thread; the solver's team of threads (started
+ * once per solve, given one round per time slice) gives the one-thread values,
+ * also with two solves at once. Run under TSan with `ctest -L threads`.
  */
 #include "test_common.h"
 
 #include <pthread.h>
+
+#define ROVER_MDP_EXPERIMENTAL
+#include <rover-mdp/experimental.h>
 
 #define THREADS 4
 #define EPISODES 1500
@@ -218,11 +223,68 @@ static void last_error_is_thread_local(void **state) {
     rover_model_destroy(m);
 }
 
+/* The solver: 1 thread, then two solves at once with 3 threads each (more
+   threads than blocks of some slices, and than cores). */
+typedef struct solve_job {
+    const rover_model *m;
+    uint32_t threads;
+    double upper;
+    double values[120 * 25 * 5];
+    size_t cells;
+    int status;
+} solve_job;
+
+static void *solve_main(void *arg) {
+    solve_job *j = arg;
+    rover_solver_options o;
+    j->status = rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION);
+    o.actions = ROVER_SOLVER_PRIMITIVE;
+    o.time_step = 0.1;
+    o.battery_step = 0.4;
+    o.threads = j->threads;
+    rover_solver *s = NULL;
+    if (j->status == ROVER_OK) j->status = rover_solver_create(&s, j->m, &o);
+    if (j->status == ROVER_OK) j->status = rover_solver_run(s, NULL, NULL);
+    uint32_t d[4] = {0, 0, 0, 0};
+    if (j->status == ROVER_OK) j->status = rover_solver_grid(s, d);
+    j->cells = (size_t)d[0] * d[1] * d[2];
+    if (j->status == ROVER_OK && j->cells > sizeof j->values / sizeof j->values[0]) j->status = -1;
+    if (j->status == ROVER_OK) j->status = rover_solver_upper(s, &j->upper);
+    if (j->status == ROVER_OK) j->status = rover_solver_value(s, j->values, j->cells);
+    rover_solver_destroy(s);
+    return NULL;
+}
+
+static void solver_threads_match_one(void **state) {
+    (void)state;
+    rover_model *m = NULL;
+    CHECK_OK(rover_model_create(&m));
+    static solve_job ref, e[2];
+    ref = (solve_job){.m = m, .threads = 1};
+    solve_main(&ref);
+    assert_int_equal(ref.status, ROVER_OK);
+    assert_true(ref.cells == 120 * 25 * 5);
+    pthread_t th[2];
+    for (int k = 0; k < 2; ++k) {
+        e[k] = (solve_job){.m = m, .threads = 3};
+        assert_int_equal(pthread_create(&th[k], NULL, solve_main, &e[k]), 0);
+    }
+    for (int k = 0; k < 2; ++k) assert_int_equal(pthread_join(th[k], NULL), 0);
+    for (int k = 0; k < 2; ++k) {
+        assert_int_equal(e[k].status, ROVER_OK);
+        assert_memory_equal(&e[k].upper, &ref.upper, sizeof ref.upper);
+        assert_true(e[k].cells == ref.cells);
+        assert_memory_equal(e[k].values, ref.values, ref.cells * sizeof(double));
+    }
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(shared_model_matches_single_thread),
         cmocka_unit_test(concurrent_parallel_evaluations),
         cmocka_unit_test(last_error_is_thread_local),
+        cmocka_unit_test(solver_threads_match_one),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
