@@ -31,6 +31,10 @@ include(CTest)
 
 option(ROVER_BUILD_STATIC "Also build the static library librover-mdp.a" OFF)
 option(ROVER_BUILD_CLI "Build the rover-mdp command" ON)
+# The command's sources all include CLI11 and nlohmann-json, whose templates
+# each file would otherwise compile again: two unity batches build the
+# command in about a third of the time (README.md, "Build").
+option(ROVER_CLI_UNITY_BUILD "Build the rover-mdp command as unity batches" ON)
 option(ROVER_BUILD_DOCS "Add the 'docs' target (Doxygen reference of the public headers)" ON)
 option(ROVER_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(ROVER_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)

@@ -30,6 +30,10 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 
 add_executable(rover-mdp-cli ${ROVER_CLI_SOURCES})
 target_link_libraries(rover-mdp-cli PRIVATE rover-mdp CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+if(ROVER_CLI_UNITY_BUILD)
+  # Batches of 8: two translation units, one per core of a small machine.
+  set_target_properties(rover-mdp-cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 if(ROVER_CLI_HAVE_CALIBRATE)
   target_compile_definitions(rover-mdp-cli PRIVATE ROVER_CLI_HAVE_CALIBRATE)
 endif()

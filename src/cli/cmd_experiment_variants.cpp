@@ -35,7 +35,7 @@ struct VariantsOptions {
     std::string plot;  // --plot DIR
 };
 
-struct Cell {
+struct VariantCell {
     int k = 1;
     bool hidden = false;
     int best_threshold = 0;
@@ -60,14 +60,14 @@ constexpr std::uint64_t kFreshSeedOffset = 1000003;
 // indication when it is hidden), as the paper's learner of this experiment.
 const char *const kPrimitiveLearner = "mc-primitive(time=12,battery=4,difficulty=3,epsilon=0.1)";
 
-Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episodes, std::uint64_t learn_episodes,
+VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episodes, std::uint64_t learn_episodes,
               std::uint64_t seed, std::uint32_t threads, double time_step, double battery_step) {
     Model model = load_model(o.params);
     check(rover_model_set(model.get(), "candidate_sites", k), "cannot set candidate_sites");
     check(rover_model_set(model.get(), "hidden_difficulty", hidden ? 1 : 0), "cannot set hidden_difficulty");
     const std::uint64_t fresh = seed + kFreshSeedOffset;
     const std::string label = strf("K = %d, difficulty %s", k, hidden ? "hidden" : "observed");
-    Cell c;
+    VariantCell c;
     c.k = k;
     c.hidden = hidden;
     double best = -HUGE_VAL;
@@ -141,7 +141,7 @@ Cell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episod
 
 // The best of the policies found: a lower bound on the variant's optimum
 // (up to its standard error).
-const rover_summary &best_found(const Cell &c) {
+const rover_summary &best_found(const VariantCell &c) {
     const rover_summary *b = &c.threshold;
     if (c.learner.mean > b->mean) b = &c.learner;
     if (c.solved && c.lower.mean > b->mean) b = &c.lower;
@@ -158,9 +158,9 @@ ojson summary_with_episodes(const rover_summary &s) {
 // own solve, or for a hidden cell the observed cell's with the same K, since
 // hiding the difficulty cannot raise the optimum (an observing rover can
 // draw the indication itself and ignore the rest). NaN when none is known.
-double upper_of(const Cell &c, const std::vector<Cell> &cells) {
+double upper_of(const VariantCell &c, const std::vector<VariantCell> &cells) {
     if (c.solved) return c.upper;
-    for (const Cell &s : cells) {
+    for (const VariantCell &s : cells) {
         if (s.solved && s.k == c.k && c.hidden && !s.hidden) return s.upper;
     }
     return NAN;
@@ -171,7 +171,7 @@ double upper_of(const Cell &c, const std::vector<Cell> &cells) {
 // difference of the best policies found, and its bounds, lower
 // max(0, found(a) - upper(b)), upper upper(a) - found(b) (null when a bound
 // is not known); the found values are Monte Carlo estimates, with their se.
-ojson difference_json(const Cell &a, const Cell &b, const std::vector<Cell> &cells) {
+ojson difference_json(const VariantCell &a, const VariantCell &b, const std::vector<VariantCell> &cells) {
     const rover_summary &x = best_found(a), &y = best_found(b);
     ojson j;
     j["difference"] = x.mean - y.mean;
@@ -200,14 +200,14 @@ int run_variants(const VariantsOptions &o) {
     Model base = load_model(o.params);  // refuses a bad file before any work
     const std::string script = o.plot.empty() ? "" : plot_script("ROVER_MDP_EXPERIMENT_PLOT", ROVER_CLI_EXPERIMENT_PLOT);
 
-    std::vector<Cell> cells;
+    std::vector<VariantCell> cells;
     for (int k : ks) {
         for (bool hidden : {false, true}) {
             cells.push_back(run_cell(o, k, hidden, episodes, learn_episodes, seed, threads, time_step, battery_step));
         }
     }
-    auto find = [&](int k, bool hidden) -> const Cell & {
-        for (const Cell &c : cells) {
+    auto find = [&](int k, bool hidden) -> const VariantCell & {
+        for (const VariantCell &c : cells) {
             if (c.k == k && c.hidden == hidden) return c;
         }
         return cells.front();
@@ -222,7 +222,7 @@ int run_variants(const VariantsOptions &o) {
         j["seed"] = seed;
         j["evaluation_seed"] = seed + kFreshSeedOffset;
         ojson rows = ojson::array();
-        for (const Cell &c : cells) {
+        for (const VariantCell &c : cells) {
             ojson r;
             r["candidate_sites"] = c.k;
             r["difficulty"] = c.hidden ? "hidden" : "observed";
@@ -283,7 +283,7 @@ int run_variants(const VariantsOptions &o) {
                  {"primitive_mean", "prim. learner", "%13.2f", kAll, "   "},
                  {"primitive_se", "se", "%6.2f", kAll, " "},
                  {"solver bracket", "", "%-s", kAll, "    "}});
-    for (const Cell &c : cells) {
+    for (const VariantCell &c : cells) {
         std::string solver = o.no_solver ? "(--no-solver)" : "(not covered by the solver)";
         if (c.solved) solver = strf("[%.2f (%.2f), %.2f]", c.lower.mean, c.lower.se, c.upper);
         if (!c.solved && !std::isnan(upper_of(c, cells))) {
