@@ -113,7 +113,7 @@ for r in "${runs[@]}"; do
     preload="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libstdc++.so)"
     LD_PRELOAD="$preload" \
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:quarantine_size_mb=0:thread_local_quarantine_size_kb=0 \
-      ctest --test-dir "$dir" -L '^(python|lua)$' -LE '^bench$' --output-on-failure
+      ctest --test-dir "$dir" -L '^(python|lua)$' -LE '^bench$' -j"$jobs" --output-on-failure
   fi
   echo "sanitize.sh: $r passed in $(( $(date +%s) - start )) s"
 done

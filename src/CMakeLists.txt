@@ -6,6 +6,7 @@ set(ROVER_CORE_SOURCES
   model/params_json.cpp
   util/error.cpp
   util/json.cpp
+  util/memory.cpp
   util/parallel.cpp
   io/policy_io.cpp
   io/solver_io.cpp

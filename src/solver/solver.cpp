@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "util/memory.hpp"
 #include "util/parallel.hpp"
 #include "util/error.hpp"
 
@@ -389,15 +390,20 @@ Solution solve(const Model &m, const SolverOptions &o) {
     // parallel sweep (the in-window copies included), so every entry is
     // written before it is read.
     sol.policy.resize(static_cast<std::size_t>(g.nT) * per_slice * NC);
+    advise_huge_pages(sol.policy.data(), sol.policy.size());
     sol.arrival_value.assign(static_cast<std::size_t>(g.nT) * per_slice, 0.0);
-    // The last R slices of U, and the slice being computed: a finished slice
-    // is swapped into the ring (no copy), taking the place of the slice that
-    // no successor reaches any more.
-    std::vector<std::vector<double>> ring(static_cast<std::size_t>(R), std::vector<double>(slot, 0.0));
-    std::vector<double> scratch(slot, 0.0);
+    // The last R slices of U, and the slice being computed (the last of the
+    // R + 1 slots of one slab): a finished slice takes the place of the
+    // slice that no successor reaches any more by a swap of pointers.
+    std::vector<double, DefaultInitAllocator<double>> slab(static_cast<std::size_t>(R + 1) * slot);
+    advise_huge_pages(slab.data(), slab.size() * sizeof(double));
+    std::fill(slab.begin(), slab.end(), 0.0);
+    std::vector<double *> ring(static_cast<std::size_t>(R));
+    for (int r = 0; r < R; ++r) ring[static_cast<std::size_t>(r)] = slab.data() + static_cast<std::size_t>(r) * slot;
+    double *scratch = slab.data() + static_cast<std::size_t>(R) * slot;
     std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice * NI, 0.0);
     std::vector<double> W_new(per_slice), LW_new(prim ? 0 : per_slice * NI), CL(per_slice * NI);
-    auto U = [&](int mcell) { return ring[static_cast<std::size_t>(mcell % R)].data(); };
+    auto U = [&](int mcell) { return ring[static_cast<std::size_t>(mcell % R)]; };
     // K > 1 or rho > 0: the arrival value per type, kept for the slices a drive reaches.
     const std::size_t tslot = typed ? per_slice * kTypes : 0;
     std::vector<double> Aring(static_cast<std::size_t>(R) * tslot, 0.0), A_new(tslot, 0.0);
@@ -649,7 +655,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                         }
                     }, Qs);
                 }
-                double *out = scratch.data() + static_cast<std::size_t>(j) * NS * NL;
+                double *out = scratch + static_cast<std::size_t>(j) * NS * NL;
                 std::uint8_t *pol = sol.policy.data() + (static_cast<std::size_t>(k) * per_slice +
                                                          static_cast<std::size_t>(j) * NS) * NC;
                 std::fill(pol, pol + static_cast<std::size_t>(NS) * NC, std::uint8_t{0});
@@ -732,8 +738,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
             });
             for (int j = 0; j < first; ++j) {
                 const std::size_t top = static_cast<std::size_t>(g.nB - 1);
-                std::copy_n(scratch.begin() + static_cast<std::ptrdiff_t>(top * NS * NL), NS * NL,
-                            scratch.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS * NL));
+                std::copy_n(scratch + top * NS * NL, NS * NL, scratch + static_cast<std::size_t>(j) * NS * NL);
                 std::copy_n(W_new.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
                             W_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
                 std::copy_n(CL.begin() + static_cast<std::ptrdiff_t>(top * NS * NI), NS * NI,
@@ -749,7 +754,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 std::uint8_t *pol = sol.policy.data() + static_cast<std::size_t>(k) * per_slice * NC;
                 std::copy_n(pol + top * NS * NC, NS * NC, pol + static_cast<std::size_t>(j) * NS * NC);
             }
-            ring[static_cast<std::size_t>(k % R)].swap(scratch);
+            std::swap(ring[static_cast<std::size_t>(k % R)], scratch);
             std::copy(W_new.begin(), W_new.end(), Wk);
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
             if (typed) {
