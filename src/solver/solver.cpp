@@ -404,6 +404,14 @@ Solution solve(const Model &m, const SolverOptions &o) {
     std::vector<double> LW(prim ? 0 : static_cast<std::size_t>(g.nT) * per_slice * NI, 0.0);
     std::vector<double> W_new(per_slice), LW_new(prim ? 0 : per_slice * NI), CL(per_slice * NI);
     auto U = [&](int mcell) { return ring[static_cast<std::size_t>(mcell % R)]; };
+    // A slice inside the solar window has the same values in every battery
+    // cell (below): its slot holds only the top cell's, and readers take
+    // that one for any battery cell, which is the same value.
+    std::vector<char> uniform(static_cast<std::size_t>(R), 0);
+    auto row_of = [&](int mcell, int jj) {
+        const int jr = uniform[static_cast<std::size_t>(mcell % R)] ? g.nB - 1 : jj;
+        return U(mcell) + static_cast<std::size_t>(jr) * row;
+    };
     // K > 1 or rho > 0: the arrival value per type, kept for the slices a drive reaches.
     const std::size_t tslot = typed ? per_slice * kTypes : 0;
     std::vector<double> Aring(static_cast<std::size_t>(R) * tslot, 0.0), A_new(tslot, 0.0);
@@ -481,9 +489,10 @@ Solution solve(const Model &m, const SolverOptions &o) {
         auto block_max = [&](const Entry &e, double *out) {
             bool first = true;
             for (int mc = e.m_lo; mc <= e.m_hi; ++mc) {
-                const double *um = U(mc);
-                for (int jj = e.j_lo; jj <= e.j_hi; ++jj) {
-                    const double *src = um + static_cast<std::size_t>(jj) * row;
+                // In a window slice every battery cell is the top one: one row.
+                const bool same = uniform[static_cast<std::size_t>(mc % R)] != 0;
+                for (int jj = same ? e.j_hi : e.j_lo; jj <= e.j_hi; ++jj) {
+                    const double *src = row_of(mc, jj);
                     if (first) {
                         std::copy(src, src + row, out);
                         first = false;
@@ -517,7 +526,9 @@ Solution solve(const Model &m, const SolverOptions &o) {
             // Inside the solar window the battery does not matter: every
             // battery cell of the slice has the same kernel (always
             // affordable, battery full after the action) and so the same
-            // values, bit for bit. The top cell is computed and copied.
+            // values, bit for bit. The top cell is computed; the others'
+            // tables (W, CL, LW, the policy) are copies of it, and U's slot
+            // keeps the top row only (uniform, above).
             const bool in_window = g.lo(k) >= g.wl + g.eps && g.hi(k) <= g.wh - g.eps;
             const int first = in_window ? g.nB - 1 : 0;
             team.run(static_cast<std::uint64_t>(g.nB - first), [&](std::uint64_t jb) {
@@ -738,7 +749,6 @@ Solution solve(const Model &m, const SolverOptions &o) {
             });
             for (int j = 0; j < first; ++j) {
                 const std::size_t top = static_cast<std::size_t>(g.nB - 1);
-                std::copy_n(scratch + top * NS * NL, NS * NL, scratch + static_cast<std::size_t>(j) * NS * NL);
                 std::copy_n(W_new.begin() + static_cast<std::ptrdiff_t>(top * NS), NS,
                             W_new.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * NS));
                 std::copy_n(CL.begin() + static_cast<std::ptrdiff_t>(top * NS * NI), NS * NI,
@@ -755,6 +765,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
                 std::copy_n(pol + top * NS * NC, NS * NC, pol + static_cast<std::size_t>(j) * NS * NC);
             }
             std::swap(ring[static_cast<std::size_t>(k % R)], scratch);
+            uniform[static_cast<std::size_t>(k % R)] = in_window ? 1 : 0;
             std::copy(W_new.begin(), W_new.end(), Wk);
             if (!prim) std::copy(LW_new.begin(), LW_new.end(), LWk);
             if (typed) {
@@ -774,11 +785,12 @@ Solution solve(const Model &m, const SolverOptions &o) {
     const std::size_t c0 = static_cast<std::size_t>(j0) * NS + s0;
     const int b0 = bel.start, i0 = m.start_importance;
     if (prim) {
-        sol.upper = U(k0)[c0 * NL + static_cast<std::size_t>(primitive_local(0, 0, b0, i0, NBel))];
+        sol.upper = row_of(k0, j0)[static_cast<std::size_t>(s0) * NL +
+                                   static_cast<std::size_t>(primitive_local(0, 0, b0, i0, NBel))];
     } else {
         const double left =
             i0 * m.reward[0][0] + LW[(static_cast<std::size_t>(k0) * per_slice + c0) * NI + (NI > 1 ? i0 : 0)];
-        const double inv = U(k0)[c0 * NL + static_cast<std::size_t>(b0 * 10 + i0)];
+        const double inv = row_of(k0, j0)[static_cast<std::size_t>(s0) * NL + static_cast<std::size_t>(b0 * 10 + i0)];
         sol.upper = std::max(left, inv);
     }
     return sol;
