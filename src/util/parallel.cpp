@@ -1,5 +1,8 @@
 #include "util/parallel.hpp"
 
+#include <new>
+#include <system_error>
+
 namespace rover {
 
 unsigned resolve_threads(unsigned requested) {

@@ -11,8 +11,6 @@
 #include <cstdint>
 #include <exception>
 #include <mutex>
-#include <new>
-#include <system_error>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -21,54 +19,12 @@ namespace rover {
 
 unsigned resolve_threads(unsigned requested);  // 0 -> hardware concurrency
 
-template <class Fn>
-void parallel_blocks(std::uint64_t blocks, unsigned threads, Fn &&fn) {
-    if (threads > blocks) threads = static_cast<unsigned>(blocks);
-    if (threads <= 1) {
-        for (std::uint64_t b = 0; b < blocks; ++b) fn(b);
-        return;
-    }
-    std::atomic<std::uint64_t> next{0};
-    std::atomic<bool> stop{false};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    auto worker = [&] {
-        try {
-            for (;;) {
-                if (stop.load(std::memory_order_relaxed)) return;
-                std::uint64_t b = next.fetch_add(1, std::memory_order_relaxed);
-                if (b >= blocks) return;
-                fn(b);
-            }
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(error_mutex);
-            if (!error) error = std::current_exception();
-            stop = true;
-        }
-    };
-    // When the system cannot start another thread (EAGAIN: a thread or
-    // memory limit; bad_alloc for the pool itself) the work runs on the
-    // threads already started and the caller: results do not depend on the
-    // thread count, so fewer threads change only the time taken.
-    std::vector<std::thread> pool;
-    try {
-        pool.reserve(threads - 1);
-        for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-    } catch (const std::system_error &) {
-    } catch (const std::bad_alloc &) {
-    }
-    worker();
-    for (auto &th : pool) th.join();
-    if (error) std::rethrow_exception(error);
-}
-
-// parallel_blocks for work of many short rounds (the solver's time slices,
-// hundreds per solve): the threads are started once and wait between
-// rounds, since starting and joining them in every round costs more than a
-// round's own imbalance. A round runs its blocks as parallel_blocks does
-// (any thread takes the next block; the first exception stops the round and
-// is rethrown in the caller), so results do not depend on the thread count
-// either. One caller at a time: a team is not shared between threads.
+// The threads of parallel_blocks, kept for many short rounds (the solver's
+// time slices, hundreds per solve): started once, they wait between rounds,
+// since starting and joining them in every round costs more than a round's
+// own imbalance. In a round any thread takes the next block; the first
+// exception stops the round and is rethrown in the caller. One caller at a
+// time: a team is not shared between threads.
 class ThreadTeam {
 public:
     explicit ThreadTeam(unsigned threads);  // fewer if the system cannot start them
@@ -107,5 +63,16 @@ private:
     std::atomic<bool> stop_{false};
     std::exception_ptr error_;
 };
+
+// One round of a team of at most `threads` (no more than the blocks): when
+// the system cannot start another thread (EAGAIN: a thread or memory limit;
+// bad_alloc for the pool itself) the work runs on the threads already
+// started and the caller, so fewer threads change only the time taken.
+template <class Fn>
+void parallel_blocks(std::uint64_t blocks, unsigned threads, Fn &&fn) {
+    if (threads > blocks) threads = static_cast<unsigned>(blocks);
+    ThreadTeam team(threads);
+    team.run(blocks, fn);
+}
 
 }  // namespace rover
