@@ -33,13 +33,14 @@ done
 # machine's CPUs need not run this code at the same speed, and the speed-up
 # is then bounded by the slower one (docs/performance.md).
 ROUNDS=${ROUNDS:-9}
-secs() { "$R" solve --actions "$1" --threads "$2" --episodes 10 --format json | grep -o '"seconds": [0-9.]*' | cut -d' ' -f2; }
+# The solve's "seconds" of the command given (a solve, possibly under taskset).
+secs() { "$@" --episodes 10 --format json | grep -o '"seconds": [0-9.]*' | cut -d' ' -f2; }
 median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 for a in macro primitive; do
   : > "$TMP/t1"; : > "$TMP/t2"
   for _ in $(seq "$ROUNDS"); do
-    secs "$a" 1 >> "$TMP/t1"
-    secs "$a" 2 >> "$TMP/t2"
+    secs "$R" solve --actions "$a" --threads 1 >> "$TMP/t1"
+    secs "$R" solve --actions "$a" --threads 2 >> "$TMP/t2"
   done
   m1=$(median < "$TMP/t1"); m2=$(median < "$TMP/t2")
   echo "speed-up $a: 1 thread median $m1 s, 2 threads median $m2 s over $ROUNDS alternating rounds:" \
@@ -47,8 +48,7 @@ for a in macro primitive; do
   if command -v taskset > /dev/null; then
     for cpu in $(seq 0 $(( $(nproc) - 1 ))); do
       : > "$TMP/tc"
-      for _ in 1 2 3; do taskset -c "$cpu" "$R" solve --actions "$a" --threads 1 --episodes 10 --format json |
-        grep -o '"seconds": [0-9.]*' | cut -d' ' -f2 >> "$TMP/tc"; done
+      for _ in 1 2 3; do secs taskset -c "$cpu" "$R" solve --actions "$a" --threads 1 >> "$TMP/tc"; done
       echo "  1 thread pinned to CPU $cpu: median of 3 $(median < "$TMP/tc") s"
     done
   fi
