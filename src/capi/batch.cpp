@@ -158,10 +158,8 @@ int rover_batch_step(rover_batch *batch, const int32_t *actions, size_t n, doubl
 
 int rover_batch_options_init(rover_batch_options *opts, unsigned int version) {
     return guard(__func__, [&] {
-        require(opts, "opts");
-        check_struct_version(version, ROVER_BATCH_OPTIONS_VERSION, "rover_batch_options");
-        *opts = rover_batch_options ROVER_BATCH_OPTIONS_INIT;
-        opts->version = version;
+        static const std::size_t sizes[] = {sizeof(rover_batch_options)};
+        init_options(opts, version, rover_batch_options ROVER_BATCH_OPTIONS_INIT, sizes, "rover_batch_options");
     });
 }
 

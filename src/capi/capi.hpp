@@ -2,10 +2,13 @@
 // barrier every entry point goes through.
 #pragma once
 
+#include <cstddef>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "eval/evaluate.hpp"
@@ -90,11 +93,24 @@ int guard(const char *function, Body &&body) noexcept {
 void check_episodes(std::uint64_t episodes, std::uint64_t min_episodes = 1);
 // Versioned structs (options, reports, step arguments): 1..known are read,
 // anything else (0: never initialised; above: newer headers than this
-// library) is refused with a message naming both. Every struct is at its
-// version 1, so the callers copy it whole; the release that adds a version 2
-// must copy only the members of the caller's version (a version-1 struct is
-// shorter than the library's).
+// library) is refused with a message naming both. A struct at a version
+// above 1 is longer than its version-1 layout: a reader copies only the
+// members of the caller's version (an older caller's struct is shorter).
 void check_struct_version(unsigned version, unsigned known, const char *type);
+
+// The one body of every *_options_init: the library's defaults (the
+// struct's _INIT macro) written over the caller's struct up to the size of
+// the caller's version, then that version. `sizes[v - 1]` is the struct's
+// size at version v, so a struct of N versions lists N sizes and the last
+// is sizeof(T).
+template <class T, std::size_t N>
+void init_options(T *opts, unsigned version, const T &defaults, const std::size_t (&sizes)[N], const char *type) {
+    static_assert(std::is_trivially_copyable<T>::value, "an options struct is plain data");
+    require(opts, "opts");
+    check_struct_version(version, static_cast<unsigned>(N), type);
+    std::memcpy(static_cast<void *>(opts), &defaults, sizes[version - 1]);
+    opts->version = version;
+}
 void check_threads(std::uint32_t threads);
 // Copies an io::LoadReport into the caller's struct (already version-checked).
 void fill_report(const io::LoadReport &from, rover_load_report &to) noexcept;

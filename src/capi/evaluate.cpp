@@ -69,6 +69,53 @@ TTest checked_ttest(const Summary &a, const Summary &b, bool welch, double confi
     }
 }
 
+
+// The one body of rover_evaluate and rover_evaluate_ext: the 1.0 entry
+// point is the _ext one with its arguments as options.
+void evaluate_with(const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                   const rover_evaluate_options &o, rover_summary *out) {
+    const rover_model &m = require(model, "model");
+    const Policy &p = require(policy, "policy").policy;
+    require(out, "out");
+    check_episodes(episodes);
+    check_threads(o.threads);
+    if (o.returns && o.returns_len < episodes) {
+        fail(ROVER_E_INVALID_ARGUMENT, "returns_len = " + std::to_string(o.returns_len) +
+                                           " is smaller than episodes = " + std::to_string(episodes));
+    }
+    if (o.first_episode > UINT64_MAX - episodes) {
+        fail(ROVER_E_INVALID_ARGUMENT, "first_episode = " + std::to_string(o.first_episode) + " plus episodes = " +
+                                           std::to_string(episodes) + " passes the last episode index 2^64 - 1");
+    }
+    capi::to_c(evaluate(m.model, p, episodes, o.seed, o.threads, o.returns, o.first_episode), *out);
+}
+
+// The one body of rover_compare and rover_compare_ext; the 1.0 entry point
+// predates the paired test and keeps refusing it.
+void compare_with(const rover_model *model, const rover_policy *a, const rover_policy *b, uint64_t episodes,
+                  const rover_compare_options &o, rover_ttest_result *out, bool paired_allowed) {
+    const rover_model &m = require(model, "model");
+    const Policy &pa = require(a, "a").policy;
+    const Policy &pb = require(b, "b").policy;
+    require(out, "out");
+    check_episodes(episodes, 2);
+    check_threads(o.threads);
+    if (paired_allowed) {
+        check_paired(o.kind);
+    } else {
+        check_kind(o.kind);
+    }
+    if (!(o.confidence > 0.0 && o.confidence < 1.0)) {
+        fail(ROVER_E_INVALID_ARGUMENT, "confidence = " + format_double(o.confidence) + " must lie in (0, 1)");
+    }
+    if (o.kind == ROVER_TTEST_PAIRED) {
+        to_c(paired_ttest(evaluate_paired(m.model, pa, pb, episodes, o.seed, o.threads), o.confidence), *out);
+        return;
+    }
+    Summary sa = evaluate(m.model, pa, episodes, o.seed, o.threads, nullptr);
+    Summary sb = evaluate(m.model, pb, episodes, o.seed + 1, o.threads, nullptr);
+    to_c(checked_ttest(sa, sb, o.kind == ROVER_TTEST_WELCH, o.confidence), *out);
+}
 }  // namespace
 
 extern "C" {
@@ -76,17 +123,12 @@ extern "C" {
 int rover_evaluate(const rover_model *model, const rover_policy *policy, uint64_t episodes, uint64_t seed,
                    uint32_t threads, rover_summary *out, double *returns, size_t returns_len) {
     return guard(__func__, [&] {
-        const rover_model &m = require(model, "model");
-        const Policy &p = require(policy, "policy").policy;
-        require(out, "out");
-        check_episodes(episodes);
-        check_threads(threads);
-        if (returns && returns_len < episodes) {
-            fail(ROVER_E_INVALID_ARGUMENT, "returns_len = " + std::to_string(returns_len) + " is smaller than episodes = " +
-                                               std::to_string(episodes));
-        }
-        Summary s = evaluate(m.model, p, episodes, seed, threads, returns);
-        to_c(s, *out);
+        rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
+        o.seed = seed;
+        o.threads = threads;
+        o.returns = returns;
+        o.returns_len = returns_len;
+        evaluate_with(model, policy, episodes, o, out);
     });
 }
 
@@ -146,87 +188,49 @@ int rover_t_two_sided_p(double t, double df, double *out) {
 int rover_compare(const rover_model *model, const rover_policy *a, const rover_policy *b, uint64_t episodes,
                   uint64_t seed, uint32_t threads, int kind, rover_ttest_result *out) {
     return guard(__func__, [&] {
-        const rover_model &m = require(model, "model");
-        const Policy &pa = require(a, "a").policy;
-        const Policy &pb = require(b, "b").policy;
-        require(out, "out");
-        check_episodes(episodes, 2);
-        check_threads(threads);
-        check_kind(kind);
-        Summary sa = evaluate(m.model, pa, episodes, seed, threads, nullptr);
-        Summary sb = evaluate(m.model, pb, episodes, seed + 1, threads, nullptr);
-        to_c(checked_ttest(sa, sb, kind == ROVER_TTEST_WELCH, 0.95), *out);
+        rover_compare_options o = ROVER_COMPARE_OPTIONS_INIT;
+        o.kind = kind;
+        o.seed = seed;
+        o.threads = threads;
+        compare_with(model, a, b, episodes, o, out, false);
     });
 }
 
 int rover_evaluate_options_init(rover_evaluate_options *opts, unsigned int version) {
     return guard(__func__, [&] {
-        require(opts, "opts");
-        check_struct_version(version, ROVER_EVALUATE_OPTIONS_VERSION, "rover_evaluate_options");
-        *opts = rover_evaluate_options ROVER_EVALUATE_OPTIONS_INIT;
-        opts->version = version;
+        static const std::size_t sizes[] = {sizeof(rover_evaluate_options)};
+        init_options(opts, version, rover_evaluate_options ROVER_EVALUATE_OPTIONS_INIT, sizes, "rover_evaluate_options");
     });
 }
 
 int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uint64_t episodes,
                        const rover_evaluate_options *opts, rover_summary *out) {
     return guard(__func__, [&] {
-        const rover_model &m = require(model, "model");
-        const Policy &p = require(policy, "policy").policy;
-        require(out, "out");
         rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
         if (opts) {
             check_struct_version(opts->version, ROVER_EVALUATE_OPTIONS_VERSION, "rover_evaluate_options");
             o = *opts;
         }
-        check_episodes(episodes);
-        check_threads(o.threads);
-        if (o.returns && o.returns_len < episodes) {
-            fail(ROVER_E_INVALID_ARGUMENT, "returns_len = " + std::to_string(o.returns_len) +
-                                               " is smaller than episodes = " + std::to_string(episodes));
-        }
-        if (o.first_episode > UINT64_MAX - episodes) {
-            fail(ROVER_E_INVALID_ARGUMENT, "first_episode = " + std::to_string(o.first_episode) + " plus episodes = " +
-                                               std::to_string(episodes) + " passes the last episode index 2^64 - 1");
-        }
-        to_c(evaluate(m.model, p, episodes, o.seed, o.threads, o.returns, o.first_episode), *out);
+        evaluate_with(model, policy, episodes, o, out);
     });
 }
 
 int rover_compare_options_init(rover_compare_options *opts, unsigned int version) {
     return guard(__func__, [&] {
-        require(opts, "opts");
-        check_struct_version(version, ROVER_COMPARE_OPTIONS_VERSION, "rover_compare_options");
-        *opts = rover_compare_options ROVER_COMPARE_OPTIONS_INIT;
-        opts->version = version;
+        static const std::size_t sizes[] = {sizeof(rover_compare_options)};
+        init_options(opts, version, rover_compare_options ROVER_COMPARE_OPTIONS_INIT, sizes, "rover_compare_options");
     });
 }
 
 int rover_compare_ext(const rover_model *model, const rover_policy *a, const rover_policy *b, uint64_t episodes,
                       const rover_compare_options *opts, rover_ttest_result *out) {
     return guard(__func__, [&] {
-        const rover_model &m = require(model, "model");
-        const Policy &pa = require(a, "a").policy;
-        const Policy &pb = require(b, "b").policy;
-        require(out, "out");
         rover_compare_options o = ROVER_COMPARE_OPTIONS_INIT;
         if (opts) {
             check_struct_version(opts->version, ROVER_COMPARE_OPTIONS_VERSION, "rover_compare_options");
             o = *opts;
         }
-        check_episodes(episodes, 2);
-        check_threads(o.threads);
-        check_paired(o.kind);
-        if (!(o.confidence > 0.0 && o.confidence < 1.0)) {
-            fail(ROVER_E_INVALID_ARGUMENT, "confidence = " + format_double(o.confidence) + " must lie in (0, 1)");
-        }
-        if (o.kind == ROVER_TTEST_PAIRED) {
-            to_c(paired_ttest(evaluate_paired(m.model, pa, pb, episodes, o.seed, o.threads), o.confidence), *out);
-            return;
-        }
-        Summary sa = evaluate(m.model, pa, episodes, o.seed, o.threads, nullptr);
-        Summary sb = evaluate(m.model, pb, episodes, o.seed + 1, o.threads, nullptr);
-        to_c(checked_ttest(sa, sb, o.kind == ROVER_TTEST_WELCH, o.confidence), *out);
+        compare_with(model, a, b, episodes, o, out, true);
     });
 }
 

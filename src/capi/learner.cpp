@@ -230,10 +230,8 @@ int rover_learner_load(rover_learner **out, const rover_model *model, const char
 
 int rover_learner_options_init(rover_learner_options *opts, unsigned int version) {
     return guard(__func__, [&] {
-        require(opts, "opts");
-        check_struct_version(version, ROVER_LEARNER_OPTIONS_VERSION, "rover_learner_options");
-        *opts = rover_learner_options ROVER_LEARNER_OPTIONS_INIT;
-        opts->version = version;
+        static const std::size_t sizes[] = {sizeof(rover_learner_options)};
+        init_options(opts, version, rover_learner_options ROVER_LEARNER_OPTIONS_INIT, sizes, "rover_learner_options");
     });
 }
 

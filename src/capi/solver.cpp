@@ -70,23 +70,10 @@ extern "C" {
 
 int rover_solver_options_init(rover_solver_options *opts, unsigned int version) {
     return guard(__func__, [&] {
-        require(opts, "opts");
-        if (version != ROVER_SOLVER_OPTIONS_VERSION && version != kSolverOptionsV1) {
-            fail(ROVER_E_INVALID_ARGUMENT, "version = " + std::to_string(version) + " is neither ROVER_SOLVER_OPTIONS_VERSION (" +
-                                               std::to_string(ROVER_SOLVER_OPTIONS_VERSION) + ") nor 1");
-        }
-        const rover_solver_options d = ROVER_SOLVER_OPTIONS_INIT;
-        if (version == kSolverOptionsV1) {
-            // Field by field: the caller's struct may end before belief_runs.
-            opts->version = kSolverOptionsV1;
-            opts->actions = d.actions;
-            opts->time_step = d.time_step;
-            opts->battery_step = d.battery_step;
-            opts->threads = d.threads;
-            opts->memory_limit = d.memory_limit;
-            return;
-        }
-        *opts = d;
+        // Version 1 ends before belief_runs: its caller's struct is shorter.
+        static const std::size_t sizes[] = {offsetof(rover_solver_options, belief_runs), sizeof(rover_solver_options)};
+        static_assert(ROVER_SOLVER_OPTIONS_VERSION == 2, "a new version adds its size above");
+        init_options(opts, version, rover_solver_options ROVER_SOLVER_OPTIONS_INIT, sizes, "rover_solver_options");
     });
 }
 
