@@ -11,14 +11,17 @@ using namespace rover::capi;
 
 namespace {
 
-void check_paired(int kind) {
+// Student, Welch or paired: the kinds of rover_compare_ext.
+void check_any_ttest_kind(int kind) {
     if (kind != ROVER_TTEST_STUDENT && kind != ROVER_TTEST_WELCH && kind != ROVER_TTEST_PAIRED) {
         fail(ROVER_E_INVALID_ARGUMENT,
              "kind = " + std::to_string(kind) + " is not a rover_ttest_kind (0 Student, 1 Welch, 2 paired)");
     }
 }
 
-void check_kind(int kind) {
+// Student or Welch, the tests of two independent samples: what the calls
+// without common random numbers (rover_ttest, rover_compare) accept.
+void check_independent_ttest_kind(int kind) {
     if (kind != ROVER_TTEST_STUDENT && kind != ROVER_TTEST_WELCH) {
         fail(ROVER_E_INVALID_ARGUMENT, "kind = " + std::to_string(kind) + " is not a rover_ttest_kind (0 Student, 1 Welch)");
     }
@@ -101,9 +104,9 @@ void compare_with(const rover_model *model, const rover_policy *a, const rover_p
     check_episodes(episodes, 2);
     check_threads(o.threads);
     if (paired_allowed) {
-        check_paired(o.kind);
+        check_any_ttest_kind(o.kind);
     } else {
-        check_kind(o.kind);
+        check_independent_ttest_kind(o.kind);
     }
     if (!(o.confidence > 0.0 && o.confidence < 1.0)) {
         fail(ROVER_E_INVALID_ARGUMENT, "confidence = " + format_double(o.confidence) + " must lie in (0, 1)");
@@ -145,7 +148,7 @@ int rover_ttest_summary(const rover_summary *a, const rover_summary *b, int kind
     return guard(__func__, [&] {
         Summary sa = from_c(require(a, "a"), "a"), sb = from_c(require(b, "b"), "b");
         require(out, "out");
-        check_kind(kind);
+        check_independent_ttest_kind(kind);
         to_c(checked_ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
     });
 }
@@ -154,7 +157,7 @@ int rover_ttest(const double *a, size_t na, const double *b, size_t nb, int kind
                 rover_ttest_result *out) {
     return guard(__func__, [&] {
         require(out, "out");
-        check_kind(kind);
+        check_independent_ttest_kind(kind);
         Summary sa = summarize_array(a, na, "a"), sb = summarize_array(b, nb, "b");
         to_c(checked_ttest(sa, sb, kind == ROVER_TTEST_WELCH, confidence), *out);
     });
