@@ -330,6 +330,52 @@ static void test_policy_and_file(void **state) {
     rover_model_destroy(m);
 }
 
+/* Legal durations that are not a whole number of time steps in floating
+   point (0.3 h is 2.9999999999999996 steps of 0.1 h) once made the ring of
+   kept slices one slice short: every grid x duration combination solves,
+   and its bound stays above a threshold policy. */
+static void test_grid_durations(void **state) {
+    (void)state;
+    const double steps[] = {0.1, 0.05, 0.03, 1.0 / 32.0, 0.07};
+    const double durations[] = {0.25, 0.3, 0.6, 0.7, 1.2};
+    const char *params[] = {"wait_time", "picture_time_max", "traverse_time_max"};
+    for (size_t pi = 0; pi < 3; ++pi) {
+        for (size_t di = 0; di < sizeof durations / sizeof durations[0]; ++di) {
+            /* A drive longer than 0.6 h would use more than the battery holds. */
+            if (pi == 2 && durations[di] > 0.6) continue;
+            rover_model *m = NULL;
+            CHECK_OK(rover_model_create(&m));
+            CHECK_OK(rover_model_set(m, params[pi], durations[di]));
+            rover_policy *t = NULL;
+            rover_summary r;
+            CHECK_OK(rover_policy_create_threshold(&t, 4));
+            CHECK_OK(rover_evaluate(m, t, 1000, 5, 0, &r, NULL, 0));
+            for (size_t hi = 0; hi < sizeof steps / sizeof steps[0]; ++hi) {
+                const int actions = (hi + di) % 2 ? ROVER_SOLVER_PRIMITIVE : ROVER_SOLVER_MACRO;
+                rover_solver_options o = ROVER_SOLVER_OPTIONS_INIT;
+                o.actions = actions;
+                o.time_step = steps[hi];
+                o.battery_step = 0.5;
+                rover_solver *s = NULL;
+                CHECK_OK(rover_solver_create(&s, m, &o));
+                if (rover_solver_run(s, NULL, NULL) != ROVER_OK) {
+                    print_error("%s = %g, time step %g: %s\n", params[pi], durations[di], steps[hi], rover_last_error());
+                    fail();
+                }
+                const double u = upper_of(s);
+                if (!(r.mean - 3 * r.se <= u)) {
+                    print_error("%s = %g, time step %g: threshold 4 at %.4f (se %.4f) above the bound %.4f\n",
+                                params[pi], durations[di], steps[hi], r.mean, r.se, u);
+                    fail();
+                }
+                rover_solver_destroy(s);
+            }
+            rover_policy_destroy(t);
+            rover_model_destroy(m);
+        }
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_options),
@@ -340,6 +386,7 @@ int main(void) {
         cmocka_unit_test(test_explicit_model),
         cmocka_unit_test(test_cancel),
         cmocka_unit_test(test_policy_and_file),
+        cmocka_unit_test(test_grid_durations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
