@@ -139,6 +139,9 @@ if(TARGET rover-mdp-cli)
   install(FILES ${PROJECT_SOURCE_DIR}/scripts/sweep_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rover-mdp COMPONENT cli)
   # `rover-mdp experiment learners|variants --plot` (docs/learners.md, docs/variants.md).
   install(FILES ${PROJECT_SOURCE_DIR}/scripts/experiment_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rover-mdp COMPONENT cli)
+  # `rover-mdp benchmark`'s reference figures: the one file the Python package ships too (docs/benchmark.md).
+  install(FILES ${PROJECT_SOURCE_DIR}/bindings/python/rover_mdp/benchmark_reference.json
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/rover-mdp COMPONENT cli)
 else()
   set(ROVER_HAVE_CLI OFF)
 endif()
@@ -168,7 +171,7 @@ if(EXISTS ${ROVER_PYTHON_PACKAGE_DIR}/__init__.py)
   install(DIRECTORY ${ROVER_PYTHON_PACKAGE_DIR}
     DESTINATION ${ROVER_INSTALL_PYTHONDIR}
     COMPONENT python
-    FILES_MATCHING PATTERN "*.py" PATTERN "py.typed"
+    FILES_MATCHING PATTERN "*.py" PATTERN "py.typed" PATTERN "benchmark_reference.json"
     PATTERN "__pycache__" EXCLUDE)
   # The distribution's metadata, as pip writes it, so that
   # importlib.metadata.version("rover-mdp") works for the installed package

@@ -47,6 +47,11 @@ packages=(
     libopenmpi-dev
 )
 # Extra packages for a one-off run: ROVER_EXTRA_PACKAGES="foo bar" bash scripts/install-deps.sh
+# Optional: python3-torch (about 200 MB) for examples/python/ppo.py and its
+# test, which are skipped without it; ROVER_WITH_TORCH=1 adds it.
+if [ "${ROVER_WITH_TORCH:-0}" = 1 ]; then
+    packages+=(python3-torch)
+fi
 if [ -n "${ROVER_EXTRA_PACKAGES:-}" ]; then
     # shellcheck disable=SC2206 # a space-separated list on purpose
     packages+=(${ROVER_EXTRA_PACKAGES})

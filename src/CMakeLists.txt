@@ -30,6 +30,7 @@ set(ROVER_CORE_SOURCES
   capi/evaluate.cpp
   capi/learner.cpp
   capi/batch.cpp
+  capi/benchmark.cpp
   capi/solver.cpp
   capi/variants.cpp)
 

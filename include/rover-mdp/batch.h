@@ -194,6 +194,30 @@ typedef struct rover_batch_step_args {
  */
 ROVER_API int rover_batch_step_ext(rover_batch *batch, const rover_batch_step_args *args);
 
+#if defined(ROVER_MDP_EXPERIMENTAL)
+
+/**
+ * @brief Experimental: end episodes from outside the model (a time limit).
+ *
+ * Every environment i with @p mask[i] != 0 restarts as if its last step had
+ * reported terminated: the next rover_batch_step() resets it to the next
+ * episode of its stream, ignores its action and reports reward 0 (the
+ * NEXT_STEP autoreset of a truncated episode, as Gymnasium's vector
+ * environments run a time limit). An environment already due to restart
+ * stays due. Nothing else changes.
+ *
+ * Experimental: may change or disappear in any release.
+ * @param batch The batch (reset at least once), in the NEXT_STEP mode.
+ * @param mask N flags, one per environment.
+ * @param n N, the batch size.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, n not the batch size);
+ *         ROVER_E_STATE (never reset, or a SAME_STEP batch, whose episodes
+ *         restart within the step that ends them).
+ */
+ROVER_API int rover_batch_truncate(rover_batch *batch, const uint8_t *mask, size_t n);
+
+#endif /* ROVER_MDP_EXPERIMENTAL */
+
 #ifdef __cplusplus
 }
 #endif

@@ -29,5 +29,7 @@
 #include "rover-mdp/solver.h"
 #include "rover-mdp/learners.h"
 #include "rover-mdp/variants.h"
+#include "rover-mdp/batch.h"
+#include "rover-mdp/benchmark.h"
 
 #endif /* ROVER_MDP_EXPERIMENTAL_H */

@@ -1,4 +1,7 @@
 // C API: rover_batch_*, many simulators stepped by one call.
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/batch.h"
+
 #include "capi/capi.hpp"
 #include "policy/policy.hpp"
 
@@ -190,6 +193,24 @@ int rover_batch_step_ext(rover_batch *batch, const rover_batch_step_args *args) 
         const rover_batch_step_args &a = require(args, "args");
         check_struct_version(a.version, ROVER_BATCH_STEP_ARGS_VERSION, "rover_batch_step_args");
         do_step(b, a.actions, a.n, a.obs, a.abstract_states, a.rewards, a.terminated, a.episode_returns, a.final_obs);
+    });
+}
+
+int rover_batch_truncate(rover_batch *batch, const uint8_t *mask, size_t n) {
+    return guard(__func__, [&] {
+        rover_batch &b = require(batch, "batch");
+        require(mask, "mask");
+        if (n != b.sims.size()) {
+            fail(ROVER_E_INVALID_ARGUMENT, "n = " + std::to_string(n) + " differs from the batch size " + std::to_string(b.sims.size()));
+        }
+        if (!b.was_reset) fail(ROVER_E_STATE, "the batch was never reset; call rover_batch_reset() first");
+        if (b.autoreset != ROVER_AUTORESET_NEXT_STEP) {
+            fail(ROVER_E_STATE, "rover_batch_truncate needs a NEXT_STEP batch: a SAME_STEP batch restarts an episode "
+                                "within the step that ends it");
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            if (mask[i]) b.pending_reset[i] = 1;
+        }
     });
 }
 

@@ -12,6 +12,7 @@ set(ROVER_CLI_SOURCES
   cmd_simulate.cpp
   cmd_sweep.cpp
   cmd_solve.cpp
+  cmd_benchmark.cpp
   cmd_experiment.cpp
   cmd_experiment_variants.cpp
   output.cpp
@@ -43,6 +44,9 @@ target_link_libraries(rover-mdp-cli PRIVATE rover-sweep)
 # build-tree run sets ROVER_MDP_SWEEP_PLOT.)
 target_compile_definitions(rover-mdp-cli PRIVATE
   ROVER_CLI_SWEEP_PLOT="${CMAKE_INSTALL_FULL_DATADIR}/rover-mdp/sweep_plot.py")
+# Where `benchmark` finds its reference figures ($ROVER_MDP_BENCHMARK_REFERENCE in a build tree).
+target_compile_definitions(rover-mdp-cli PRIVATE
+  ROVER_CLI_BENCHMARK_REFERENCE="${CMAKE_INSTALL_FULL_DATADIR}/rover-mdp/benchmark_reference.json")
 # Where `experiment learners|variants --plot` find theirs ($ROVER_MDP_EXPERIMENT_PLOT in a build tree).
 target_compile_definitions(rover-mdp-cli PRIVATE
   ROVER_CLI_EXPERIMENT_PLOT="${CMAKE_INSTALL_FULL_DATADIR}/rover-mdp/experiment_plot.py")

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/benchmark.h"
 #include "rover-mdp/learners.h"
 #include "solver_handle.hpp"
 
@@ -379,6 +380,19 @@ void parse_abstraction(const std::string &text, bool time_bins_given, const rove
     }
 }
 
+// The benchmark's seeds are reserved for evaluation (docs/benchmark.md): a
+// learner neither learns on them (seed) nor reports progress on them (seed + 1).
+void refuse_benchmark_seed(const std::string &what, std::uint64_t seed) {
+    int reserved = 0, next_reserved = 0;
+    check(rover_benchmark_reserved(seed, &reserved), "cannot read the reserved seeds");
+    check(rover_benchmark_reserved(seed + 1, &next_reserved), "cannot read the reserved seeds");
+    if (reserved || next_reserved) {
+        throw UsageError(what + " " + std::to_string(seed) + ": the seeds " + std::to_string(ROVER_BENCHMARK_SEED) +
+                         " to " + std::to_string(ROVER_BENCHMARK_SEED + ROVER_BENCHMARK_STREAMS - 1) +
+                         " are reserved for `rover-mdp benchmark` (docs/benchmark.md); choose another seed");
+    }
+}
+
 int run_learn(const LearnOptions &o) {
     LearnSettings s = o.settings;
     std::string algorithm = o.algorithm, actions = o.actions;
@@ -394,6 +408,8 @@ int run_learn(const LearnOptions &o) {
     Model model = load_model(o.params);
     if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
     check_writable("--out", o.out);
+    if (o.resume.empty()) refuse_benchmark_seed("--seed", s.seed);
+    if (o.warm_start_seed_given) refuse_benchmark_seed("--warm-start-seed", o.warm_start_seed);
 
     Learner learner;
     std::uint64_t resumed_from = 0;
@@ -403,6 +419,7 @@ int run_learn(const LearnOptions &o) {
         check(rover_learner_load(&l, model.get(), o.resume.c_str(), 0), "cannot resume " + quoted(o.resume));
         learner.reset(l);
         learner_settings(learner.get(), s, algorithm, actions);
+        refuse_benchmark_seed("--resume: the file's seed", s.seed);
         resumed_from = episodes_of(learner.get());
         set_shaping(learner.get(), model.get(), o, s.actions);
         if (resumed_from > s.episodes) {

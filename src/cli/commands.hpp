@@ -28,6 +28,7 @@ void register_params(CLI::App &app, Action &action);
 void register_simulate(CLI::App &app, Action &action);
 void register_sweep(CLI::App &app, Action &action);
 void register_solve(CLI::App &app, Action &action);
+void register_benchmark(CLI::App &app, Action &action);
 // The `experiment` group's subcommands: `learners` (cmd_experiment.cpp) and
 // `variants` (cmd_experiment_variants.cpp).
 void register_experiment_learners(CLI::App &experiment, Action &action);

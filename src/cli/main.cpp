@@ -105,6 +105,7 @@ int run(int argc, char **argv) {
     register_params(app, action);
     register_simulate(app, action);
     register_solve(app, action);
+    register_benchmark(app, action);
     register_sweep(app, action);
     CLI::App *experiment =
         app.add_subcommand("experiment", "Experiments: the learners against the optimum, the model variants");

@@ -53,3 +53,11 @@ add_test(NAME cli.shaping
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shaping_cli.py
                  $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-shaping)
 set_tests_properties(cli.shaping PROPERTIES LABELS cli TIMEOUT 300)
+
+# benchmark (docs/benchmark.md): its JSON and score against the shipped reference file, refusals,
+# and learn refusing the reserved seeds.
+add_test(NAME cli.benchmark
+         COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_benchmark_cli.py
+                 $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-benchmark
+                 ${PROJECT_SOURCE_DIR}/bindings/python/rover_mdp/benchmark_reference.json)
+set_tests_properties(cli.benchmark PROPERTIES LABELS cli TIMEOUT 300)

@@ -38,8 +38,13 @@ set(_pytest "${ROVER_PYTHON}" -m pytest -p no:cacheprovider -q -rs --strict-mark
 add_test(NAME python-pytest
   COMMAND ${_pytest} "${CMAKE_CURRENT_SOURCE_DIR}"
   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+# The benchmark test compares the binding with the command when both are built.
+set(_py_cli_env "")
+if(TARGET rover-mdp-cli)
+  set(_py_cli_env ";ROVER_MDP_CLI=$<TARGET_FILE:rover-mdp-cli>")
+endif()
 set_tests_properties(python-pytest PROPERTIES
-  ENVIRONMENT "${_py_env};ROVER_EXPECT_GYMNASIUM=${_expect_gym}"
+  ENVIRONMENT "${_py_env};ROVER_EXPECT_GYMNASIUM=${_expect_gym}${_py_cli_env}"
   FAIL_REGULAR_EXPRESSION "no tests ran;collected 0 items"
   TIMEOUT 900
   LABELS "python")
@@ -66,6 +71,7 @@ if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
   add_test(NAME python-gymnasium
     COMMAND ${_pytest}
       "${CMAKE_CURRENT_SOURCE_DIR}/test_gymnasium_real.py"
+      "${CMAKE_CURRENT_SOURCE_DIR}/test_gymnasium_wrappers.py"
       "${CMAKE_CURRENT_SOURCE_DIR}/test_env.py"
       "${CMAKE_CURRENT_SOURCE_DIR}/test_vector_env.py"
       "${CMAKE_CURRENT_SOURCE_DIR}/test_copy.py"
@@ -157,6 +163,15 @@ if(EXISTS "${ROVER_GYMNASIUM_PATH}/gymnasium/__init__.py")
     TIMEOUT 300
     LABELS "python;example")
 endif()
+# The PPO baseline (docs/benchmark.md) at a tiny size: it checks that the
+# example runs, it measures nothing; skipped (exit 77) without torch.
+add_test(NAME python-example-ppo
+  COMMAND "${ROVER_PYTHON}" "${_examples}/ppo.py" --quick --quiet --out-dir "${CMAKE_CURRENT_BINARY_DIR}/ppo")
+set_tests_properties(python-example-ppo PROPERTIES
+  ENVIRONMENT "${_py_env}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  LABELS "python;example")
 add_test(NAME python-example-solver-plots
   COMMAND "${ROVER_PYTHON}" "${_examples}/solver_plots.py" "${CMAKE_CURRENT_BINARY_DIR}/solver-plots" --quick)
 set_tests_properties(python-example-solver-plots PROPERTIES

@@ -28,6 +28,8 @@ here = os.path.dirname(rm.__file__)
 assert here.startswith(sys.prefix), f"rover_mdp imported from {here}, not the venv {sys.prefix}"
 assert md.version("rover-mdp") == version, md.version("rover-mdp")
 assert os.path.exists(os.path.join(here, "py.typed"))
+assert os.path.exists(os.path.join(here, "benchmark_reference.json"))  # the benchmark's figures ship
+assert rm.normalized_score(rm.benchmarking.benchmark_reference()["zero"]["mean"]) == (0.0, 0.0)
 assert os.path.realpath(rm.library_path) == os.path.realpath(expect_lib), rm.library_path
 env = rm.RoverEnv()
 env.reset(seed=3)
@@ -48,7 +50,7 @@ else:
     v.reset(seed=1)
     for _ in range(10):
         _, _, _, trunc, infos = v.step(v.action_space.sample())
-    assert trunc.all() and all("episode_length" in i for i in infos)
+    assert trunc.all() and infos == [{}, {}, {}]  # truncated, as under TimeLimit
     print("ok - gymnasium", gymnasium.__version__, "check_env, make_vec(max_episode_steps=10), DictInfoToList")
 print("ok - installed rover_mdp", md.version("rover-mdp"), "loads", rm.library_path)
 PY

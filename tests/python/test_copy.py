@@ -113,7 +113,7 @@ def test_env_deepcopy_and_pickle_continue_exactly(kwargs):
             out.append((np.asarray(obs).tobytes(), r, term, trunc, sorted(info.items())))
             if term or trunc:
                 obs, info = e.reset()
-                out.append((np.asarray(obs).tobytes(), info["seed"], info["episode"]))
+                out.append((np.asarray(obs).tobytes(), info["seed"], info["episode_index"]))
         return out
 
     ref = run(env)
@@ -185,7 +185,7 @@ def test_single_and_vector_envs_report_the_same_statistics():
 
 @pytest.mark.parametrize("actions", ["primitive", "macro"])
 def test_time_limited_vector_env_matches_the_batch(actions):
-    """With a limit never reached, the per-simulator path gives the batch's episodes."""
+    """With a limit never reached, the time-limited vector env gives the unlimited one's episodes."""
     a = rm.RoverVectorEnv(3, actions=actions)
     b = rm.RoverVectorEnv(3, actions=actions, max_episode_steps=10**9)
     oa, _ = a.reset(seed=21)
@@ -212,7 +212,8 @@ def test_time_limited_vector_env_truncates_and_autoresets():
     v.reset(seed=0)
     for t in range(3):
         _, _, term, trunc, info = v.step([3, 3])
-    assert trunc.all() and not term.any() and info["episode_length"].tolist() == [3, 3]
+    # truncated, with nothing in info (the episode statistics are the day's end's)
+    assert trunc.all() and not term.any() and info == {}
     _, rew, term, trunc, info = v.step([1, 1])
     assert not trunc.any() and rew.tolist() == [0.0, 0.0] and info == {}
     _, _, _, trunc, _ = v.step([3, 3])

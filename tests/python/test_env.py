@@ -87,7 +87,7 @@ def test_reset_seed_is_simulator_episode(model):
     actions = [int(a) for a in rng.integers(4, size=500)]
     for seed in (0, 5, 2**64 - 1):
         obs, info = env.reset(seed=seed)
-        assert info == {"seed": seed, "episode": 0}
+        assert info == {"seed": seed, "episode_index": 0}
         sim.reset(seed, 0)
         assert np.array_equal(obs, sim.observe_array())
         for a in actions:
@@ -133,7 +133,7 @@ def test_resets_without_seed_walk_the_episodes(model):
     env.reset(seed=77)
     for e in range(1, 5):
         obs, info = env.reset()
-        assert info == {"seed": 77, "episode": e}
+        assert info == {"seed": 77, "episode_index": e}
         sim.reset(77, e)
         total = 0.0
         term = False
@@ -151,7 +151,7 @@ def test_first_reset_without_seed_draws_one():
     _, info1 = env.reset()
     env2 = rm.RoverEnv()
     _, info2 = env2.reset()
-    assert info1["episode"] == info2["episode"] == 0
+    assert info1["episode_index"] == info2["episode_index"] == 0
     assert info1["seed"] != info2["seed"]  # 64 random bits each
     assert env.seed_value == info1["seed"]
 
@@ -160,11 +160,11 @@ def test_options_episode(model):
     env = rm.RoverEnv(model)
     env.reset(seed=9)
     _, info = env.reset(options={"episode": 12})
-    assert info == {"seed": 9, "episode": 12}
+    assert info == {"seed": 9, "episode_index": 12}
     _, info = env.reset(seed=3, options={"episode": 4})
-    assert info == {"seed": 3, "episode": 4}
+    assert info == {"seed": 3, "episode_index": 4}
     _, info = env.reset()
-    assert info == {"seed": 3, "episode": 5}
+    assert info == {"seed": 3, "episode_index": 5}
     with pytest.raises(ValueError):
         env.reset(options={"episdoe": 1})
     env.reset(options={})
@@ -211,8 +211,10 @@ def test_step_before_reset_and_invalid_actions():
 def test_max_episode_steps_truncates():
     env = rm.RoverEnv(max_episode_steps=5)
     env.reset(seed=1)
-    flags = [env.step(3)[3] for _ in range(5)]
-    assert flags == [False] * 4 + [True]
+    steps = [env.step(3) for _ in range(5)]
+    assert [s[3] for s in steps] == [False] * 4 + [True]
+    # as under gymnasium's TimeLimit: a truncated step adds nothing to info
+    assert [s[4] for s in steps] == [{}] * 5
     env.reset()
     assert env.step(3)[3] is False
     with pytest.raises(ValueError):

@@ -54,7 +54,8 @@ def test_make_vec_with_a_time_limit():
         obs, rew, term, trunc, info = v.step(np.full(3, int(rm.Action.WAIT)))
     # ten waits never end a day of the default model: every sub-env is truncated
     assert not term.any() and trunc.all()
-    assert info["_episode_length"].all() and info["episode_length"].tolist() == [10, 10, 10]
+    assert info == {}  # as SyncVectorEnv over TimeLimit reports it
+    assert v._sims is None  # the time limit runs on the C batch path
     # next-step autoreset: the following step starts episode (seed + i, 1)
     obs, rew, term, trunc, info = v.step(np.zeros(3, dtype=int))
     assert not trunc.any() and rew.tolist() == [0.0, 0.0, 0.0]
@@ -68,18 +69,18 @@ def test_dict_info_to_list_on_reset_and_step():
     for kwargs in ({}, {"max_episode_steps": 7}):
         v = DictInfoToList(gymnasium.make_vec("RoverMDP-v0", num_envs=3, **kwargs))
         _, infos = v.reset(seed=1)
-        assert infos == [{"seed": 1, "episode": 0}, {"seed": 2, "episode": 0}, {"seed": 3, "episode": 0}]
+        assert infos == [{"seed": 1, "episode_index": 0}, {"seed": 2, "episode_index": 0}, {"seed": 3, "episode_index": 0}]
         ended = 0
         v.action_space.seed(0)
         for _ in range(400):
             _, _, term, trunc, infos = v.step(v.action_space.sample())
             assert isinstance(infos, list) and len(infos) == 3
             for i in range(3):
-                if term[i] or trunc[i]:
+                if term[i]:
                     assert set(infos[i]) == {"episode_return", "episode_length"}
-                    ended += 1
-                else:
+                else:  # a truncated step too, as SyncVectorEnv over TimeLimit reports it
                     assert infos[i] == {}
+                ended += int(term[i] or trunc[i])
         assert ended > 3
         v.close()
 

@@ -53,12 +53,16 @@ def test_prototypes_cover_the_version_script():
     from rover_mdp import variants as _variants  # and so does the variants family
 
     from rover_mdp import learner as _learner  # and so does the experimental learner family
+    from rover_mdp import benchmarking as _benchmarking  # the benchmark family
+    from rover_mdp import env as _env  # the batch's experimental time limit
 
     assert not set(_lib._PROTOTYPES) & set(_solver._PROTOTYPES)
     assert not set(_lib._PROTOTYPES) & set(_learner._PROTOTYPES)
     assert not set(_lib._PROTOTYPES) & set(_variants._PROTOTYPES)
+    for extra in (_benchmarking, _env):
+        assert not set(_lib._PROTOTYPES) & set(extra._PROTOTYPES)
     assert names == (set(_lib._PROTOTYPES) | set(_solver._PROTOTYPES) | set(_learner._PROTOTYPES)
-                     | set(_variants._PROTOTYPES))
+                     | set(_variants._PROTOTYPES) | set(_benchmarking._PROTOTYPES) | set(_env._PROTOTYPES))
 
 
 def _run(code, **env):

@@ -35,7 +35,8 @@ def test_reset_gives_sub_env_i_seed_s_plus_i(model):
     assert obs.shape == (4, 7) and v.base_seed == 100
     # Gymnasium's vector info convention: one value per sub-environment and a "_key" mask.
     assert info["seed"].tolist() == [100, 101, 102, 103] and info["_seed"].all()
-    assert info["episode"].tolist() == [0, 0, 0, 0] and info["_episode"].all()
+    assert info["episode_index"].tolist() == [0, 0, 0, 0] and info["_episode_index"].all()
+    assert "episode" not in info and "_episode" not in info  # RecordEpisodeStatistics' key
     sim = rm.Simulator(model)
     for i in range(4):
         sim.reset(100 + i, 0)

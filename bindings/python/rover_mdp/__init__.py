@@ -25,6 +25,7 @@ from .policies import Abstraction, CallbackPolicy, Policy, TabularPolicy, Thresh
 from .simulator import OBS_NAMES, Action, Choice, Difficulty, Observation, Simulator, SimulatorState
 from .solver import Solver
 from .env import AUTORESET_NEXT_STEP, HAVE_GYMNASIUM, RoverEnv, RoverVectorEnv
+from .benchmarking import BenchmarkResult, benchmark, normalized_score
 from .errors import (
     CallbackError,
     Cancelled,
@@ -78,6 +79,9 @@ __all__ = [
     "RoverEnv",
     "RoverVectorEnv",
     "AUTORESET_NEXT_STEP",
+    "benchmark",
+    "BenchmarkResult",
+    "normalized_score",
     "RoverError",
     "InvalidArgument",
     "ParseError",

@@ -18,6 +18,20 @@ episode (s + i, 0); a finished sub-environment continues with (s + i, 1),
 uses the base seed s + k * num_envs, so no stream of the vector env is
 reused; the first reset without any seed draws s from ``os.urandom``. Seeds
 are taken modulo 2**64.
+
+Info keys: reset() reports "seed" and "episode_index" (the simulator episode
+(seed, episode_index) that starts, so it can be replayed); a step that ends
+the day (terminated) reports "episode_return" and "episode_length". None of
+them is a key a Gymnasium 1.4 wrapper writes ("episode" and "_episode" are
+RecordEpisodeStatistics', "final_obs" and "final_info" the vector envs'
+same-step autoreset's, "TimeLimit.truncated" the step-API converters'), so
+the env runs inside every wrapper and vector env of Gymnasium unchanged.
+
+Time limits: a step cap is Gymnasium's TimeLimit, which gymnasium.make()
+applies from the registration or its max_episode_steps argument; the
+vector env takes max_episode_steps itself, as Gymnasium's vector envs do,
+and truncates on the C batch path (rover_batch_truncate). A truncated step
+reports truncated=True and nothing in info, under every path.
 """
 
 from __future__ import annotations
@@ -32,6 +46,7 @@ import numpy as np
 from . import _lib
 from ._common import _u64
 from .errors import ClosedError, InvalidArgument, StateError
+from ._lib import P_U8
 from .model import Model
 from .policies import Abstraction
 from .simulator import Difficulty, Simulator, SimulatorState
@@ -141,6 +156,23 @@ def _apply_variants(model: Model, candidate_sites: Optional[int], hidden_difficu
         model.update({"hidden_difficulty": 1 if hidden_difficulty else 0})
 
 
+_DEFAULT_CANDIDATE_POLICY: Any = None
+
+
+def _default_candidate(sim: Simulator) -> int:
+    """The library's default candidate (the most important, the lowest index
+    among equals) of a choosing simulator: rover_policy_candidate() of a
+    policy that does not choose candidates itself (a threshold policy, one
+    held for the process) returns it, so the rule stays the library's."""
+    global _DEFAULT_CANDIDATE_POLICY
+    from . import variants
+    from .policies import ThresholdPolicy
+
+    if _DEFAULT_CANDIDATE_POLICY is None:
+        _DEFAULT_CANDIDATE_POLICY = ThresholdPolicy(10)
+    return variants.policy_candidate(_DEFAULT_CANDIDATE_POLICY, sim)
+
+
 def _variant_step(sim: Simulator, action: int, macro: bool) -> Tuple[float, bool]:
     """One step of a variant model's environment (RoverEnv's class doc):
     with candidate sites and primitive actions, 4 + k departs or drives to
@@ -150,11 +182,10 @@ def _variant_step(sim: Simulator, action: int, macro: bool) -> Tuple[float, bool
     if macro:
         return sim.decide(action)
     if variants.choosing(sim):
-        cands = variants.candidates(sim)
         if action >= _lib.ACTION_COUNT:
             pick = action - _lib.ACTION_COUNT
-        else:  # the default candidate: the most important, the lowest index among equals
-            pick = max(range(len(cands)), key=lambda c: (cands[c][0], -c))
+        else:
+            pick = _default_candidate(sim)
         return variants.leave_to(sim, pick)
     if action >= _lib.ACTION_COUNT:
         departed, reward, done = c_int(), c_double(), c_int()
@@ -251,7 +282,10 @@ class RoverEnv(_EnvBase):
             the env uses (it builds its own over its model, so the caller's
             object may be closed); default: ``time_bins`` x importance.
         max_episode_steps: if set, ``truncated`` becomes True once this many
-            steps were taken in the episode (as gymnasium's TimeLimit).
+            steps were taken in the episode, exactly as gymnasium's TimeLimit
+            (which gymnasium.make applies with ``max_episode_steps=``) does:
+            the step's info is the same either way. Prefer
+            ``gymnasium.make(env_id, max_episode_steps=N)``.
         render_mode: None or "ansi" (render() returns one line of text).
 
     ``terminated`` is True when the day is over. Stepping after that raises
@@ -345,8 +379,9 @@ class RoverEnv(_EnvBase):
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None) -> Tuple[Any, Dict[str, Any]]:
         """Start an episode; returns (observation, info).
 
-        info holds "seed" and "episode": the simulator episode (seed, episode)
-        that this episode is, so it can be replayed. ``seed`` may be any
+        info holds "seed" and "episode_index": the simulator episode (seed,
+        episode_index) that this episode is, so it can be replayed. (Not
+        "episode": RecordEpisodeStatistics writes its statistics there.) ``seed`` may be any
         integer type (Python or NumPy), as for RoverVectorEnv.
         """
         if self._closed:
@@ -377,14 +412,16 @@ class RoverEnv(_EnvBase):
             self._episode += 1
         self._sim_h = h  # the step path uses this cached handle; None before the first reset
         self._elapsed = 0
-        return self._observe(), {"seed": self._seed, "episode": self._episode}
+        return self._observe(), {"seed": self._seed, "episode_index": self._episode}
 
 
     def step(self, action: Any) -> Tuple[Any, float, bool, bool, Dict[str, Any]]:
         """Apply an action; returns (obs, reward, terminated, truncated, info).
 
-        When the episode ends (terminated or truncated) info holds
-        "episode_return" and "episode_length", as RoverVectorEnv reports them.
+        When the day ends (terminated) info holds "episode_return" and
+        "episode_length", as RoverVectorEnv reports them. A truncated step
+        (max_episode_steps) reports nothing more, as under gymnasium's
+        TimeLimit; RecordEpisodeStatistics gives every episode's return.
         """
         if type(action) is not int or not 0 <= action < self._n_actions:
             action = _action_index(action, self._n_actions)
@@ -415,7 +452,7 @@ class RoverEnv(_EnvBase):
         terminated = self._done.value == 1
         truncated = max_steps is not None and self._elapsed >= max_steps
         info: Dict[str, Any] = {}
-        if terminated or truncated:
+        if terminated:
             info = {"episode_return": self._sim.total_reward, "episode_length": self._elapsed}
         return obs, self._reward.value, terminated, truncated, info
 
@@ -481,6 +518,14 @@ class RoverEnv(_EnvBase):
         """Return of the current episode so far."""
         return self._sim.total_reward
 
+    def get_normalized_score(self, episode_return: float) -> Tuple[float, float]:
+        """The benchmark's normalised score (low, high) of a mean return in
+        this env's action set, as D4RL's envs give it: 0 at the best
+        threshold policy, 100 at the optimum, over the optimum's certified
+        bracket (rover_mdp.benchmarking, docs/benchmark.md). Default model
+        only (MismatchError otherwise)."""
+        return _normalized_score(self.model, self.actions, episode_return)
+
     # -- copies -----------------------------------------------------------------
     def __reduce__(self) -> Tuple[Any, ...]:
         """copy.deepcopy and pickle: the settings, the model's parameters, the
@@ -518,6 +563,17 @@ class RoverEnv(_EnvBase):
         return f"<RoverEnv actions={self.actions!r} observation={self.observation!r}>"
 
 
+def _normalized_score(model: Model, actions: str, episode_return: Any) -> Tuple[Any, Any]:
+    from .benchmarking import _check_default_model, benchmark_reference, normalized_score
+
+    _check_default_model(model, benchmark_reference())
+    if np.ndim(episode_return) == 0:
+        return normalized_score(float(episode_return), actions)
+    pairs = [normalized_score(float(r), actions) for r in np.ravel(episode_return)]
+    shape = np.shape(episode_return)
+    return (np.array([p[0] for p in pairs]).reshape(shape), np.array([p[1] for p in pairs]).reshape(shape))
+
+
 def _rebuild_env(settings: Dict[str, Any], state: Dict[str, Any]) -> RoverEnv:
     with Model.from_json(settings["model"]) as model:
         env = RoverEnv(
@@ -546,6 +602,18 @@ def _rebuild_env(settings: Dict[str, Any], state: Dict[str, Any]) -> RoverEnv:
     return env
 
 
+def _batch_truncate() -> Any:
+    """rover_batch_truncate (rover-mdp/batch.h, experimental tier), with its
+    prototype: the vector env's time limit on the C batch path."""
+    fn = _lib.lib.rover_batch_truncate
+    fn.restype, fn.argtypes = _PROTOTYPES["rover_batch_truncate"]
+    return fn
+
+
+# The experimental functions this module calls (rover-mdp/batch.h).
+_PROTOTYPES = {"rover_batch_truncate": (c_int, [c_void_p, P_U8, c_size_t])}
+
+
 lib_step = _lib.hot.rover_sim_step
 lib_decide = _lib.hot.rover_sim_decide
 
@@ -558,9 +626,15 @@ class RoverVectorEnv(_VectorBase):
     (obs, rewards, terminated, truncated, info). Autoreset is "next step"
     (metadata["autoreset_mode"]): the step after a sub-environment reported
     terminated resets it, ignores its action and reports reward 0 and its
-    new first observation. ``truncated`` is always False. When a
-    sub-environment terminates, info holds "episode_return" (the returns, at
-    the indices of "_episode_return").
+    new first observation. ``truncated`` is False unless ``max_episode_steps``
+    is set: then a sub-environment whose episode reaches that many steps is
+    truncated and restarts at the next step, as a terminated one does
+    (Gymnasium's vector time limit; gymnasium.make_vec passes the
+    registration's or its own max_episode_steps here). When a
+    sub-environment terminates, info holds "episode_return" and
+    "episode_length" (at the indices of "_episode_return" and
+    "_episode_length"); reset's info holds "seed" and "episode_index" with
+    their masks.
 
     Outputs are fresh copies unless ``copy=False`` (then the same
     preallocated arrays are returned and overwritten by the next call).
@@ -626,7 +700,7 @@ class RoverVectorEnv(_VectorBase):
         self.action_space = make_multi_discrete([self._n_actions] * n)
 
         self._sims: Optional[List[Simulator]] = None
-        if max_episode_steps is None and not self._variant:
+        if not self._variant:
             mode = _lib.BATCH_CHOICE if actions == "macro" else _lib.BATCH_PRIMITIVE
             h = c_void_p()
             _lib.check(
@@ -636,12 +710,8 @@ class RoverVectorEnv(_VectorBase):
             )
             self._h = h
         else:
-            # The batch resets a sub-environment only when its day ends; a
-            # time limit needs one reset per sub-environment, which the C batch
-            # API does not have, so the limited vector env steps one simulator
-            # per sub-environment (same episodes, slower per step). So do the
-            # model variants, whose choices and belief go through the
-            # experimental per-simulator calls.
+            # The model variants step one simulator per sub-environment: their
+            # choices and belief go through the experimental per-simulator calls.
             self._sims = [Simulator(self.model, 0) for _ in range(n)]
             self._h = self._sims[0]._h
         self.closed = False
@@ -672,6 +742,9 @@ class RoverVectorEnv(_VectorBase):
         self._ret_p = self._ret.ctypes.data_as(_lib.P_D)
         self._act_p = self._act.ctypes.data_as(_lib.P_I32)
         self._c_step = _lib.lib.rover_batch_step
+        self._c_truncate = _batch_truncate() if max_episode_steps is not None and self._sims is None else None
+        self._trunc_u8 = self._trunc.view(np.uint8)
+        self._trunc_p = self._trunc_u8.ctypes.data_as(P_U8)
         self._seed: Optional[int] = None
         self._unseeded_resets = 0
 
@@ -717,7 +790,7 @@ class RoverVectorEnv(_VectorBase):
             [(base + i) % (1 << 64) for i in range(n)], dtype=np.uint64
         )
         every = np.ones(n, dtype=np.bool_)
-        return out, {"seed": seeds, "_seed": every, "episode": self._episodes.copy(), "_episode": every.copy()}
+        return out, {"seed": seeds, "_seed": every, "episode_index": self._episodes.copy(), "_episode_index": every.copy()}
 
     @property
     def base_seed(self) -> Optional[int]:
@@ -735,27 +808,19 @@ class RoverVectorEnv(_VectorBase):
             sim.observe_array(self._obs[i])
 
     def _step_sims(self) -> None:
-        """The time-limited step: one simulator per sub-environment."""
+        """The variants' step: one simulator per sub-environment."""
         macro = self.actions == "macro"
-        limit = self.max_episode_steps
         for i, sim in enumerate(self._sims):  # type: ignore[arg-type]
             if not self._keep[i]:
                 sim.reset_next()
                 self._episodes[i] += 1
                 self._rew[i] = 0.0
                 self._term[i] = 0
-                self._trunc[i] = False
             else:
-                a = int(self._act[i])
-                if self._variant:
-                    r, d = _variant_step(sim, a, macro)
-                else:
-                    r, d = sim.decide(a) if macro else sim.step(a)
+                r, d = _variant_step(sim, int(self._act[i]), macro)
                 self._rew[i] = r
                 self._term[i] = 1 if d else 0
-                self._trunc[i] = limit is not None and self._len[i] + 1 >= limit
-                if d or self._trunc[i]:
-                    self._ret[i] = sim.total_reward
+                self._ret[i] = sim.total_reward
             self._observe_sim(i)
 
     def step(self, actions: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
@@ -793,16 +858,26 @@ class RoverVectorEnv(_VectorBase):
             np.multiply(length, self._keep, out=length)
         term = self._term_bool
         trunc = self._trunc
-        ended = term | trunc if self._sims is not None else term
+        ended = term
+        if self.max_episode_steps is not None:
+            # Gymnasium's TimeLimit: truncated once the episode has this many
+            # steps (terminated or not); a truncated sub-environment restarts
+            # at the next step, as a terminated one does.
+            np.greater_equal(length, self.max_episode_steps, out=trunc)
+            if trunc.any():
+                ended = term | trunc
+                if self._c_truncate is not None:
+                    _lib.check(self._c_truncate(self._h, self._trunc_p, self.num_envs))
         info: Dict[str, Any] = {}
-        if ended.any():
-            mask = ended.copy()
+        if term.any():
+            mask = term.copy()
             info = {
                 "episode_return": self._ret.copy(),
                 "_episode_return": mask,
                 "episode_length": length.copy(),
                 "_episode_length": mask.copy(),
             }
+        if ended.any():
             np.logical_not(ended, out=self._keep)
             self._pending_any = True
         elif self._pending_any:
@@ -854,6 +929,10 @@ class RoverVectorEnv(_VectorBase):
     def unwrapped(self) -> "RoverVectorEnv":
         """The environment itself."""
         return self
+
+    def get_normalized_score(self, episode_return: Any) -> Tuple[Any, Any]:
+        """As RoverEnv.get_normalized_score; an array of returns gives arrays."""
+        return _normalized_score(self.model, self.actions, episode_return)
 
     def __reduce__(self) -> Tuple[Any, ...]:
         """Refused: the batch keeps its simulators inside the library, with no
