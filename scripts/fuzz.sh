@@ -3,7 +3,8 @@
 #
 #   scripts/fuzz.sh [--build-only] [--seed] [--merge] [--merge-only] [--time SECONDS] [TARGET...]
 #
-# TARGET is params, files or api (default: all three, one after the other).
+# TARGET is params, files, api or sweep (default: all four, one after the other;
+# sweep is the sweep file reader of src/sweep).
 #   --build-only  configure and build build-fuzz (clang-14), run nothing
 #   --seed        regenerate tests/fuzz/seeds/TARGET with the library
 #                 (make_fuzz_seeds: valid files it wrote, plus malformed ones)
@@ -43,13 +44,13 @@ while [ $# -gt 0 ]; do
     --merge) merge=1 ;;
     --merge-only) merge=1; merge_only=1 ;;
     --time) seconds=$2; shift ;;
-    params|files|api) targets+=("$1") ;;
+    params|files|api|sweep) targets+=("$1") ;;
     -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "fuzz.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(params files api)
+[ ${#targets[@]} -gt 0 ] || targets=(params files api sweep)
 
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \

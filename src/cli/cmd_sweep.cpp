@@ -46,8 +46,8 @@ int run_sweep(const SweepOptions &o) {
         rover_sweep::Spec spec = rover_sweep::load_spec(o.spec);
         rover_sweep::ResultDir dir(o.out);
         rover_sweep::DirLock lock(o.out);
-        std::set<std::uint64_t> done = dir.prepare(spec, o.force);
-        std::vector<std::uint64_t> pending = rover_sweep::pending_cells(spec, done);
+        rover_sweep::DoneSet done = dir.prepare(spec, o.force);
+        rover_sweep::PendingCells pending = rover_sweep::pending_cells(spec, done);
         const std::uint64_t total = spec.cell_count();
         {
             rover_sweep::Appender out(dir.results_path());
@@ -74,15 +74,21 @@ void register_sweep(CLI::App &app, Action &action) {
     auto o = std::make_shared<SweepOptions>();
     CLI::App *sub = app.add_subcommand(
         "sweep", "Evaluate a parameter x policy x seed grid (sweep file, docs/sweep.md); resumable");
-    sub->add_option("SPEC", o->spec, "Sweep file (JSON, \"format\": \"rover-mdp/sweep\")")->type_name("SPEC");
+    // A positional's name is its placeholder: no type name beside it.
+    sub->add_option("SPEC", o->spec, "Sweep file (JSON, \"format\": \"rover-mdp/sweep\")")->type_name("");
     sub->add_option("--out", o->out, "Result folder: results.jsonl, summary.csv; started again, it resumes")
         ->type_name("DIR")
         ->check(NonEmptyFile);
-    sub->add_option("--threads", o->threads,
-                    "Cells run at once, 0 to " + std::to_string(ROVER_MAX_THREADS) +
+    sub->add_option("--cells-at-once", o->threads,
+                    "Cells run at once (one thread each), 0 to " + std::to_string(ROVER_MAX_THREADS) +
                         "; 0 = one per core (default: " + std::to_string(o->threads) + "). Results do not depend on it")
         ->type_name("N")
         ->transform(WholeNumber(0, ROVER_MAX_THREADS));
+    // The earlier name, kept for scripts; not shown (it reads as threads per cell).
+    sub->add_option("--threads", o->threads, "Same as --cells-at-once")
+        ->type_name("N")
+        ->transform(WholeNumber(0, ROVER_MAX_THREADS))
+        ->group("");
     sub->add_flag("--force", o->force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
     sub->add_option("--status", o->status, "Print done/total of a result folder and exit")
         ->type_name("DIR")

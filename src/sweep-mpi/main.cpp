@@ -2,16 +2,18 @@
 // MPI job (docs/sweep.md). The cells, their results and the result folder
 // are src/sweep's, so the lines are the same as on one process.
 //
-// Distribution: rank 0 prepares the folder and broadcasts the pending cells
-// (largest estimated cost first); then every rank, rank 0 included, takes
-// the next cell with MPI_Fetch_and_op on one counter exposed by rank 0
+// Distribution: rank 0 prepares the folder and broadcasts the cells already
+// done; every rank derives the same order of the pending cells from them
+// (largest estimated cost first, rover_sweep::PendingCells, without a list
+// of the pending cells); then every rank, rank 0 included, takes the next
+// position with MPI_Fetch_and_op on one counter exposed by rank 0
 // (MPI-3 passive target: no rank serves requests, so none is a bottleneck),
 // and appends its line to its own DIR/results.rank-R.jsonl. At the end rank
 // 0 merges the parts into results.jsonl; a run that was killed has its parts
 // merged when it is started again.
 #include <mpi.h>
 
-#include <climits>
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -42,9 +44,21 @@ int share(int code) {
     return code;
 }
 
+// Rank 0's done set, sent to every rank in pieces that fit an int count.
+void share_done(rover_sweep::DoneSet &done) {
+    std::uint64_t n = done.size();
+    MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    done.resize(static_cast<std::size_t>(n));
+    const std::uint64_t piece = 1u << 24;
+    for (std::uint64_t off = 0; off < n; off += piece) {
+        const int count = static_cast<int>(std::min<std::uint64_t>(piece, n - off));
+        MPI_Bcast(done.data() + off, count, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    }
+}
+
 int run(const Options &o, int rank, int size) {
     std::unique_ptr<rover_sweep::Spec> spec;
-    std::vector<std::uint64_t> pending;
+    rover_sweep::DoneSet done;
     char hash[17] = {0};
     rover_sweep::ResultDir dir(o.out);
     std::unique_ptr<rover_sweep::DirLock> lock;  // rank 0's, for the whole run
@@ -54,12 +68,7 @@ int run(const Options &o, int rank, int size) {
         try {
             spec = std::make_unique<rover_sweep::Spec>(rover_sweep::load_spec(o.spec));
             lock = std::make_unique<rover_sweep::DirLock>(o.out);
-            std::set<std::uint64_t> done = dir.prepare(*spec, o.force);
-            pending = rover_sweep::pending_cells(*spec, done);
-            // MPI counts are int: the pending list is broadcast in one call.
-            if (pending.size() > static_cast<std::size_t>(INT_MAX)) {
-                throw rover_sweep::SweepError("more than 2^31 - 1 pending cells: split the sweep file");
-            }
+            done = dir.prepare(*spec, o.force);
             std::snprintf(hash, sizeof hash, "%s", rover_sweep::spec_hash(*spec).c_str());
         } catch (const std::exception &e) {
             error_line(e.what());
@@ -86,10 +95,9 @@ int run(const Options &o, int rank, int size) {
     MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     if (any_bad) return 1;
 
-    std::uint64_t n = pending.size();
-    MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
-    pending.resize(n);
-    if (n > 0) MPI_Bcast(pending.data(), static_cast<int>(n), MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    share_done(done);
+    const rover_sweep::PendingCells pending(*spec, std::move(done));
+    const std::uint64_t n = pending.size();
 
     // The shared counter: one uint64 on rank 0.
     std::uint64_t *counter = nullptr;
@@ -115,7 +123,7 @@ int run(const Options &o, int rank, int size) {
             MPI_Win_flush(0, win);
             if (k >= n) break;
             if (!out) out = std::make_unique<rover_sweep::Appender>(dir.part_path(rank));
-            rover_sweep::json line = rover_sweep::run_cell(*spec, base.get(), spec->cell(pending[k]), o.threads);
+            rover_sweep::json line = rover_sweep::run_cell(*spec, base.get(), spec->cell(pending.at(k)), o.threads);
             out->append(line.dump());
             ++mine;
         }
@@ -136,9 +144,10 @@ int run(const Options &o, int rank, int size) {
             dir.prepare(*spec, false);  // merges the parts into results.jsonl
             dir.write_summary(*spec);
             rover_sweep::Status st = dir.status();
-            std::printf("%llu/%llu cells done (%llu this run on %d ranks): %s, %s/summary.csv\n",
+            std::printf("%llu/%llu cells done (%llu this run on %d rank%s): %s, %s/summary.csv\n",
                         static_cast<unsigned long long>(st.done), static_cast<unsigned long long>(st.total),
-                        static_cast<unsigned long long>(total_run), size, dir.results_path().c_str(), o.out.c_str());
+                        static_cast<unsigned long long>(total_run), size, size == 1 ? "" : "s",
+                        dir.results_path().c_str(), o.out.c_str());
         } catch (const std::exception &e) {
             error_line(e.what());
             code = 1;
@@ -160,13 +169,21 @@ int main(int argc, char **argv) {
                  "rover-mdp-sweep-mpi");
     app.set_version_flag("--version", [] { return std::string("rover-mdp-sweep-mpi ") + rover_version_string(); },
                          "Print the library version and exit");
-    app.add_option("SPEC", o.spec, "Sweep file (JSON, \"format\": \"rover-mdp/sweep\")")->required()->type_name("SPEC");
+    // A positional's name is its placeholder: no type name beside it.
+    app.add_option("SPEC", o.spec, "Sweep file (JSON, \"format\": \"rover-mdp/sweep\")")->required()->type_name("");
     app.add_option("--out", o.out, "Result folder, on a file system every rank sees; started again, it resumes")
         ->required()
         ->type_name("DIR");
-    app.add_option("--threads", o.threads, "Evaluation threads per rank, 1 to 256 (default: 1); results do not depend on it")
+    app.add_option("--threads-per-rank", o.threads,
+                   "Threads of each rank for its cell's evaluation and solve, 1 to 256 (default: 1); results do not "
+                   "depend on it")
         ->check(CLI::Range(1, 256))
         ->type_name("N");
+    // The earlier name, kept for scripts; not shown.
+    app.add_option("--threads", o.threads, "Same as --threads-per-rank")
+        ->check(CLI::Range(1, 256))
+        ->type_name("N")
+        ->group("");
     app.add_flag("--force", o.force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
     app.footer("Run as: mpirun -n N rover-mdp-sweep-mpi SPEC --out DIR. See docs/sweep.md.");
     // Arguments first, before MPI starts: --help and --version (and the

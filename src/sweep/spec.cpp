@@ -1,79 +1,28 @@
 // The sweep file: parsing with positions, cell enumeration, spec hash
 // (docs/sweep.md, "Sweep file format").
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <cerrno>
 
 #include "sweep.hpp"
+
+#include "../util/json_reader.hpp"
+#include "kinds.hpp"
+#include "parse.hpp"
 
 namespace rover_sweep {
 
 namespace fs = std::filesystem;
+using namespace parse;
 
-namespace {
-
-// One JSON pointer step (RFC 6901 escapes).
-std::string step(const std::string &pointer, const std::string &key) {
-    std::string k;
-    for (char c : key) {
-        if (c == '~') k += "~0";
-        else if (c == '/') k += "~1";
-        else k += c;
-    }
-    return pointer + "/" + k;
-}
-
-std::string step(const std::string &pointer, std::size_t i) { return pointer + "/" + std::to_string(i); }
-
-[[noreturn]] void fail(const std::string &source, const std::string &pointer, const std::string &what) {
-    throw SpecError(source + ": at " + (pointer.empty() ? std::string("/") : pointer) + ": " + what);
-}
-
-// The current spec's file name, for the messages of the policy parsers
-// (which the registry calls with the value and its pointer only).
-thread_local const std::string *g_source = nullptr;
-
-[[noreturn]] void fail_here(const std::string &pointer, const std::string &what) {
-    fail(g_source ? *g_source : std::string("sweep file"), pointer, what);
-}
-
-std::string type_name(const json &v) { return v.type_name(); }
-
-std::uint64_t get_uint(const json &v, const std::string &pointer, std::uint64_t lo, std::uint64_t hi,
-                       const char *what) {
-    std::uint64_t x = 0;
-    if (v.is_number_unsigned()) {
-        x = v.get<std::uint64_t>();
-    } else if (v.is_number_integer()) {
-        fail_here(pointer, std::string("expected ") + what + ", a whole number >= " + std::to_string(lo) + ", got " +
-                               v.dump());
-    } else if (v.is_number_float()) {
-        double d = v.get<double>();
-        // 1e6 is written as a float in JSON; accept it when it is whole.
-        if (!(d >= 0 && d <= 1.8e19 && std::floor(d) == d)) {
-            fail_here(pointer, std::string("expected ") + what + ", a whole number, got " + v.dump());
-        }
-        x = static_cast<std::uint64_t>(d);
-    } else {
-        fail_here(pointer, std::string("expected ") + what + " (a whole number), got " + type_name(v));
-    }
-    if (x < lo || x > hi) {
-        fail_here(pointer, std::string(what) + " " + std::to_string(x) + " is out of range [" + std::to_string(lo) +
-                               ", " + std::to_string(hi) + "]");
-    }
-    return x;
-}
-
-double get_real(const json &v, const std::string &pointer, const char *what) {
-    if (!v.is_number()) fail_here(pointer, std::string("expected ") + what + " (a number), got " + type_name(v));
-    double d = v.get<double>();
-    if (!std::isfinite(d)) fail_here(pointer, std::string("expected a finite ") + what);
-    return d;
-}
+namespace parse {
 
 std::string resolve(const std::string &base_dir, const std::string &path) {
     fs::path p(path);
@@ -81,102 +30,45 @@ std::string resolve(const std::string &base_dir, const std::string &path) {
     return (fs::path(base_dir) / p).lexically_normal().string();
 }
 
-std::string read_file(const std::string &path, bool *ok) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        if (ok) *ok = false;
-        return {};
+}  // namespace parse
+
+namespace {
+
+// FNV-1a 64 of a file's bytes, read in blocks (a policy file may be large);
+// an unreadable file, or one past 4 GiB (a device), hashes as a marker.
+std::uint64_t fnv1a(std::uint64_t h, const std::string &bytes);
+
+std::uint64_t hash_file(std::uint64_t h, const std::string &path) {
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    struct stat st;
+    if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        if (fd >= 0) ::close(fd);
+        return fnv1a(h, "<unreadable>");
     }
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (ok) *ok = static_cast<bool>(in) || in.eof();
-    return s.str();
-}
-
-void parse_threshold(const json &v, const std::string &pointer, PolicySpec &out) {
-    out.threshold = static_cast<int>(get_uint(v, pointer, 0, 10, "a threshold"));
-    out.label = "threshold:" + std::to_string(out.threshold);
-}
-
-void parse_file(const json &v, const std::string &pointer, PolicySpec &out) {
-    if (!v.is_string() || v.get<std::string>().empty()) fail_here(pointer, "expected a policy file name");
-    out.path = v.get<std::string>();
-    out.label = out.path;
-}
-
-void parse_learn(const json &v, const std::string &pointer, PolicySpec &out) {
-    if (!v.is_object()) fail_here(pointer, "expected an object of learner settings, got " + type_name(v));
-    LearnSpec &l = out.learn;
-    bool have_episodes = false;
-    for (auto it = v.begin(); it != v.end(); ++it) {
-        const std::string p = step(pointer, it.key());
-        const std::string &k = it.key();
-        if (k == "episodes") {
-            l.episodes = get_uint(*it, p, 1, ROVER_MAX_EPISODES, "a number of learning episodes");
-            have_episodes = true;
-        } else if (k == "alpha") {
-            l.alpha = get_real(*it, p, "learning rate");
-        } else if (k == "epsilon") {
-            l.epsilon = get_real(*it, p, "exploration probability");
-        } else if (k == "initial_q") {
-            l.initial_q = get_real(*it, p, "initial Q value");
-        } else if (k == "time_bins") {
-            l.time_bins = static_cast<std::uint32_t>(get_uint(*it, p, 1, ROVER_MAX_BINS, "a bin count"));
-        } else if (k == "battery_bins") {
-            l.battery_bins = static_cast<std::uint32_t>(get_uint(*it, p, 1, ROVER_MAX_BINS, "a bin count"));
-        } else if (k == "storage_bins") {
-            l.storage_bins = static_cast<std::uint32_t>(get_uint(*it, p, 1, ROVER_MAX_BINS, "a bin count"));
-        } else if (k == "difficulty_bins") {
-            l.difficulty_bins = static_cast<std::uint32_t>(get_uint(*it, p, 1, 3, "a bin count"));
-        } else {
-            fail_here(p, "unknown learner setting '" + k +
-                             "' (known: episodes, alpha, epsilon, initial_q, time_bins, battery_bins, storage_bins, "
-                             "difficulty_bins)");
+    std::string buf(65536, '\0');
+    std::uint64_t total = 0;
+    for (;;) {
+        ssize_t n = ::read(fd, &buf[0], buf.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        total += static_cast<std::uint64_t>(n);
+        if (total > (4ull << 30)) {
+            h = fnv1a(h, "<too large>");
+            break;
         }
+        h = fnv1a(h, buf.substr(0, static_cast<std::size_t>(n)));
     }
-    if (!have_episodes) fail_here(pointer, "the learner settings need \"episodes\"");
-    out.label = "learn:" + v.dump();
-}
-
-void parse_policy(const json &v, const std::string &pointer, PolicySpec &out) {
-    out.given = v;
-    if (v.is_string()) {
-        const std::string s = v.get<std::string>();
-        const std::string prefix = "threshold:";
-        if (s.compare(0, prefix.size(), prefix) == 0) {
-            out.kind = "threshold";
-            const std::string k = s.substr(prefix.size());
-            if (k.empty() || k.size() > 2 || k.find_first_not_of("0123456789") != std::string::npos || std::stoi(k) > 10) {
-                fail_here(pointer, "expected threshold:K with K in 0..10, got '" + s + "'");
-            }
-            out.threshold = std::stoi(k);
-            out.label = s;
-            return;
-        }
-        out.kind = "file";
-        parse_file(v, pointer, out);
-        return;
-    }
-    if (!v.is_object()) {
-        fail_here(pointer, "expected a policy: \"threshold:K\", a file name or an object {\"<kind>\": ...}, got " +
-                               type_name(v));
-    }
-    if (v.size() != 1) {
-        fail_here(pointer, "a policy object has exactly one member, its kind (got " + std::to_string(v.size()) + ")");
-    }
-    const std::string kind = v.begin().key();
-    auto &kinds = policy_kinds();
-    auto found = kinds.find(kind);
-    if (found == kinds.end()) {
-        std::string known;
-        for (const auto &k : kinds) known += (known.empty() ? "" : ", ") + k.first;
-        fail_here(step(pointer, kind), "unknown policy kind '" + kind + "' (known: " + known + ")");
-    }
-    out.kind = kind;
-    found->second(v.begin().value(), step(pointer, kind), out);
+    ::close(fd);
+    return h;
 }
 
 const char *const kTopKeys[] = {"format", "version", "name", "model", "params", "policies", "seeds", "episodes"};
+
+}  // namespace
+
+const json &Spec::root() const { return doc->root(); }
+
+namespace {
 
 std::uint64_t fnv1a(std::uint64_t h, const std::string &bytes) {
     for (unsigned char c : bytes) {
@@ -188,19 +80,13 @@ std::uint64_t fnv1a(std::uint64_t h, const std::string &bytes) {
 
 }  // namespace
 
-std::map<std::string, PolicyParser> &policy_kinds() {
-    static std::map<std::string, PolicyParser> kinds = {
-        {"threshold", parse_threshold},
-        {"file", parse_file},
-        {"learn", parse_learn},
-    };
-    return kinds;
-}
-
 Spec load_spec(const std::string &path, bool validate) {
-    bool ok = true;
-    std::string text = read_file(path, &ok);
-    if (!ok) throw SpecError(path + ": cannot read the sweep file");
+    std::string text;
+    try {
+        text = rover::util::read_json_file(path, kMaxSpecBytes, "the sweep file");
+    } catch (const rover::util::JsonError &e) {
+        throw SpecError(e.what());
+    }
     std::string base = fs::path(path).parent_path().string();
     return parse_spec(text, path, base, validate);
 }
@@ -214,16 +100,20 @@ Spec parse_spec(const std::string &text, const std::string &source, const std::s
     struct Reset {
         ~Reset() { g_source = nullptr; }
     } reset;
+    // The one reader of the project (depth, duplicate keys, size and shape
+    // limits), so that a hostile file costs no more here than anywhere else.
     try {
-        spec.doc = json::parse(text);
-    } catch (const json::parse_error &e) {
-        std::string what = e.what();
-        // "[json.exception.parse_error.101] parse error at line 2, column 3: ..." -> from "line".
+        spec.doc = std::make_shared<rover::util::JsonDocument<json>>(
+            rover::util::read_json<json>(text, source, kMaxSpecBytes));
+    } catch (const rover::util::JsonError &e) {
+        if (e.problem != rover::util::JsonProblem::invalid) throw SpecError(e.what());
+        // "parse error at line 2, column 3: ..." -> from "line".
+        const std::string &what = e.detail;
         auto at = what.find("at line");
         throw SpecError(source + ": not valid JSON at byte " + std::to_string(e.byte) +
                         (at == std::string::npos ? ": " + what : " (" + what.substr(at + 3) + ")"));
     }
-    const json &d = spec.doc;
+    const json &d = spec.root();
     if (!d.is_object()) fail(source, "", "expected a JSON object, got " + type_name(d));
     for (auto it = d.begin(); it != d.end(); ++it) {
         if (std::find(std::begin(kTopKeys), std::end(kTopKeys), it.key()) == std::end(kTopKeys)) {
@@ -264,11 +154,11 @@ Spec parse_spec(const std::string &text, const std::string &source, const std::s
             if (!it->is_array() || it->empty()) fail(source, ptr, "expected a non-empty list of values");
             Param param;
             param.name = it.key();
+            std::map<double, std::size_t> first;  // value -> its first index (0 and -0 are one value)
             for (std::size_t i = 0; i < it->size(); ++i) {
                 double v = get_real((*it)[i], step(ptr, i), "parameter value");
-                for (std::size_t j = 0; j < param.values.size(); ++j) {
-                    if (param.values[j] == v) fail(source, step(ptr, i), "value repeats " + step(ptr, j));
-                }
+                auto [at, fresh] = first.emplace(v == 0 ? 0.0 : v, i);
+                if (!fresh) fail(source, step(ptr, i), "value repeats " + step(ptr, at->second));
                 param.values.push_back(v);
                 param.given.push_back((*it)[i]);
             }
@@ -282,18 +172,18 @@ Spec parse_spec(const std::string &text, const std::string &source, const std::s
     for (std::size_t i = 0; i < pol.size(); ++i) {
         PolicySpec ps;
         parse_policy(pol[i], step("/policies", i), ps);
-        if (ps.kind == "file") ps.path = resolve(base_dir, ps.path);
+        resolve_paths(ps, base_dir);
         spec.policies.push_back(std::move(ps));
     }
 
     if (!d.contains("seeds")) fail(source, "/seeds", "\"seeds\" is missing");
     const json &seeds = d["seeds"];
     if (!seeds.is_array() || seeds.empty()) fail(source, "/seeds", "expected a non-empty list of seeds");
+    std::map<std::uint64_t, std::size_t> first_seed;
     for (std::size_t i = 0; i < seeds.size(); ++i) {
         std::uint64_t s = get_uint(seeds[i], step("/seeds", i), 0, UINT64_MAX, "a seed");
-        for (std::size_t j = 0; j < spec.seeds.size(); ++j) {
-            if (spec.seeds[j] == s) fail(source, step("/seeds", i), "seed repeats " + step("/seeds", j));
-        }
+        auto [at, fresh] = first_seed.emplace(s, i);
+        if (!fresh) fail(source, step("/seeds", i), "seed repeats " + step("/seeds", at->second));
         spec.seeds.push_back(s);
     }
 
@@ -336,34 +226,7 @@ Spec parse_spec(const std::string &text, const std::string &source, const std::s
             }
         }
         for (std::size_t i = 0; i < spec.policies.size(); ++i) {
-            const PolicySpec &ps = spec.policies[i];
-            const std::string ptr = step("/policies", i);
-            if (ps.kind == "file") {
-                rover_policy *p = nullptr;
-                rover_load_report report = ROVER_LOAD_REPORT_INIT;
-                if (rover_policy_load_ext(&p, base.get(), ps.path.c_str(), ROVER_LOAD_ALLOW_MODEL_MISMATCH, &report) !=
-                    ROVER_OK) {
-                    fail(source, ptr, rover_last_error());
-                }
-                rover_policy_destroy(p);
-            } else if (ps.kind == "learn") {
-                rover_learner_options o = ROVER_LEARNER_OPTIONS_INIT;
-                o.alpha = ps.learn.alpha;
-                o.epsilon = ps.learn.epsilon;
-                o.initial_q = ps.learn.initial_q;
-                rover_abstraction *a = nullptr;
-                if (rover_abstraction_create(&a, base.get(), ps.learn.time_bins, ps.learn.battery_bins,
-                                             ps.learn.storage_bins, ps.learn.difficulty_bins) != ROVER_OK) {
-                    fail(source, step(ptr, "learn"), rover_last_error());
-                }
-                o.abstraction = a;
-                rover_learner *l = nullptr;
-                int rc = rover_learner_create_ext(&l, base.get(), &o);
-                std::string msg = rc == ROVER_OK ? "" : rover_last_error();
-                rover_learner_destroy(l);
-                rover_abstraction_destroy(a);
-                if (rc != ROVER_OK) fail(source, step(ptr, "learn"), msg);
-            }
+            validate_policy(spec.policies[i], base.get(), source, step("/policies", i));
         }
     }
     return spec;
@@ -396,7 +259,15 @@ Cell Spec::cell(std::uint64_t index) const {
 
 double Spec::cost(const Cell &c) const {
     const PolicySpec &p = policies[c.policy];
-    return static_cast<double>(episodes) + (p.kind == "learn" ? static_cast<double>(p.learn.episodes) : 0.0);
+    double cost = static_cast<double>(episodes);
+    if (p.kind == "learn") {
+        cost += static_cast<double>(p.learn.episodes);
+        if (!p.learn.warm_start_policy.empty()) cost += static_cast<double>(p.learn.warm_start_episodes);
+        if (p.learn.shaping_solver) cost += kSolveCost;
+    } else if (p.kind == "solve") {
+        cost += kSolveCost;
+    }
+    return cost;
 }
 
 json Spec::cell_identity(const Cell &c) const {
@@ -414,16 +285,15 @@ json Spec::cell_identity(const Cell &c) const {
 
 std::string spec_hash(const Spec &spec) {
     std::uint64_t h = 14695981039346656037ull;
-    h = fnv1a(h, spec.doc.dump());
+    h = fnv1a(h, spec.root().dump());
     std::vector<std::string> files;
     if (!spec.model_path.empty()) files.push_back(spec.model_path);
     for (const PolicySpec &p : spec.policies) {
         if (p.kind == "file") files.push_back(p.path);
     }
     for (const std::string &f : files) {
-        bool ok = true;
-        std::string bytes = read_file(f, &ok);
-        h = fnv1a(h, std::string(1, '\0') + f + std::string(1, '\0') + (ok ? bytes : std::string("<unreadable>")));
+        h = fnv1a(h, std::string(1, '\0') + f + std::string(1, '\0'));
+        h = hash_file(h, f);
     }
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016" PRIx64, h);

@@ -21,6 +21,17 @@ namespace rover_sweep {
 
 using json = nlohmann::ordered_json;
 
+}  // namespace rover_sweep
+
+namespace rover::util {
+template <class Json>
+class JsonDocument;
+}  // namespace rover::util
+
+namespace rover_sweep {
+
+using JsonDoc = rover::util::JsonDocument<json>;
+
 // A sweep file that cannot be used: the message names the file and the
 // position (a parse byte offset, or a JSON pointer such as
 // /params/battery_capacity/2).
@@ -40,25 +51,48 @@ struct Param {
     std::vector<json> given;  // the values as written, echoed in results
 };
 
-// The learner of a {"learn": {...}} policy.
+// The learner of a {"learn": {...}} policy: the settings of `rover-mdp
+// learn` (docs/cli.md), with the same defaults.
 struct LearnSpec {
     std::uint64_t episodes = 0;
+    int algorithm = 0;  // a rover_learner_algorithm (0: the paper's mc)
+    int actions = 0;    // a rover_action_set (0: macro)
     double alpha = 0.01;
     double epsilon = 0.3;
     double initial_q = 0.0;
+    double lambda = 0.8;  // sarsa only
+    bool lambda_given = false;
     std::uint32_t time_bins = 6;
     std::uint32_t battery_bins = 1;
     std::uint32_t storage_bins = 1;
     std::uint32_t difficulty_bins = 1;
+    std::string warm_start;          // a macro learner file, for a primitive learner
+    std::string warm_start_policy;   // "threshold:K" or a policy file ("" = none)
+    std::uint64_t warm_start_episodes = 100000;
+    std::uint64_t warm_start_seed = 0;
+    bool warm_start_seed_given = false;  // else the learning seed + 1, as `learn`
+    std::string potential;           // a solver-policy file ("" = none)
+    bool shaping_solver = false;     // "shaping": "solver"
+    double shaping_time_step = 0.03125, shaping_battery_step = 0.1;
+};
+
+// The solver of a {"solve": {...}} policy: the options of `rover-mdp solve`.
+struct SolveSpec {
+    int actions = 1;  // a rover_solver_actions (1: primitive, the solver's default)
+    double time_step = 0.03125;
+    double battery_step = 0.1;
+    std::uint32_t belief_runs = 6;
+    std::uint64_t memory_limit_mb = 2000;
 };
 
 struct PolicySpec {
-    std::string kind;  // "threshold", "file", "learn" (the registry's names)
+    std::string kind;  // "threshold", "file", "learn", "solve" (the registry's names)
     json given;        // as written in the sweep file, echoed in results
     std::string label; // one-line text for summary.csv
     int threshold = 0;
     std::string path;  // "file": resolved against the sweep file's folder
     LearnSpec learn;
+    SolveSpec solve;
 };
 
 // One cell of the grid.
@@ -71,11 +105,24 @@ struct Cell {
     std::vector<std::size_t> value_index;  // per parameter, index in Param::values
 };
 
+// The largest sweep file read (a sweep file of a million parameter values
+// is about 10 MB); a larger one, or a device such as /dev/zero, is refused
+// after this many bytes.
+inline constexpr std::size_t kMaxSpecBytes = 16u * 1024u * 1024u;
+
+// What a solve (of a solve policy, or a learner's shaping) counts for in the
+// order of the cells: about the time of that many episodes at the solver's
+// default grid.
+inline constexpr double kSolveCost = 1e7;
+
 struct Spec {
     std::string source;        // the file name, for messages
     std::string base_dir;      // folder that relative paths are resolved from
     std::string text;          // the file's bytes
-    json doc;                  // the parsed file
+    // The parsed file, freed without recursion or allocation (the reader's
+    // document); shared so that a Spec copies cheaply.
+    std::shared_ptr<const JsonDoc> doc;
+    const json &root() const;
     std::string name;
     std::string model_path;    // optional base parameter file ("" = defaults)
     std::vector<Param> params;
@@ -88,7 +135,8 @@ struct Spec {
     // Mixed radix: index = (combo * policies + policy) * seeds + seed_index,
     // combo = digits of the parameters in file order, the last one fastest.
     Cell cell(std::uint64_t index) const;
-    // Estimated relative cost (episodes simulated), to start the longest first.
+    // Estimated relative cost (episodes simulated), to start the longest
+    // first; a solve counts as kSolveCost episodes.
     double cost(const Cell &c) const;
     // What identifies a cell's result: everything in its line but the timing.
     json cell_identity(const Cell &c) const;
@@ -100,8 +148,8 @@ struct Spec {
 Spec load_spec(const std::string &path, bool validate = true);
 Spec parse_spec(const std::string &text, const std::string &source, const std::string &base_dir, bool validate);
 
-// Policy kinds of the object form {"<kind>": ...}: a parser per kind. A kind
-// added later (such as "solve") registers itself here.
+// Policy kinds of the object form {"<kind>": ...}: a parser per kind
+// (kinds.cpp; its runner is make_policy() there).
 using PolicyParser = std::function<void(const json &value, const std::string &pointer, PolicySpec &out)>;
 std::map<std::string, PolicyParser> &policy_kinds();
 
@@ -131,8 +179,10 @@ std::uint64_t learn_seed(std::uint64_t s);
 
 // Appends whole lines to a file: one write() of the line and its newline
 // with O_APPEND, then fsync, so that a kill leaves either the line or
-// nothing (or, after a crash of the machine, at worst a torn last line,
-// removed on the next open).
+// nothing (or, after a crash of the machine or a full disk, at worst a torn
+// last line, removed on the next open). The file is opened without
+// following a symlink and refused unless it is a regular file (a FIFO is
+// never waited on).
 class Appender {
 public:
     explicit Appender(const std::string &path);
@@ -164,6 +214,12 @@ private:
     int fd_ = -1;
 };
 
+// The cells done: sorted, each once (8 bytes per done cell).
+using DoneSet = std::vector<std::uint64_t>;
+
+// The longest results line read (a line is about 300 bytes).
+inline constexpr std::size_t kMaxLineBytes = 1u << 20;
+
 struct Status {
     std::uint64_t done = 0;
     std::uint64_t total = 0;
@@ -184,14 +240,15 @@ public:
     // (skipping cells already there), and with force drops lines that are
     // not cells of the new spec (kept in DIR/results.stale.jsonl).
     // Returns the indices of the cells already done.
-    std::set<std::uint64_t> prepare(const Spec &spec, bool force);
+    DoneSet prepare(const Spec &spec, bool force);
 
     // Done/total from DIR alone (results.jsonl and parts, read-only).
     Status status() const;
 
     // DIR/summary.csv from results.jsonl: one row per parameter combination
     // and policy, over the seeds done: mean of the seed means, their sd and
-    // a 95% Student t interval of that mean. Written atomically.
+    // a 95% Student t interval of that mean; for a solve policy the bracket
+    // (upper, lower). Replaced atomically.
     void write_summary(const Spec &spec) const;
 
     std::vector<std::string> part_files() const;
@@ -200,17 +257,44 @@ private:
     std::string dir_;
 };
 
-// The cells not in `done`, largest estimated cost first (ties by index).
-std::vector<std::uint64_t> pending_cells(const Spec &spec, const std::set<std::uint64_t> &done);
+// The pending cells in their running order, largest estimated cost first
+// (ties in index order), without a list of them: position k is mapped to
+// its cell in O(log done). Memory: the done set, and a few words per policy.
+class PendingCells {
+public:
+    PendingCells(const Spec &spec, DoneSet done);
+    std::size_t size() const { return static_cast<std::size_t>(pending_); }
+    bool empty() const { return pending_ == 0; }
+    // The cell index at position k, 0 <= k < size().
+    std::uint64_t at(std::uint64_t k) const;
+    const DoneSet &done() const { return done_; }
 
-// Runs the pending cells on `workers` threads, each taking the next cell
+private:
+    struct Group {
+        std::vector<std::size_t> policies;  // equal cost, ascending
+        std::uint64_t cells = 0;            // in the whole grid
+        std::vector<std::uint64_t> done;    // positions in the group, sorted
+        std::uint64_t pending = 0;
+    };
+    std::uint64_t policy_count_ = 0, seed_count_ = 0;
+    std::vector<Group> groups_;
+    DoneSet done_;
+    std::uint64_t pending_ = 0;
+};
+
+PendingCells pending_cells(const Spec &spec, const DoneSet &done);
+
+// Runs the pending cells on `workers` threads, each taking the next position
 // from a shared counter and appending its line to `out`. `progress` (may be
 // empty) is called after each cell with the count finished in this run.
-void run_local(const Spec &spec, const std::vector<std::uint64_t> &pending, unsigned workers, Appender &out,
+void run_local(const Spec &spec, const PendingCells &pending, unsigned workers, Appender &out,
                const std::function<void(std::uint64_t)> &progress);
 
-// Reads the complete lines of a results file; with repair, a torn last line
-// (no newline, or not JSON) is truncated away. Other bad lines are an error.
-std::vector<json> read_lines(const std::string &path, bool repair);
+// Calls fn for each complete line of a results file, streamed (one line in
+// memory at a time), with its line number; with repair, a torn last line
+// (no newline, or not JSON) is truncated away. Another bad line (not JSON,
+// over kMaxLineBytes or the reader's limits) is an error. A file that is
+// missing has no lines; a symlink, FIFO or device is refused.
+void scan_lines(const std::string &path, bool repair, const std::function<void(json &line, std::size_t no)> &fn);
 
 }  // namespace rover_sweep

@@ -6,7 +6,7 @@
 # test (label "hardening"); the threaded stress test (label "threads").
 #
 # With ROVER_BUILD_FUZZERS=ON (clang only): the libFuzzer targets fuzz_params,
-# fuzz_files and fuzz_api, linked against a copy of the core compiled with
+# fuzz_files, fuzz_api and fuzz_sweep (the sweep file reader of src/sweep), linked against a copy of the core compiled with
 # -fsanitize=fuzzer-no-link,address,undefined so that libFuzzer sees the
 # library's coverage. Run them with scripts/fuzz.sh.
 
@@ -21,6 +21,17 @@ foreach(t IN LISTS ROVER_FUZZ_TARGETS)
                    ${ROVER_FUZZ_DIR}/regressions/${t})
   set_tests_properties(fuzz_replay_${t} PROPERTIES LABELS "fuzz-replay" TIMEOUT 600)
 endforeach()
+
+# The sweep file reader (src/sweep, a client of the C API linked into the
+# command and the MPI runner): its replay driver, when the command is built.
+if(TARGET rover-sweep)
+  add_executable(replay_sweep fuzz_sweep.cpp replay_main.c)
+  target_link_libraries(replay_sweep PRIVATE rover-sweep)
+  add_test(NAME fuzz_replay_sweep
+           COMMAND replay_sweep -q ${ROVER_FUZZ_DIR}/seeds/sweep ${ROVER_FUZZ_DIR}/corpus/sweep
+                   ${ROVER_FUZZ_DIR}/regressions/sweep)
+  set_tests_properties(fuzz_replay_sweep PROPERTIES LABELS "fuzz-replay" TIMEOUT 600)
+endif()
 
 # Writes the seed corpora with the library itself (scripts/fuzz.sh --seed).
 add_executable(make_fuzz_seeds make_seeds.c)
@@ -70,4 +81,23 @@ if(ROVER_BUILD_FUZZERS)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,${ROVER_FUZZ_SANITIZERS})
     set_target_properties(fuzz_${t} PROPERTIES LINKER_LANGUAGE CXX)
   endforeach()
+
+  # The sweep file reader: its sources compiled here with the fuzzer's
+  # instrumentation, against the instrumented core (the fuzz build has no
+  # command, so no rover-sweep library).
+  find_package(nlohmann_json REQUIRED)
+  set(_sweep_dir ${PROJECT_SOURCE_DIR}/src/sweep)
+  add_executable(fuzz_sweep fuzz_sweep.cpp ${_sweep_dir}/spec.cpp ${_sweep_dir}/kinds.cpp ${_sweep_dir}/run.cpp
+                            ${_sweep_dir}/folder.cpp ${_sweep_dir}/order.cpp)
+  target_include_directories(fuzz_sweep PRIVATE ${_sweep_dir})
+  target_link_libraries(fuzz_sweep PRIVATE rover_fuzz_core nlohmann_json::nlohmann_json Threads::Threads)
+  target_compile_options(fuzz_sweep PRIVATE ${_fuzz_flags} -fsanitize=fuzzer)
+  target_link_options(fuzz_sweep PRIVATE -fsanitize=fuzzer,${ROVER_FUZZ_SANITIZERS})
+  # The replay driver of the fuzz build, as for the other targets.
+  if(NOT TARGET replay_sweep)
+    add_executable(replay_sweep fuzz_sweep.cpp replay_main.c ${_sweep_dir}/spec.cpp ${_sweep_dir}/kinds.cpp
+                                ${_sweep_dir}/run.cpp ${_sweep_dir}/folder.cpp ${_sweep_dir}/order.cpp)
+    target_include_directories(replay_sweep PRIVATE ${_sweep_dir})
+    target_link_libraries(replay_sweep PRIVATE rover_fuzz_core nlohmann_json::nlohmann_json Threads::Threads)
+  endif()
 endif()

@@ -11,7 +11,7 @@ if(TARGET rover-mdp-sweep-mpi)
   set(_sweep_mpiexec ${MPIEXEC_EXECUTABLE})
 endif()
 
-set(_sweep_groups run errors kill)
+set(_sweep_groups run errors kill harden)
 if(TARGET rover-mdp-sweep-mpi)
   list(APPEND _sweep_groups mpi)
 endif()

@@ -2,22 +2,29 @@
 """Tests of `rover-mdp sweep` and rover-mdp-sweep-mpi (docs/sweep.md).
 
 Usage: test_sweep.py ROVER_MDP SWEEP_MPI_OR_EMPTY MPIEXEC_OR_EMPTY WORKDIR GROUP
-Groups: run (results, summary, status, resume, threads), errors (bad sweep
-files refused with their position), kill (SIGKILL and resume, torn line,
+Groups: run (results, summary, status, resume, threads; the learners grid
+of examples/sweeps with the solver's bracket), errors (bad sweep files
+refused with their position), kill (SIGKILL and resume, torn line,
 interrupted merge), mpi (mpirun -n 2 equals one process; kill a rank and
-resume).
+resume), harden (hostile sweep files and result folders: deep nesting,
+duplicate keys, /dev/zero, 10^9 cells, symlinks and FIFOs planted in DIR, a
+full file system).
 """
 import csv
 import json
 import os
 import shutil
 import signal
+import stat
 import subprocess
 import sys
+import tempfile
 import time
 
 CLI, MPI, MPIEXEC, WORK, GROUP = sys.argv[1:6]
 TIMING = {"seconds"}
+EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "sweeps")
+ALGORITHMS = ["mc", "mc-every", "q", "sarsa", "hierarchical"]
 
 failures = []
 
@@ -142,14 +149,88 @@ def group_run():
     check(os.path.exists(os.path.join(d1, "results.stale.jsonl")), "old lines kept in results.stale.jsonl")
     check(all(json.loads(x)["episodes"] == 300 for x in lines_of(d1)), "only new cells in results.jsonl")
 
+    group_learners_grid()
+
     # --plot writes one PNG per swept parameter.
     env = dict(os.environ, ROVER_MDP_SWEEP_PLOT=os.path.join(os.path.dirname(__file__), "..", "..", "scripts",
                                                              "sweep_plot.py"))
     r = run([CLI, "sweep", "--plot", d2], ok=False, env=env)
     check(r.returncode == 0, f"--plot: {r.stderr}")
+    check("plot-battery_capacity.png (held fixed: day_length = 10)" in r.stdout
+          and "plot-day_length.png (held fixed: battery_capacity = 10)" in r.stdout,
+          f"each plot names the values held fixed: {r.stdout!r}")
     for p in ("battery_capacity", "day_length"):
         png = os.path.join(d2, f"plot-{p}.png")
         check(os.path.exists(png) and open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n", f"{png} is a PNG")
+
+
+def check_bracket(lines):
+    """Solve cells carry the solver's bracket; the others do not."""
+    solves = [x for x in lines if isinstance(x["policy"], dict) and "solve" in x["policy"]]
+    check(solves, "the grid has solve cells")
+    for x in solves:
+        check("upper" in x and "lower" in x, f"solve cell {x['cell']} has upper and lower")
+        check(x["lower"] == x["mean"], f"solve cell {x['cell']}: lower is the evaluated mean")
+        # The upper bound is certified: the policy's mean exceeds it only by noise.
+        check(x["upper"] >= x["mean"] - 5 * x["se"], f"solve cell {x['cell']}: upper {x['upper']} >= lower {x['mean']}")
+    for x in lines:
+        if x not in solves:
+            check("upper" not in x and "lower" not in x, f"cell {x['cell']} (not a solve) has no bracket")
+    # Every seed of one combination has the same upper bound (it does not depend on the seed).
+    by_combo = {}
+    for x in solves:
+        by_combo.setdefault(json.dumps(x["params"], sort_keys=True), set()).add(x["upper"])
+    check(all(len(v) == 1 for v in by_combo.values()), f"one upper bound per combination: {by_combo}")
+
+
+def group_learners_grid():
+    """examples/sweeps/learners-smoke.json: 5 learners x 2 action sets and a solve, 2 combos, 2 seeds."""
+    spec = os.path.join(EXAMPLES, "learners-smoke.json")
+    d = fresh("learners")
+    r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "2"])
+    check("44/44 cells done (44 this run)" in r.stdout, f"learners grid: {r.stdout!r}")
+    lines = [json.loads(x) for x in lines_of(d)]
+    seen = {(x["policy"]["learn"]["algorithm"], x["policy"]["learn"]["actions"]) for x in lines
+            if "learn" in x["policy"]}
+    check(seen == {(a, s) for a in ALGORITHMS for s in ("macro", "primitive")}, f"every learner x action set: {seen}")
+    check_bracket(lines)
+    # A learned cell equals `rover-mdp learn` + `evaluate` with the same settings and seeds.
+    q = [x for x in lines if x["policy"] == {"learn": {"episodes": 3000, "algorithm": "q", "actions": "primitive"}}
+         and x["params"] == {"battery_capacity": 10} and x["seed"] == 1][0]
+    params = os.path.join(WORK, "learners-p.json")
+    with open(params, "w") as f:
+        json.dump({"format": "rover-mdp/params", "version": 1, "battery_capacity": 10}, f)
+    learner = os.path.join(WORK, "learners-q.json")
+    run([CLI, "learn", "--params", params, "--algorithm", "q", "--actions", "primitive", "--episodes", "3000",
+         "--seed", str(q["learn_seed"]), "--out", learner])
+    ev = json.loads(run([CLI, "evaluate", "--params", params, "--policy", learner, "--episodes", "500", "--seed", "1",
+                         "--format", "json"]).stdout)
+    mean = ev["mean"] if "mean" in ev else ev["summary"]["mean"]
+    check(mean == q["mean"], f"q primitive cell {q['mean']} equals learn + evaluate {mean}")
+    with open(os.path.join(d, "summary.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    check(len(rows) == 22, f"22 summary rows, got {len(rows)}")
+    for row in rows:
+        solve = row["policy"].startswith("solve:")
+        check(bool(row["upper"]) == solve and bool(row["lower"]) == solve, f"bracket columns only for solve: {row}")
+        if solve:
+            check(row["lower"] == row["mean"] and float(row["upper"]) > float(row["mean"]) - 5,
+                  f"summary bracket: {row}")
+    # The planned size (docs/sweep.md): its shape, and its settings run at a
+    # tiny size (the same policies with 10 episodes, coarse solver grids).
+    with open(os.path.join(EXAMPLES, "learners.json")) as f:
+        plan = json.load(f)
+    learn = [p["learn"] for p in plan["policies"] if "learn" in p]
+    check(len(learn) == 40 and len({(p["algorithm"], p["actions"], p["abstraction"]) for p in learn}) == 40,
+          "the planned grid has 5 learners x 2 action sets x 4 abstractions")
+    check(all(p["episodes"] == 10 ** 7 for p in learn) and len(plan["seeds"]) == 10 and plan["episodes"] == 10 ** 5,
+          "the planned grid: 10^7 learning episodes, 10 seeds, 10^5 evaluation episodes")
+    tiny = dict(plan, seeds=[1], episodes=10, policies=[
+        {"learn": dict(p["learn"], episodes=10)} if "learn" in p else
+        {"solve": dict(p["solve"], time_step=0.1, battery_step=0.5)} for p in plan["policies"]])
+    d2 = fresh("learners-plan-tiny")
+    r = run([CLI, "sweep", write_spec(os.path.join(WORK, "plan-tiny.json"), tiny), "--out", d2, "--cells-at-once", "2"])
+    check("42/42 cells done" in r.stdout, f"the planned grid's settings run: {r.stdout!r}")
 
 
 BAD = [
@@ -161,7 +242,27 @@ BAD = [
     (dict(SMALL, params={"battery_capacity": [10, "ten"]}), "at /params/battery_capacity/1"),
     (dict(SMALL, params={"no_such": [1]}), "at /params/no_such: unknown model parameter"),
     (dict(SMALL, params={"battery_capacity": [10, 10]}), "at /params/battery_capacity/1: value repeats"),
-    (dict(SMALL, policies=["threshold:3", {"solve": {}}]), "at /policies/1/solve: unknown policy kind 'solve'"),
+    (dict(SMALL, policies=["threshold:3", {"plan": {}}]),
+     "at /policies/1/plan: unknown policy kind 'plan' (known: file, learn, solve, threshold)"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "algorithm": "dqn"}}]), "at /policies/0/learn/algorithm"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "actions": "both"}}]), "at /policies/0/learn/actions"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "lambda": 0.5}}]),
+     "at /policies/0/learn/lambda: \"lambda\" is the trace decay of \"algorithm\": \"sarsa\" only"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "abstraction": "time=3", "time_bins": 4}}]),
+     "at /policies/0/learn/time_bins"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "abstraction": "time=3,colour=2"}}]),
+     "at /policies/0/learn/abstraction: unknown key 'colour'"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "warm_start": "x.json"}}]), "at /policies/0/learn/warm_start"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "warm_start_policy": "threshold:3", "actions": "primitive",
+                                      "warm_start": "x.json"}}]), "at /policies/0/learn/warm_start"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "warm_start_episodes": 5}}]),
+     "at /policies/0/learn/warm_start_episodes"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "potential": "no-such.pol"}}]), "at /policies/0/learn"),
+    (dict(SMALL, policies=[{"learn": {"episodes": 10, "shaping": "oracle"}}]), "at /policies/0/learn/shaping"),
+    (dict(SMALL, policies=[{"solve": {"time_step": -1}}]), "at /policies/0/solve/time_step"),
+    (dict(SMALL, policies=[{"solve": {"actions": "macro", "step": 1}}]),
+     "at /policies/0/solve/step: unknown solver setting"),
+    (dict(SMALL, policies=[{"solve": {"time_step": 1e-7, "memory_limit": 1}}]), "at /policies/0/solve"),
     (dict(SMALL, policies=["threshold:11"]), "at /policies/0"),
     (dict(SMALL, policies=[{"learn": {"episodes": 10, "alpha": 2}}]), "at /policies/0/learn"),
     (dict(SMALL, policies=[{"learn": {"episode": 10}}]), "at /policies/0/learn/episode: unknown learner setting"),
@@ -195,8 +296,10 @@ def group_errors():
 
 
 # Slow enough to be killed in the middle: 24 learned cells.
-SLOW = dict(SMALL, policies=[{"learn": {"episodes": 300000}}, "threshold:4"], seeds=[1, 2, 3],
-            episodes=2000)
+SLOW = dict(SMALL, policies=[{"learn": {"episodes": 300000}}, "threshold:4",
+                             {"learn": {"episodes": 100000, "algorithm": "q", "actions": "primitive"}},
+                             {"solve": {"actions": "macro", "time_step": 0.1, "battery_step": 0.25}}],
+            seeds=[1, 2, 3], episodes=2000)
 
 
 def wait_lines(path, n, proc, limit=300):
@@ -263,6 +366,157 @@ def group_kill():
     check(not [n for n in os.listdir(d3) if n.startswith("results.rank-")], "parts removed after the merge")
 
 
+def help_texts():
+    out = [run([CLI, "sweep", "--help"]).stdout]
+    if MPI:
+        out.append(run([MPI, "--help"]).stdout)
+    return out
+
+
+def peak_rss_kb(pid):
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
+
+
+def group_harden():
+    os.makedirs(WORK, exist_ok=True)
+    runners = [("sweep", lambda spec, d: [CLI, "sweep", spec, "--out", d])]
+    if MPI:
+        runners.append(("mpi", lambda spec, d: [MPIEXEC, "-n", "1", MPI, spec, "--out", d]))
+
+    # Deep nesting: refused by the one reader (depth 32) before any tree is
+    # built, by both runners (it was a stack overflow: 10^6 levels for sweep,
+    # 10^5 for the MPI runner).
+    for levels in (10 ** 5, 10 ** 6):
+        path = os.path.join(WORK, f"deep-{levels}.json")
+        with open(path, "w") as f:
+            f.write('{"format": "rover-mdp/sweep", "version": 1, "policies": ' + "[" * levels + "]" * levels + "}")
+        for name, cmd in runners:
+            r = run(cmd(path, fresh(f"deep-{name}")), ok=False)
+            check(r.returncode == 1 and "nesting deeper than 32 levels" in r.stderr,
+                  f"{name}: {levels} levels refused with the depth limit: {r.returncode} {r.stderr[-300:]!r}")
+
+    # Duplicate keys: refused like every other reader.
+    path = os.path.join(WORK, "dup.json")
+    with open(path, "w") as f:
+        f.write('{"format": "rover-mdp/sweep", "version": 1, "policies": ["threshold:3"], "seeds": [1],'
+                ' "episodes": 10, "episodes": 20}')
+    for name, cmd in runners:
+        r = run(cmd(path, fresh(f"dup-{name}")), ok=False)
+        check(r.returncode == 1 and 'duplicate key "episodes"' in r.stderr, f"{name}: duplicate key: {r.stderr!r}")
+
+    # /dev/zero: refused at the size limit, at once and without growing.
+    t0 = time.time()
+    p = subprocess.Popen([CLI, "sweep", "/dev/zero", "--out", fresh("zero")], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    peak = 0
+    while p.poll() is None and time.time() - t0 < 60:
+        peak = max(peak, peak_rss_kb(p.pid))
+        time.sleep(0.01)
+    if p.poll() is None:
+        p.kill()
+    err = p.communicate()[1]
+    check(p.returncode == 1 and "larger than the limit of 16777216 bytes" in err, f"/dev/zero refused: {err!r}")
+    check(time.time() - t0 < 30, f"/dev/zero refused fast: {time.time() - t0:.1f} s")
+    check(peak < 200 * 1024, f"/dev/zero: peak RSS {peak} kB under 200 MB")
+
+    # A missing sweep file gives the OS reason.
+    r = run([CLI, "sweep", os.path.join(WORK, "no-such.json"), "--out", fresh("missing")], ok=False)
+    check(r.returncode == 1 and "No such file or directory" in r.stderr, f"missing file: {r.stderr!r}")
+
+    # 10^9 cells: the first cell runs at once, in memory proportional to the
+    # work in flight (a pending list was 16 bytes per cell: 16 GB).
+    big = {"format": "rover-mdp/sweep", "version": 1, "policies": ["threshold:3"] * 10000,
+           "seeds": list(range(100000)), "episodes": 1}
+    spec = write_spec(os.path.join(WORK, "big.json"), big)
+    d = fresh("big")
+    p = subprocess.Popen([CLI, "sweep", spec, "--out", d, "--cells-at-once", "1"], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE)
+    res = os.path.join(d, "results.jsonl")
+    started = wait_lines(res, 5, p, limit=120)
+    peak = peak_rss_kb(p.pid)
+    p.kill()
+    p.wait()
+    check(started, "a sweep of 10^9 cells starts running cells")
+    check(0 < peak < 300 * 1024, f"10^9 cells: peak RSS {peak} kB under 300 MB")
+    r = run([CLI, "sweep", "--status", d])
+    check(r.stdout.strip().endswith("/1000000000 cells done"), f"--status of 10^9 cells: {r.stdout!r}")
+
+    # Files planted in DIR: symlinks are never followed, FIFOs never waited on.
+    spec = write_spec(os.path.join(WORK, "small.json"), dict(SMALL, policies=["threshold:3"], seeds=[1]))
+    victim = os.path.join(WORK, "victim.txt")
+    for planted in ("summary.csv.tmp", "summary.csv", "spec.json.tmp", "sweep.json"):
+        with open(victim, "w") as f:
+            f.write("precious\n")
+        d = fresh("plant")
+        os.makedirs(d)
+        os.symlink(victim, os.path.join(d, planted))
+        r = run([CLI, "sweep", spec, "--out", d], ok=False)
+        with open(victim) as f:
+            check(f.read() == "precious\n", f"a symlink at {planted}: its target is not written ({r.stderr!r})")
+        if planted.endswith(".tmp") or planted == "summary.csv":
+            check(r.returncode == 0, f"a symlink at {planted} does not stop the sweep: {r.stderr!r}")
+            out = os.path.join(d, planted[:-4] if planted.endswith(".tmp") else planted)
+            check(os.path.isfile(out) and not os.path.islink(out), f"{out} is a regular file")
+    for planted in ("results.jsonl", "sweep.lock", "results.rank-0.jsonl"):
+        with open(victim, "w") as f:
+            f.write("precious\n")
+        d = fresh("plant")
+        os.makedirs(d)
+        os.symlink(victim, os.path.join(d, planted))
+        r = run([CLI, "sweep", spec, "--out", d], ok=False)
+        with open(victim) as f:
+            check(f.read() == "precious\n", f"a symlink at {planted}: its target is not written")
+        check(r.returncode == 1 and "symlink" in r.stderr, f"a symlink at {planted} is refused: {r.stderr!r}")
+    for planted in ("results.jsonl", "summary.csv", "sweep.json", "spec.json", "sweep.lock", "results.rank-1.jsonl"):
+        d = fresh("fifo")
+        os.makedirs(d)
+        os.mkfifo(os.path.join(d, planted))
+        try:
+            r = subprocess.run([CLI, "sweep", spec, "--out", d], capture_output=True, text=True, timeout=60)
+            check(r.returncode == 1 and "FIFO" in r.stderr, f"a FIFO at {planted} is refused: {r.stderr!r}")
+        except subprocess.TimeoutExpired:
+            check(False, f"a FIFO at {planted}: the sweep waits on it")
+
+    # A full file system says so (not a stale errno after a short write).
+    mnt = tempfile.mkdtemp(prefix="sweep-full-", dir=WORK)
+    mounted = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", mnt],
+                                                    capture_output=True).returncode == 0
+    if not mounted:
+        print("full file system: skipped (mounting a small tmpfs needs root)")
+    else:
+        try:
+            many = dict(SMALL, params={}, policies=["threshold:%d" % k for k in range(11)],
+                        seeds=list(range(1, 201)), episodes=1)
+            spec = write_spec(os.path.join(WORK, "many.json"), many)
+            d = os.path.join(mnt, "out")
+            r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "1"], ok=False)
+            check(r.returncode == 1 and "No space left on device" in r.stderr
+                  and "Inappropriate ioctl" not in r.stderr, f"full disk: the real reason: {r.stderr!r}")
+            if MPI:
+                d = os.path.join(mnt, "out-mpi")
+                shutil.rmtree(os.path.join(mnt, "out"), ignore_errors=True)
+                r = run([MPIEXEC, "-n", "1", MPI, spec, "--out", d], ok=False)
+                check(r.returncode != 0 and "No space left on device" in r.stderr,
+                      f"MPI runner, full disk: the real reason: {r.stderr[-400:]!r}")
+        finally:
+            subprocess.run(["umount", mnt])
+            os.rmdir(mnt)
+
+    # Help and names.
+    for text in help_texts():
+        check("SPEC SPEC" not in text, f"help shows SPEC once: {text[:200]!r}")
+    check("--cells-at-once" in help_texts()[0], "sweep --help names --cells-at-once")
+    if MPI:
+        check("--threads-per-rank" in help_texts()[1], "rover-mdp-sweep-mpi --help names --threads-per-rank")
+
+
 def mpirun(n, *args):
     return [MPIEXEC, "-n", str(n), "--oversubscribe", *args]
 
@@ -277,6 +531,16 @@ def group_mpi():
     r = run(mpirun(2, MPI, spec, "--out", two))
     check("36/36 cells done (36 this run on 2 ranks)" in r.stdout, f"mpi run: {r.stdout!r}")
     check(lines_of(two) == want, "mpirun -n 2 gives the same lines as rover-mdp sweep")
+    r = run(mpirun(1, MPI, spec, "--out", fresh("mpi-one-rank")))
+    check("(36 this run on 1 rank)" in r.stdout, f"one rank is 'rank', not 'ranks': {r.stdout!r}")
+    # The learners grid with the solver's bracket: the same lines on 2 ranks.
+    learners = os.path.join(EXAMPLES, "learners-smoke.json")
+    one_l = fresh("mpi-learners-one")
+    run([CLI, "sweep", learners, "--out", one_l, "--cells-at-once", "2"])
+    two_l = fresh("mpi-learners-two")
+    run(mpirun(2, MPI, learners, "--out", two_l))
+    check(lines_of(two_l) == lines_of(one_l), "learners grid: mpirun -n 2 gives the same lines as rover-mdp sweep")
+    check_bracket([json.loads(x) for x in lines_of(two_l)])
     check(not [n for n in os.listdir(two) if n.startswith("results.rank-")], "parts merged")
     r = run([CLI, "sweep", "--status", two])
     check(r.stdout.strip() == "36/36 cells done", f"--status of an MPI folder: {r.stdout!r}")
@@ -325,7 +589,7 @@ def group_mpi():
     check(lines_of(d) == want, "MPI killed + resumed equals uninterrupted")
 
 
-{"run": group_run, "errors": group_errors, "kill": group_kill, "mpi": group_mpi}[GROUP]()
+{"run": group_run, "errors": group_errors, "kill": group_kill, "mpi": group_mpi, "harden": group_harden}[GROUP]()
 if failures:
     print(f"{len(failures)} failure(s)")
     sys.exit(1)
