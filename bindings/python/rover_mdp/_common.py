@@ -16,6 +16,7 @@ the evaluation finishes with the policy it started with.
 
 from __future__ import annotations
 
+import ctypes
 import operator
 import threading
 from ctypes import c_void_p
@@ -29,19 +30,78 @@ from .errors import ClosedError
 _U64 = 1 << 64
 _INT_MIN, _INT_MAX = -(1 << 31), (1 << 31) - 1
 
+# The C types an integer argument may cross the binding as, with their
+# ranges; ctypes would wrap a value outside them silently (2**32 + 1 -> 1
+# for a uint32_t, -1 -> 2**64 - 1 for a uint64_t).
+_C_INT_RANGES = {
+    "int": (_INT_MIN, _INT_MAX),
+    "uint32_t": (0, (1 << 32) - 1),
+    "uint64_t": (0, _U64 - 1),
+    "size_t": (0, (1 << (8 * ctypes.sizeof(ctypes.c_size_t))) - 1),
+}
+
+
+def _c_int(value: Any, what: str, ctype: str = "int") -> int:
+    """value as a Python int that fits the C type ``ctype``: the one checked
+    conversion of every integer that crosses the binding.
+
+    Python and NumPy integers (and IntEnum members) are accepted; a bool, a
+    float (even 2.0), a string or None is a TypeError, a value outside the C
+    type's range a ValueError naming the range."""
+    v = _index(value, what)
+    lo, hi = _C_INT_RANGES[ctype]
+    if not lo <= v <= hi:
+        raise ValueError(f"{what} = {v} is outside the range of its C type {ctype}, [{_range_text(lo)}, {_range_text(hi)}]")
+    return v
+
+
+def _index(value: Any, what: str) -> int:
+    """The type half of _c_int: a Python int from a Python or NumPy integer;
+    TypeError for a bool, a float or anything else."""
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{what} must be an integer, not a bool ({value!r})")
+    try:
+        return operator.index(value)
+    except TypeError:
+        raise TypeError(f"{what} must be an integer, got {type(value).__name__} {value!r}") from None
+
+
+def _range_text(v: int) -> str:
+    for bits in (64, 32, 31):
+        if v == (1 << bits) - 1:
+            return f"2**{bits} - 1"
+        if v == -(1 << bits):
+            return f"-2**{bits}"
+    return str(v)
+
 
 def _u64(value: Any, what: str = "seed") -> int:
-    v = operator.index(value)
-    if not 0 <= v < _U64:
-        raise ValueError(f"{what} = {v} is outside [0, 2**64 - 1]")
-    return v
+    return _c_int(value, what, "uint64_t")
 
 
 def _u32(value: Any, what: str) -> int:
-    v = operator.index(value)
-    if not 0 <= v < (1 << 32):
-        raise ValueError(f"{what} = {v} is outside [0, 2**32 - 1]")
-    return v
+    return _c_int(value, what, "uint32_t")
+
+
+def _size(value: Any, what: str) -> int:
+    return _c_int(value, what, "size_t")
+
+
+def _float(value: Any, what: str) -> float:
+    """value as a Python float for a C double; a bool, a string or None is a
+    TypeError (float() would take True as 1.0 and "1e3" as 1000.0)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{what} must be a number, got {type(value).__name__} {value!r}")
+    return float(value)
+
+
+def _of_type(obj: Any, cls: Any, what: str) -> Any:
+    """obj's library handle, after checking that obj is a cls: the one check
+    of every handle argument (a wrong object is a TypeError naming the
+    expected class, not an AttributeError from inside the binding)."""
+    if not isinstance(obj, cls):
+        raise TypeError(f"{what} must be a rover_mdp.{cls.__name__}, got {type(obj).__name__}")
+    return obj._handle()
 
 
 # --------------------------------------------------------------------------- arrays
@@ -129,11 +189,28 @@ class _Handle:
         except Exception:  # pragma: no cover - interpreter shutdown
             pass
 
+    # Copies: a Python-level copy of the object would share its handle, and
+    # the first close() would leave the other reading freed memory. So every
+    # handle-owning class either copies through the library or refuses:
+    # copy.copy, copy.deepcopy and pickle all end here unless the class
+    # defines __copy__ / __deepcopy__ (copies only) or __reduce__ (copies and
+    # pickle) itself. _copy_hint says what to do instead.
+    _copy_hint: ClassVar[str] = ""
+
+    def __reduce__(self) -> Any:
+        raise TypeError(_no_copy_message(self))
+
     def _closed_check_after_error(self, status: int) -> None:
         """Raise ClosedError when a hot-path call failed because the object is closed."""
         if self._h is None:
             raise ClosedError(None, f"this {type(self).__name__} is closed")
         _lib.fail(status)
+
+
+def _no_copy_message(obj: Any) -> str:
+    name = type(obj).__name__
+    hint = type(obj)._copy_hint
+    return f"a rover_mdp.{name} cannot be copied or pickled: it owns a library handle" + (f"; {hint}" if hint else "")
 
 
 class _Hold:
@@ -153,6 +230,8 @@ class _Hold:
                 if o is None:
                     handles.append(None)
                     continue
+                if not isinstance(o, _Handle):
+                    raise TypeError(f"expected a rover_mdp object with a library handle, got {type(o).__name__}")
                 if o._h is None:
                     raise ClosedError(None, f"this {type(o).__name__} is closed")
                 handles.append(o._h)

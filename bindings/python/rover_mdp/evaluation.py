@@ -34,7 +34,8 @@ class Summary:
         return cls(int(s.episodes), s.mean, s.sd, s.se, s.min, s.max)
 
     def _to_c(self) -> Any:
-        return _lib.Summary_c(self.episodes, self.mean, self.sd, self.se, self.min, self.max)
+        episodes = _u64(self.episodes, "Summary.episodes")
+        return _lib.Summary_c(episodes, self.mean, self.sd, self.se, self.min, self.max)
 
     def ci(self, confidence: float = 0.95) -> Tuple[float, float]:
         """Confidence interval (low, high) of the mean, from Student's t with n - 1 df."""

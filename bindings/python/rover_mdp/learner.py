@@ -12,7 +12,7 @@ from typing import Any, Callable, Dict, List, NamedTuple, Optional, Union
 import numpy as np
 
 from . import _lib
-from ._common import _double_array, _doubles_in, _Handle, _Hold, _new_handle, _typed_array, _u64
+from ._common import _double_array, _doubles_in, _Handle, _Hold, _new_handle, _of_type, _typed_array, _u64
 from ._lib import check, lib
 from .errors import ModelMismatchWarning
 from .model import Model, PathLike, _model_or_default
@@ -70,9 +70,19 @@ class Learner(_Handle):
     Created with the paper's settings (alpha 0.01, epsilon 0.3, Q = 0);
     ``alpha``, ``epsilon`` and ``initial_q`` are attributes (setting
     ``initial_q`` resets Q and the episode count).
+
+    copy.copy, copy.deepcopy and pickle raise TypeError (docs/python.md,
+    "Copies"): save() it and Learner.load() the copy; its policy() copies.
     """
 
     _destroy = lib.rover_learner_destroy
+    # A copy through the learner's file would lose what the file does not
+    # hold (the potential, the progress callback), so copies are refused.
+    _copy_hint = (
+        "save(path) it and Learner.load(path, model) the copy (set_potential again after loading); "
+        "its greedy policy() can be copied and pickled"
+    )
+    _model_json: Optional[str] = None  # the model's parameters, for the policies it makes
 
     def __init__(
         self,
@@ -93,6 +103,7 @@ class Learner(_Handle):
             raise ValueError(f"actions = {actions!r} is neither 'macro' nor 'primitive'")
         m, tmp_m = _model_or_default(model)
         try:
+            model_json = m.to_json()
             a, tmp_a = _abstraction_or_default(abstraction, m)
             try:
                 h = _new_handle()
@@ -114,6 +125,7 @@ class Learner(_Handle):
             if tmp_m is not None:
                 tmp_m.close()
         self._h = h
+        self._model_json = model_json
         if lambda_ is not None:
             self.set("lambda", lambda_)
 
@@ -153,6 +165,7 @@ class Learner(_Handle):
             check(lib.rover_learner_load_ext(byref(h), mh, _lib.fspath(path), flags, byref(report)))
         self = cls.__new__(cls)
         self._h = h
+        self._model_json = model.to_json()
         if report.model_mismatch:
             warnings.warn(report.message.decode("utf-8", "replace"), ModelMismatchWarning, stacklevel=2)
         return self
@@ -168,7 +181,7 @@ class Learner(_Handle):
         and abstraction (docs/learners.md, "Warm start", states the mapping).
         Raises InvalidArgument or Mismatch otherwise, with the learner unchanged.
         """
-        check(lib.rover_learner_warm_start(self._handle(), source._handle()))
+        check(lib.rover_learner_warm_start(self._handle(), _of_type(source, Learner, "Learner.warm_start(source): source")))
 
     def warm_start_policy(self, policy: Policy, episodes: int = 100000, seed: int = 0) -> None:
         """Set Q by a first-visit Monte Carlo evaluation of ``policy``.
@@ -317,10 +330,13 @@ class Learner(_Handle):
                 if bar is not None:
                     bar.update(p.new_episodes)
                     if hasattr(bar, "set_postfix"):
-                        post = {"mean_return": round(mean_return, 2)}
-                        if not math.isnan(eval_mean):
-                            post["eval_mean"] = round(eval_mean, 2)
-                        bar.set_postfix(post, refresh=False)
+                        # Keyword arguments only, as docs/python.md states: a
+                        # bar of the user's own with set_postfix(**kw) works,
+                        # and so does tqdm's.
+                        if math.isnan(eval_mean):
+                            bar.set_postfix(mean_return=round(mean_return, 2))
+                        else:
+                            bar.set_postfix(mean_return=round(mean_return, 2), eval_mean=round(eval_mean, 2))
                     return 0
                 if fn is not None:
                     return 1 if fn(p) else 0
@@ -431,7 +447,7 @@ class Learner(_Handle):
         "tabular-primitive" (act on it with rover_mdp.solver.act)."""
         h = _new_handle()
         check(lib.rover_learner_policy(self._handle(), byref(h)))
-        policy = Policy._from_handle(h)
+        policy = Policy._from_handle(h, self._model_json)
         assert isinstance(policy, TabularPolicy) or self.actions == "primitive"
         return policy
 

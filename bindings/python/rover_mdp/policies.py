@@ -3,7 +3,10 @@ rover_policy)."""
 
 from __future__ import annotations
 
+import copy
 import operator
+import os
+import tempfile
 import warnings
 from ctypes import byref, c_int, c_int32, c_size_t, c_uint32
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Type, Union
@@ -11,7 +14,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _lib
-from ._common import _doubles_in, _Handle, _Hold, _new_handle, _typed_array, _u32
+from ._common import _c_int, _doubles_in, _Handle, _Hold, _new_handle, _no_copy_message, _of_type, _typed_array, _u32
 from ._lib import check, fail, lib
 from .errors import CallbackError, ModelMismatchWarning
 from .model import Model, PathLike, _model_or_default
@@ -26,6 +29,11 @@ class Abstraction(_Handle):
     share it between threads freely."""
 
     _destroy = lib.rover_abstraction_destroy
+    # The bins' edges come from the model, which the library keeps private.
+    _copy_hint = (
+        "its bins depend on the model: pickle the model and the bins, and rebuild with Abstraction(model, *bins) "
+        "(an Abstraction is immutable: share it instead of copying it)"
+    )
 
     def __init__(
         self,
@@ -96,17 +104,8 @@ class Abstraction(_Handle):
         """Abstract state of a simulator's current state."""
         out = c_size_t()
         with _Hold(self) as (h,):
-            check(lib.rover_abstraction_index_sim(h, sim._handle(), byref(out)))
+            check(lib.rover_abstraction_index_sim(h, _of_type(sim, Simulator, "sim"), byref(out)))
         return out.value
-
-    def __reduce__(self) -> Tuple[Any, ...]:
-        """Refused with a clear message: the bins' edges come from the model,
-        which the library keeps private; pickle the model and the bins and
-        rebuild with Abstraction(model, *bins)."""
-        raise TypeError(
-            "an Abstraction is not picklable on its own: its bins depend on the model; "
-            "pickle the model and the bins (Abstraction(model, *bins)) instead"
-        )
 
     def __repr__(self) -> str:
         """Shows the bins."""
@@ -133,15 +132,28 @@ _KIND_NAMES.setdefault(4, "tabular-primitive")  # ROVER_POLICY_TABULAR_PRIMITIVE
 
 class Policy(_Handle):
     """A policy of the two-action view (rover_policy). Use ThresholdPolicy,
-    TabularPolicy, CallbackPolicy, Learner.policy() or load_policy()."""
+    TabularPolicy, CallbackPolicy, Learner.policy() or load_policy().
+
+    Copies never share the handle (docs/python.md, "Copies"): copy.copy
+    and copy.deepcopy make a new policy through the library, and pickle
+    stores the policy's file, when the policy can be rebuilt (its model is
+    known); otherwise they raise TypeError."""
 
     _destroy = lib.rover_policy_destroy
+    _copy_hint = (
+        "it does not know its model (a policy copies through its file, which names the model): "
+        "save(path, model) and load_policy(path, model) instead; a policy is immutable, so sharing it is safe"
+    )
+    # The parameters (JSON) of the model the policy was loaded or learned
+    # for, when the binding knows them: what a copy or a pickle through the
+    # policy's file needs (the C API keeps a policy's model private).
+    _model_json: Optional[str] = None
 
     def __init__(self) -> None:  # pragma: no cover - abstract
         raise TypeError("use ThresholdPolicy, TabularPolicy, CallbackPolicy or load_policy()")
 
     @staticmethod
-    def _from_handle(h: Any) -> "Policy":
+    def _from_handle(h: Any, model_json: Optional[str] = None) -> "Policy":
         kind = c_int()
         rc = lib.rover_policy_kind_get(h, byref(kind))
         if rc:
@@ -151,7 +163,42 @@ class Policy(_Handle):
         cls = classes.get(kind.value, Policy)
         self: Policy = cls.__new__(cls)
         self._h = h
+        self._model_json = model_json
         return self
+
+    # -- copies: a new handle through the library, never a shared one
+    def __copy__(self) -> "Policy":
+        """An independent policy with a handle of its own (see docs/python.md, "Copies")."""
+        return self._copy()
+
+    def __deepcopy__(self, memo: Dict[int, Any]) -> "Policy":
+        """As copy.copy: a policy holds no Python objects but its function (CallbackPolicy)."""
+        new = self._copy()
+        memo[id(self)] = new
+        return new
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        """Pickle support for a policy whose model is known (from load_policy,
+        Learner.policy or Solver.policy): the model's parameters and the
+        policy's file, as Policy.save writes it."""
+        if self._model_json is None:
+            raise TypeError(_no_copy_message(self))
+        return (_policy_from_file_bytes, (self._model_json, self._file_bytes()))
+
+    def _copy(self) -> "Policy":
+        if self._model_json is None:
+            raise TypeError(_no_copy_message(self))
+        return _policy_from_file_bytes(self._model_json, self._file_bytes())
+
+    def _file_bytes(self) -> bytes:
+        """The policy's file for its model, written by the library into a
+        private temporary folder and read back."""
+        assert self._model_json is not None
+        with Model.from_json(self._model_json) as m, tempfile.TemporaryDirectory(prefix="rover-mdp-copy-") as d:
+            path = os.path.join(d, "policy")
+            self.save(path, m)
+            with open(path, "rb") as f:
+                return f.read()
 
     @property
     def kind(self) -> str:
@@ -173,7 +220,7 @@ class Policy(_Handle):
         """The choice this policy makes in the simulator's current state."""
         out = c_int()
         with _Hold(self) as (h,):
-            rc = lib.rover_policy_choose(h, sim._handle(), byref(out))
+            rc = lib.rover_policy_choose(h, _of_type(sim, Simulator, "sim"), byref(out))
         self._raise_pending()
         check(rc)
         return Choice(out.value)
@@ -217,6 +264,21 @@ class Policy(_Handle):
         return f"<rover_mdp.{type(self).__name__} kind={self.kind}>"
 
 
+def _policy_from_file_bytes(model_json: str, data: bytes) -> Policy:
+    """A policy loaded from the bytes of its file (copies and unpickling):
+    the bytes go to a new file of a private temporary folder (created
+    exclusively, never following a link), which the library loads and
+    validates as any policy file."""
+    if not isinstance(model_json, str) or not isinstance(data, bytes):
+        raise TypeError("a pickled rover_mdp.Policy holds the model's JSON (str) and the policy's file (bytes)")
+    with Model.from_json(model_json) as m, tempfile.TemporaryDirectory(prefix="rover-mdp-copy-") as d:
+        path = os.path.join(d, "policy")
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o600)
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        return load_policy(path, m)
+
+
 def load_policy(path: PathLike, model: Model, allow_model_mismatch: bool = False) -> Policy:
     """Load a policy saved by Policy.save() or a learner file (its greedy policy).
 
@@ -231,7 +293,7 @@ def load_policy(path: PathLike, model: Model, allow_model_mismatch: bool = False
     report = _lib.new_load_report()
     with _Hold(model) as (mh,):
         check(lib.rover_policy_load_ext(byref(h), mh, _lib.fspath(path), flags, byref(report)))
-    policy = Policy._from_handle(h)
+    policy = Policy._from_handle(h, model.to_json())
     if report.model_mismatch:
         warnings.warn(report.message.decode("utf-8", "replace"), ModelMismatchWarning, stacklevel=2)
     return policy
@@ -242,10 +304,7 @@ class ThresholdPolicy(Policy):
 
     def __init__(self, threshold: int) -> None:
         h = _new_handle()
-        t = operator.index(threshold)
-        if not -(1 << 31) <= t < (1 << 31):
-            raise ValueError(f"threshold = {t} is outside [0, 10]")
-        check(lib.rover_policy_create_threshold(byref(h), t))
+        check(lib.rover_policy_create_threshold(byref(h), _c_int(threshold, "threshold")))
         self._h = h
 
     @property
@@ -256,6 +315,9 @@ class ThresholdPolicy(Policy):
     def __reduce__(self) -> Tuple[Any, ...]:
         """Pickle support: rebuilt from the threshold."""
         return (ThresholdPolicy, (self.threshold,))
+
+    def _copy(self) -> "ThresholdPolicy":
+        return ThresholdPolicy(self.threshold)
 
     def __repr__(self) -> str:
         """Shows the threshold."""
@@ -280,6 +342,13 @@ class TabularPolicy(Policy):
         with _Hold(abstraction) as (ah,):
             check(lib.rover_policy_create_tabular(byref(h), ah, buf.ctypes.data_as(_lib.P_I32), buf.size))
         self._h = h
+
+    def _copy(self) -> "TabularPolicy":
+        """A new policy of the same abstraction and table (no model needed)."""
+        with self.abstraction as a:
+            new = TabularPolicy(a, self.table)
+        new._model_json = self._model_json
+        return new
 
     @property
     def table(self) -> np.ndarray:
@@ -356,6 +425,23 @@ class CallbackPolicy(Policy):
     def fn(self) -> Callable[[Observation, int], Any]:
         """The decision function."""
         return self._state.fn
+
+    _copy_hint = "a callback policy is code, not data: make a new CallbackPolicy(abstraction, fn) where it is needed"
+
+    def _copy(self) -> "CallbackPolicy":
+        """A new callback policy of the same abstraction and function."""
+        with self.abstraction as a:
+            return CallbackPolicy(a, self.fn)
+
+    def __deepcopy__(self, memo: Dict[int, Any]) -> "CallbackPolicy":
+        """A new callback policy of the same abstraction and a deep copy of the function."""
+        with self.abstraction as a:
+            new = CallbackPolicy(a, copy.deepcopy(self.fn, memo))
+        memo[id(self)] = new
+        return new
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        raise TypeError(_no_copy_message(self))
 
     def _raise_pending(self) -> None:
         exc = self._state.error

@@ -9,7 +9,7 @@ from typing import Any, Dict, NamedTuple, Optional, Tuple, Union, overload
 import numpy as np
 
 from . import _lib
-from ._common import _INT_MAX, _INT_MIN, _double_array, _Handle, _Hold, _new_handle, _u64
+from ._common import _INT_MAX, _INT_MIN, _double_array, _Handle, _Hold, _index, _new_handle, _u64
 from ._lib import check, lib
 from ._lib import hot as _hot
 from .errors import InvalidArgument
@@ -181,6 +181,8 @@ class Simulator(_Handle):
 
     def step(self, action: int) -> Tuple[float, bool]:
         """Apply a primitive action; returns (reward, done)."""
+        if type(action) is not int:
+            action = _index(action, "action")
         if not _INT_MIN <= action <= _INT_MAX:  # ctypes would truncate it to a C int
             raise InvalidArgument(None, f"action = {action} is not a rover_action (0 leave, 1 picture, 2 spectrometer, 3 wait)")
         rc = _hot.rover_sim_step(self._h, action, self._reward_p, self._done_p)
@@ -197,6 +199,8 @@ class Simulator(_Handle):
 
     def decide(self, choice: int) -> Tuple[float, bool]:
         """Take one decision of the two-action view; returns (reward, done)."""
+        if type(choice) is not int:
+            choice = _index(choice, "choice")
         if not _INT_MIN <= choice <= _INT_MAX:
             raise InvalidArgument(None, f"choice = {choice} is not a rover_choice (0 leave, 1 investigate)")
         rc = _hot.rover_sim_decide(self._h, choice, self._reward_p, self._done_p)

@@ -22,9 +22,11 @@ from ._lib import check, lib
 import numpy as np
 
 from . import policies as _policies
+from ._common import _float, _Handle, _Hold, _of_type, _u32, _u64
 from .evaluation import Summary
 from .model import Model
 from .policies import Policy
+from .simulator import Simulator
 
 OPTIONS_VERSION = 2
 MACRO = 0
@@ -75,18 +77,18 @@ for _name, (_res, _args) in _PROTOTYPES.items():
 
 
 def _options(actions, time_step, battery_step, threads, memory_limit, belief_runs=None):
-    if actions not in _ACTIONS:
+    if not isinstance(actions, str) or actions not in _ACTIONS:
         raise ValueError(f"actions = {actions!r} is neither 'macro' nor 'primitive'")
     o = SolverOptions_c()
     check(lib.rover_solver_options_init(byref(o), OPTIONS_VERSION))
     o.actions = _ACTIONS[actions]
-    o.time_step = float(time_step)
-    o.battery_step = float(battery_step)
-    o.threads = int(threads)
+    o.time_step = _float(time_step, "time_step")
+    o.battery_step = _float(battery_step, "battery_step")
+    o.threads = _u32(threads, "threads")
     if memory_limit is not None:
-        o.memory_limit = int(memory_limit)
+        o.memory_limit = _u64(memory_limit, "memory_limit")
     if belief_runs is not None:
-        o.belief_runs = int(belief_runs)
+        o.belief_runs = _u32(belief_runs, "belief_runs")
     return o
 
 
@@ -94,53 +96,45 @@ def memory_estimate(model, actions="primitive", time_step=0.03125, battery_step=
     """Bytes a solve with these steps would allocate (nothing is allocated)."""
     o = _options(actions, time_step, battery_step, 0, None)
     out = c_uint64()
-    check(lib.rover_solver_memory_estimate(model._handle(), byref(o), byref(out)))
+    _of_type(model, Model, "memory_estimate(model, ...): model")
+    with _Hold(model) as (mh,):
+        check(lib.rover_solver_memory_estimate(mh, byref(o), byref(out)))
     return out.value
 
 
-class Solver:
+class Solver(_Handle):
     """A solver of the full model for one action set ("macro" or "primitive").
 
     The grid is refused at construction (LimitError, with the estimate) if
     it would need more than ``memory_limit`` bytes, and (InvalidArgument) if
     a step is not positive and finite or the time step is longer than the
-    model's shortest action duration.
+    model's shortest action duration. Integer options are checked against
+    their C types (``threads`` and ``belief_runs`` uint32_t,
+    ``memory_limit`` uint64_t): a bool, a float or a value outside the
+    range is refused, never wrapped.
+
+    A Solver cannot be copied or pickled (copy.copy, copy.deepcopy and
+    pickle raise TypeError): its policy() can.
     """
+
+    _destroy = lib.rover_solver_destroy
+    _copy_hint = "solve again for a second one; its policy() can be copied, pickled and saved"
 
     def __init__(self, model, actions="primitive", time_step=0.03125, battery_step=0.1, threads=0,
                  memory_limit=None, belief_runs=None):
-        if not isinstance(model, Model):
-            raise TypeError("Solver(model, ...): model must be a rover_mdp.Model")
-        self.actions = actions
+        _of_type(model, Model, "Solver(model, ...): model")
         o = _options(actions, time_step, battery_step, threads, memory_limit, belief_runs)
+        model_json = model.to_json()
         h = c_void_p()
-        check(lib.rover_solver_create(byref(h), model._handle(), byref(o)))
-        self._h: Optional[c_void_p] = h
-
-    def _handle(self):
-        if self._h is None:
-            from .errors import ClosedError
-
-            raise ClosedError(None, "this Solver is closed")
-        return self._h
+        with _Hold(model) as (mh,):
+            check(lib.rover_solver_create(byref(h), mh, byref(o)))
+        self._h = h
+        self.actions = actions
+        self._model_json = model_json  # for the policies it makes (copies and pickles go through their file)
 
     def close(self):
         """Release the solver now (policies obtained from it stay valid)."""
-        if self._h is not None:
-            lib.rover_solver_destroy(self._h)
-            self._h = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:  # pragma: no cover - interpreter shutdown
-            pass
+        super().close()
 
     def run(self, progress=None):
         """Solve. ``progress(fraction)`` is called after each time slice; a true
@@ -170,7 +164,8 @@ class Solver:
     def lower(self, episodes: int = 100000, seed: int = 1, threads: int = 0) -> Summary:
         """The greedy policy simulated for ``episodes`` episodes (the lower bound)."""
         s = _lib.Summary_c()
-        check(lib.rover_solver_lower(self._handle(), int(episodes), int(seed), int(threads), byref(s)))
+        episodes, seed, threads = _u64(episodes, "episodes"), _u64(seed), _u32(threads, "threads")
+        check(lib.rover_solver_lower(self._handle(), episodes, seed, threads, byref(s)))
         return Summary._from_c(s)
 
     def bracket(self):
@@ -184,7 +179,7 @@ class Solver:
         """The greedy policy as an ordinary Policy (evaluate, compare, save, load)."""
         h = c_void_p()
         check(lib.rover_solver_policy(self._handle(), byref(h)))
-        return Policy._from_handle(h)
+        return Policy._from_handle(h, self._model_json)
 
     @property
     def grid(self):
@@ -245,14 +240,15 @@ def policy_grid(policy):
     steps = (c_double * 2)()
     dims = (c_uint32 * 4)()
     up = c_double()
-    check(lib.rover_policy_solver_grid(policy._handle(), steps, dims, byref(up)))
+    check(lib.rover_policy_solver_grid(_of_type(policy, Policy, "policy_grid(policy): policy"), steps, dims, byref(up)))
     return steps[0], steps[1], tuple(dims), up.value
 
 
 def act(policy: Policy, sim: Any) -> int:
     """The primitive action (rover_mdp.Action value) ``policy`` takes in ``sim``'s state."""
     out = c_int()
-    check(lib.rover_policy_act(policy._handle(), sim._handle(), byref(out)))
+    ph = _of_type(policy, Policy, "act(policy, sim): policy")
+    check(lib.rover_policy_act(ph, _of_type(sim, Simulator, "act(policy, sim): sim"), byref(out)))
     return out.value
 
 
