@@ -135,6 +135,35 @@ void BM_Core_LearnEpisode(benchmark::State &state) {
 }
 BENCHMARK(BM_Core_LearnEpisode);
 
+// One learning episode of an algorithm (argument 0: rover_learner_algorithm)
+// over an action set (argument 1: 0 macro, 1 primitive), paper settings and
+// abstraction: the learners' cost per episode side by side (docs/learners.md,
+// "Cost per episode"). Reports visits/episode, the visit counts' growth per
+// episode (every decision for q and sarsa, the first visits for mc).
+void BM_Core_LearnEpisodeAlgo(benchmark::State &state) {
+    const ModelPtr &m = default_model();
+    const auto algorithm = static_cast<Algorithm>(state.range(0));
+    const auto actions = static_cast<ActionSet>(state.range(1));
+    Learner learner(m, Abstraction(*m, 6, 1, 1, 1), 1, algorithm, actions);
+    for (int i = 0; i < 1000; ++i) learner.learn_episode();  // past the first episodes' short traces
+    const std::uint64_t visits0 = learner.visits.sum();
+    double sum = 0.0;
+    const std::uint64_t a0 = allocations();
+    for (auto _ : state) sum += learner.learn_episode();
+    benchmark::DoNotOptimize(sum);
+    report_allocs(state, a0);
+    state.counters["visits/episode"] = benchmark::Counter(
+        static_cast<double>(learner.visits.sum() - visits0), benchmark::Counter::kAvgIterations);
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_Core_LearnEpisodeAlgo)
+    ->ArgNames({"algorithm", "actions"})
+    ->Args({0, 0})
+    ->Args({3, 0})
+    ->Args({0, 1})
+    ->Args({2, 1})
+    ->Args({3, 1});
+
 // The evaluation engine itself (no C API), 1,000,000 threshold-3 episodes.
 void BM_Core_Evaluate1M(benchmark::State &state) {
     const Policy policy = ThresholdPolicy{3};
