@@ -79,16 +79,12 @@ void register_sweep(CLI::App &app, Action &action) {
     sub->add_option("--out", o->out, "Result folder: results.jsonl, summary.csv; started again, it resumes")
         ->type_name("DIR")
         ->check(NonEmptyFile);
-    sub->add_option("--cells-at-once", o->threads,
+    // --threads is the earlier name, kept for scripts.
+    sub->add_option("--cells-at-once,--threads", o->threads,
                     "Cells run at once (one thread each), 0 to " + std::to_string(ROVER_MAX_THREADS) +
                         "; 0 = one per core (default: " + std::to_string(o->threads) + "). Results do not depend on it")
         ->type_name("N")
         ->transform(WholeNumber(0, ROVER_MAX_THREADS));
-    // The earlier name, kept for scripts; not shown (it reads as threads per cell).
-    sub->add_option("--threads", o->threads, "Same as --cells-at-once")
-        ->type_name("N")
-        ->transform(WholeNumber(0, ROVER_MAX_THREADS))
-        ->group("");
     sub->add_flag("--force", o->force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
     sub->add_option("--status", o->status, "Print done/total of a result folder and exit")
         ->type_name("DIR")

@@ -174,16 +174,12 @@ int main(int argc, char **argv) {
     app.add_option("--out", o.out, "Result folder, on a file system every rank sees; started again, it resumes")
         ->required()
         ->type_name("DIR");
-    app.add_option("--threads-per-rank", o.threads,
+    // --threads is the earlier name, kept for scripts.
+    app.add_option("--threads-per-rank,--threads", o.threads,
                    "Threads of each rank for its cell's evaluation and solve, 1 to 256 (default: 1); results do not "
                    "depend on it")
         ->check(CLI::Range(1, 256))
         ->type_name("N");
-    // The earlier name, kept for scripts; not shown.
-    app.add_option("--threads", o.threads, "Same as --threads-per-rank")
-        ->check(CLI::Range(1, 256))
-        ->type_name("N")
-        ->group("");
     app.add_flag("--force", o.force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
     app.footer("Run as: mpirun -n N rover-mdp-sweep-mpi SPEC --out DIR. See docs/sweep.md.");
     // Arguments first, before MPI starts: --help and --version (and the

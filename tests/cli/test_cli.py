@@ -364,7 +364,8 @@ def group_errors():
     for bad in ("0x3", "0b1", "1_0", " 3", "3 "):
         fails(2, ["evaluate", "--threshold", bad], "--threshold")
     fails(2, ["solve", "--actions", "frob"], "--actions", "macro, primitive")
-    fails(2, ["sweep", "--threads", "300"], "--threads")
+    # --threads is the earlier name of --cells-at-once: the message names the option.
+    fails(2, ["sweep", "--threads", "300"], "--cells-at-once")
     fails(2, ["thresholds", "--threads", "100000"], "--threads")
     fails(2, ["thresholds", "--threads", "257"], "--threads")
     fails(2, ["thresholds", "--threads", "-1"], "--threads")
