@@ -29,7 +29,9 @@ else()
 endif()
 include(CTest)
 
-option(ROVER_BUILD_STATIC "Also build the static library librover-mdp.a" OFF)
+# On by default, so that a plain install has the static library that
+# `pkg-config --static` and rover-mdp::static link (docs/packaging.md).
+option(ROVER_BUILD_STATIC "Also build and install the static library librover-mdp.a" ON)
 option(ROVER_BUILD_CLI "Build the rover-mdp command" ON)
 # The command's sources all include CLI11 and nlohmann-json, whose templates
 # each file would otherwise compile again: two unity batches build the

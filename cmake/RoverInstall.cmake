@@ -1,6 +1,7 @@
 # Install rules. Components:
 #   runtime      librover-mdp.so.<release> and its SONAME link  -> librover-mdp1
-#   development  headers, librover-mdp.so link, static library, rover-mdp.pc,
+#   development  headers, librover-mdp.so link, static library, rover-mdp.pc
+#                (and rover-mdp-static.pc with the static library),
 #                CMake package files                             -> librover-mdp-dev
 #   cli          the rover-mdp command                           -> rover-mdp
 #   python       the rover_mdp Python package                    -> python3-rover-mdp
@@ -30,7 +31,9 @@ install(TARGETS rover-mdp
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # Separate export set: only the static library needs Threads at find time.
+set(ROVER_HAVE_STATIC_LIBRARY OFF)
 if(TARGET rover-mdp-static)
+  set(ROVER_HAVE_STATIC_LIBRARY ON)
   set_target_properties(rover-mdp-static PROPERTIES EXPORT_NAME rover-mdp-static)
   install(TARGETS rover-mdp-static
     EXPORT rover-mdp-static-targets
@@ -212,13 +215,11 @@ if(ROVER_BUILD_DOCS)
     COMPONENT doc
     FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.json")
   install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${ROVER_INSTALL_DOCDIR} COMPONENT doc)
-  # The doc-base registration of the HTML reference (Debian's documentation index).
-  configure_file(${PROJECT_SOURCE_DIR}/cmake/debian/doc/rover-mdp-doc.doc-base.in
-                 ${PROJECT_BINARY_DIR}/debian/rover-mdp-doc.doc-base @ONLY)
-  install(FILES ${PROJECT_BINARY_DIR}/debian/rover-mdp-doc.doc-base
-    DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc-base
-    RENAME rover-mdp-doc
-    COMPONENT doc)
+  # The doc-base registration of the HTML reference (Debian's documentation
+  # index), written at install time: see RoverInstallDocBase.cmake.in.
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/RoverInstallDocBase.cmake.in
+                 ${PROJECT_BINARY_DIR}/cmake/RoverInstallDocBase.cmake @ONLY)
+  install(SCRIPT ${PROJECT_BINARY_DIR}/cmake/RoverInstallDocBase.cmake COMPONENT doc)
   set(ROVER_HAVE_DOC ON)
 else()
   set(ROVER_HAVE_DOC OFF)

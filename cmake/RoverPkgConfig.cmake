@@ -36,7 +36,7 @@ function(rover_write_pc)
   set(ROVER_PC_URL "${arg_URL}")
   configure_file("${arg_TEMPLATE}" "${arg_OUTPUT}" @ONLY)
   # No homepage configured (ROVER_HOMEPAGE): no URL field rather than an empty one.
-  if(arg_URL STREQUAL "")
+  if("${arg_URL}" STREQUAL "")
     file(READ "${arg_OUTPUT}" pc)
     string(REGEX REPLACE "\nURL: *\n" "\n" pc "${pc}")
     file(WRITE "${arg_OUTPUT}" "${pc}")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/bench.sh: the performance table of issue 9 in one command.
+# scripts/bench.sh: the performance table of docs/performance.md in one command.
 #
 #   scripts/bench.sh            configure + build build-bench (Release, benchmarks
 #                               on), run everything, print the markdown table

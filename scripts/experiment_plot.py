@@ -4,10 +4,13 @@
 # JSON is the experiment's --format json document (the command saves it as
 # DIR/<experiment>.json); PNG is written.
 #   learners: the learning curves, mean return over the seeds and its 95%
-#     interval against the learning episodes (log scale), one line per
-#     learner (solid: the macro actions, dashed: the primitive ones), and the
-#     solver's bounds of each action set in the experiment as horizontal
-#     lines (upper bound dashed, its policy's simulated value dotted).
+#     t interval against the learning episodes (log scale), one line and one
+#     colour per learner (solid: the macro actions, dashed: the primitive
+#     ones), and the solver's bounds of each action set in the experiment as
+#     horizontal lines (upper bound dashed, its policy's simulated value
+#     dotted). The interval is clipped to what the mean can be: returns are
+#     never negative, and no policy of an action set beats its solver upper
+#     bound; a note in the plot says so, and that a few seeds make it wide.
 #   variants: per K x difficulty cell, each policy's mean with its 95%
 #     interval (1.96 se) and the solver's bracket [lower, upper] where it
 #     has one; beside it, the value of choice and the value of information
@@ -26,32 +29,53 @@ ACTION_STYLE = {"macro": "-", "primitive": "--"}
 BOUND_COLOR = {"macro": "0.35", "primitive": "0.0"}
 
 
+def learner_colours(n):
+    """n distinct colours: matplotlib's ten, then Dark2's eight, then
+    tab20's lighter shades, cycling only past 38 learners."""
+    cmaps = [plt.get_cmap("tab10"), plt.get_cmap("Dark2")]
+    pool = [c(i) for c in cmaps for i in range(c.N)]
+    light = plt.get_cmap("tab20")
+    pool += [light(i) for i in range(1, 20, 2)]
+    return [pool[i % len(pool)] for i in range(n)]
+
+
+def upper_bound(doc, actions):
+    """The solver's upper bound on the mean return of a policy over
+    `actions`, if the document has one: a primitive policy is bounded by the
+    primitive bound only, a macro one by either (the macro actions are some
+    of the primitive policies)."""
+    opt = doc.get("optimum", {})
+    known = {a: opt[a]["upper"] for a in ("macro", "primitive")
+             if isinstance(opt.get(a), dict) and isinstance(opt[a].get("upper"), (int, float))}
+    if actions == "macro" and known:
+        return min(known.values())
+    return known.get("primitive")
+
+
+def clipped_interval(mean, half, upper):
+    """The 95% interval [mean - half, mean + half] clipped to the attainable
+    range [0, upper] (upper None: no upper limit known)."""
+    lo = max(0.0, mean - half)
+    hi = mean + half if upper is None else min(upper, mean + half)
+    return lo, max(lo, hi)
+
+
 def plot_learners(doc, png):
     fig, ax = plt.subplots(figsize=(9, 6))
-    # One colour per learner over both action sets (the line style tells the
-    # set): its name without "-primitive", so that a learner with its own
-    # options ("mc-primitive(time=12,...)") is not drawn like the plain one.
-    def colour_key(learner):
-        name = learner.get("name", learner.get("algorithm", ""))
-        return name.replace("-primitive", "", 1) if learner.get("actions") == "primitive" else name
-
-    algorithms = []
-    for learner in doc.get("learners", []):
-        if colour_key(learner) not in algorithms:
-            algorithms.append(colour_key(learner))
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for learner in doc.get("learners", []):
-        curve = learner.get("curve", [])
-        if not curve:
-            continue
+    learners = [x for x in doc.get("learners", []) if x.get("curve")]
+    colours = learner_colours(len(learners))
+    clipped = False
+    for learner, color in zip(learners, colours):
+        curve = learner["curve"]
         xs = [p["episodes"] for p in curve]
         means = [p["mean"] for p in curve]
-        half = [p.get("ci95", 0.0) for p in curve]
-        color = colors[algorithms.index(colour_key(learner)) % len(colors)]
+        upper = upper_bound(doc, learner.get("actions"))
+        bands = [clipped_interval(p["mean"], p.get("ci95", 0.0), upper) for p in curve]
+        clipped |= any(lo > p["mean"] - p.get("ci95", 0.0) or hi < p["mean"] + p.get("ci95", 0.0)
+                       for (lo, hi), p in zip(bands, curve))
         style = ACTION_STYLE.get(learner.get("actions"), "-")
         ax.plot(xs, means, style, marker="o", markersize=3, color=color, label=learner.get("name"))
-        ax.fill_between(xs, [m - h for m, h in zip(means, half)], [m + h for m, h in zip(means, half)],
-                        color=color, alpha=0.15, linewidth=0)
+        ax.fill_between(xs, [b[0] for b in bands], [b[1] for b in bands], color=color, alpha=0.15, linewidth=0)
     opt = doc.get("optimum", {})
     for actions in ("macro", "primitive"):
         bound = opt.get(actions)
@@ -69,15 +93,30 @@ def plot_learners(doc, png):
     ax.set_xlabel("learning episodes")
     ax.set_ylabel("mean return of the greedy policy (over seeds, 95% interval)")
     title = "experiment learners"
-    if "seeds" in doc:
-        title += f": {doc['seeds']} seeds, {doc.get('eval_episodes', '?')} evaluation episodes per checkpoint"
+    seeds = doc.get("seeds")
+    if seeds is not None:
+        title += f": {seeds} seeds, {doc.get('eval_episodes', '?')} evaluation episodes per checkpoint"
     ax.set_title(title, fontsize="medium")
+    ax.text(0.99, 0.02, interval_note(seeds, clipped), transform=ax.transAxes, ha="right", va="bottom",
+            fontsize="x-small", color="0.25", bbox=dict(boxstyle="round", facecolor="white", alpha=0.8, linewidth=0))
     ax.grid(True, which="both", alpha=0.3)
     # Below the axes: eight learners and four bounds would cover the curves.
     ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4)
     fig.tight_layout()
     fig.savefig(png, dpi=100)
     plt.close(fig)
+
+
+def interval_note(seeds, clipped):
+    """The plot's note on what the shading is."""
+    if not isinstance(seeds, int) or seeds < 2:
+        return "one seed: no interval (run --seeds 2 or more)"
+    note = f"shaded: 95% t interval of the mean over the {seeds} seeds"
+    if clipped:
+        note += ",\nclipped to [0, the solver's upper bound of the action set]"
+    if seeds < 5:
+        note += f"\n(with {seeds} seeds the t quantile makes it wide: run more --seeds)"
+    return note
 
 
 def is_summary(v):

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Builds the Debian packages and checks them (issue 7):
+# Builds the Debian packages and checks them (docs/packaging.md):
 #   1. configure build-pkg/ for /usr with Debian's build flags, build;
 #   2. cmake --build build-pkg --target package  ->  build-pkg/packages/*.deb;
 #   3. lintian on every .deb: no error, no warning other than the ones

@@ -76,13 +76,15 @@ set_property(TARGET rover-mdp APPEND PROPERTY LINK_DEPENDS ${ROVER_VERSION_SCRIP
 if(ROVER_BUILD_STATIC)
   add_library(rover-mdp-static STATIC $<TARGET_OBJECTS:rover_core>)
   add_library(rover-mdp::rover-mdp-static ALIAS rover-mdp-static)
+  add_library(rover-mdp::static ALIAS rover-mdp-static)
   target_include_directories(rover-mdp-static PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_definitions(rover-mdp-static INTERFACE ROVER_STATIC)
   target_link_libraries(rover-mdp-static PUBLIC Threads::Threads)
-  # Consumers see it as rover-mdp::rover-mdp-static (cmake/RoverInstall.cmake).
+  # Consumers see it as rover-mdp::static and rover-mdp::rover-mdp-static
+  # (cmake/RoverInstall.cmake, cmake/rover-mdp-config.cmake.in).
   set_target_properties(rover-mdp-static PROPERTIES OUTPUT_NAME rover-mdp)
 endif()
 

@@ -1,9 +1,9 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A Gymnasium-style loop that uses only the environment contract
 (reset/step/spaces/close), so the same code runs against gymnasium.make(...)
 when gymnasium is installed.
 
-    PYTHONPATH=bindings/python python3 examples/python/gym_loop.py
+    PYTHONPATH=bindings/python /usr/bin/python3 examples/python/gym_loop.py
 """
 
 import sys

@@ -1,8 +1,8 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Save or load a learner of many abstract states (docs/performance.md).
 
-    PYTHONPATH=bindings/python python3 examples/python/large_learner.py save FILE
-    PYTHONPATH=bindings/python python3 examples/python/large_learner.py load FILE
+    PYTHONPATH=bindings/python /usr/bin/python3 examples/python/large_learner.py save FILE
+    PYTHONPATH=bindings/python /usr/bin/python3 examples/python/large_learner.py load FILE
 
 `save` creates a learner over 1000 time x 1000 battery bins x 10 importance
 values (10,000,000 abstract states, the most ROVER_MAX_ABSTRACT_STATES

@@ -1,7 +1,7 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Where the shape of Table 2 and the learner's edge come from.
 
-    PYTHONPATH=bindings/python python3 examples/python/model_anatomy.py [--params FILE]
+    PYTHONPATH=bindings/python /usr/bin/python3 examples/python/model_anatomy.py [--params FILE]
 
 Two measurements on a model (the built-in defaults unless --params is given):
 

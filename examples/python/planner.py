@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A Monte Carlo rollout planner that branches from the simulator's state.
 
 At every decision of a real day (on arrival at a site: leave, or investigate

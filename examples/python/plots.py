@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Figures of the paper's experiments, computed with the current model.
 
 Writes three PNG files into OUTDIR:

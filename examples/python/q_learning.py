@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A tabular Q-learning agent on RoverEnv, written against the Gymnasium
 contract only (reset / step / spaces), then checked by the library.
 

@@ -1,8 +1,8 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rover_mdp in five minutes: a model, a simulated day, threshold policies,
 learning as in the paper, and a t-test.
 
-    PYTHONPATH=bindings/python python3 examples/python/quickstart.py
+    PYTHONPATH=bindings/python /usr/bin/python3 examples/python/quickstart.py
 """
 
 import sys

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Figures of the solver (docs/solver.md), computed with the current model.
 
 Writes two PNG files into OUTDIR:

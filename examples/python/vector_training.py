@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A Gymnasium vector-env training loop: batched tabular Q-learning over
 ``num_envs`` rover days stepped by one library call per step.
 

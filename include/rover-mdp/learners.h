@@ -176,7 +176,7 @@ ROVER_API int rover_learner_warm_start_policy(rover_learner *learner, const rove
  * the cell of s (time remaining, battery, free storage; the cell rule of the
  * solver policy) and Phi = 0 once the day is over. Every algorithm learns
  * from the shaped rewards, so Q (read, saved, warm-started) is the shaped Q;
- * its greedy policy is the learner's policy as before. The potential is not
+ * its greedy policy is the learner's policy, as without shaping. The potential is not
  * stored in learner files: a resumed run must set it again.
  *
  * @param learner The learner.

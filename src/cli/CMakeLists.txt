@@ -18,7 +18,8 @@ set(ROVER_CLI_SOURCES
   options.cpp
   plot.cpp)
 
-# `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.
+# `rover-mdp calibrate` exists only when calibrate.cpp (the calibration search
+# of docs/reproduction.md) is in the tree.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.cpp)
   list(APPEND ROVER_CLI_SOURCES calibrate.cpp cmd_calibrate.cpp)
   set(ROVER_CLI_HAVE_CALIBRATE ON)

@@ -1,4 +1,6 @@
-// learn: first-visit Monte Carlo control; also the learning used by reproduce.
+// learn: the tabular control learners (the paper's first-visit Monte Carlo by
+// default, every-visit Monte Carlo, Q-learning, SARSA(lambda), hierarchical);
+// also the learning used by reproduce.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -518,7 +520,7 @@ int run_learn(const LearnOptions &o) {
 
 void register_learn(CLI::App &app, Action &action) {
     auto o = std::make_shared<LearnOptions>();
-    CLI::App *sub = app.add_subcommand("learn", "Learn a policy by first-visit Monte Carlo control and save the learner");
+    CLI::App *sub = app.add_subcommand("learn", "Learn a policy by tabular control (mc, mc-every, q, sarsa, hierarchical) and save the learner");
     sub->add_option("--out", o->out, "Where to write the learner file (JSON, or binary over 65536 abstract states; also loadable as a policy)")
         ->type_name("FILE")
         ->required()

@@ -327,8 +327,6 @@ void flush_stdout() {
     }
 }
 
-// Names are escaped where they are put in (name()); replace is the last line
-// so that a missed one can never turn finished work into a type_error.
 std::string join(const std::vector<int> &v, const char *sep) {
     std::string s;
     for (std::size_t i = 0; i < v.size(); ++i) {

@@ -1,7 +1,7 @@
 // Typed options of the subcommands. Every option is bound to a variable of
-// its type; the validators below check the text strictly (the same rules and
-// messages as before: "1e6" is a whole number, "010" is ten, "0x10" and
-// "1.5" are not) and hand CLI11 a canonical text that it converts exactly.
+// its type; the validators below check the text strictly ("1e6" is a whole
+// number, "010" is ten, "0x10" and "1.5" are not) and hand CLI11 a
+// canonical text that it converts exactly.
 // CLI11 prefixes a validator's message with the option's name, so every
 // usage error names its option. Defaults shown by --help come from the
 // library's options structs where the library has one.

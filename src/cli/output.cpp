@@ -35,6 +35,8 @@ const std::string &gap(const Column &c, const std::string &separator) { return c
 
 }  // namespace
 
+// Names are escaped where they are put in (name()); replace is the last line
+// so that a missed one can never turn finished work into a type_error.
 void out_json(const ojson &j) { out(j.dump(2, ' ', false, ojson::error_handler_t::replace) + "\n"); }
 
 ojson summary_json(const rover_summary &s) {

@@ -1,9 +1,12 @@
 // Tabular control learners over an abstraction: the paper's first-visit
-// Monte Carlo, every-visit Monte Carlo, Q-learning and SARSA(lambda), over the
-// two-action view (macro) or the four primitive actions. docs/learners.md
-// states every update rule; each algorithm's episode is in its own file
-// (mc_learner.cpp, q_learner.cpp, sarsa_learner.cpp), this class holds what
-// they share: the tables, the state index, the exploration rule.
+// Monte Carlo, every-visit Monte Carlo, Q-learning, SARSA(lambda) and the
+// hierarchical weakly-coupled learner, over the two-action view (macro) or
+// the four primitive actions. docs/learners.md states every update rule; each
+// algorithm's episode is in its own file (mc_learner.cpp for both Monte Carlo
+// variants, q_learner.cpp, sarsa_learner.cpp, hierarchical_learner.cpp), the
+// warm start from a policy in warm_start.cpp and the potential in
+// shaping.cpp; this class holds what they share: the tables, the state
+// index, the exploration rule.
 #pragma once
 
 #include <Eigen/Core>

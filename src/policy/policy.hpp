@@ -1,4 +1,6 @@
-// Policies of the two-action view: threshold, tabular and user callback.
+// Policies: the two-action view's threshold, tabular and user callback, the
+// solver's greedy policy (either action set) and the primitive-action
+// learner's tabular policy.
 //
 // A policy is a closed set of kinds held in a std::variant, so that the
 // evaluation and learning loops dispatch once per run, not once per decision.

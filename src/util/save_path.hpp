@@ -2,8 +2,8 @@
 // rover-mdp command's check before long work (header-only and without
 // library types, for the same reason as escape.hpp).
 //
-// A save replaces only a regular file (or the target of a symlink to one is
-// left alone and the symlink replaced, as before): a device, FIFO, socket or
+// A save replaces only a regular file (at a symlink to one, the symlink is
+// replaced and its target left alone): a device, FIFO, socket or
 // directory at the destination is refused, so `--out /dev/null` never
 // replaces the system's node. Streaming goes to standard output instead.
 // The temporary file is created in the destination's directory, reached

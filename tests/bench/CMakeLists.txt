@@ -1,4 +1,4 @@
-# Google Benchmark suite (issue 9). Built only with -DROVER_BUILD_BENCHMARKS=ON;
+# Google Benchmark suite (docs/performance.md). Built only with -DROVER_BUILD_BENCHMARKS=ON;
 # scripts/bench.sh configures, builds and runs it and prints the table.
 #
 #   rover_bench_core   the C++ core, linked from the rover_core objects

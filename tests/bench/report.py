@@ -5,7 +5,7 @@ usage: report.py RESULTS_DIR   (writes the markdown table to stdout)
 
 Every figure is a median over repetitions; every ratio is a median of ratios
 of runs made side by side (interleaved) in the same invocation. Targets are
-those of issue 9 (docs/performance.md).
+those of docs/performance.md.
 """
 
 import glob

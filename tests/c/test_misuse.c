@@ -1,5 +1,5 @@
 /*
- * Misuse of the API (issue 8.1): NULL handles and pointers for every
+ * Misuse of the API (docs/c-api.md, docs/hardening.md): NULL handles and pointers for every
  * function, wrong sizes, bad counts, non-finite values, invalid actions,
  * finished episodes, destroy(NULL), and destruction in any order. Each call
  * must return its documented status with a message naming the function and,

@@ -1,5 +1,5 @@
 /*
- * Threads (issue 8.5): one model shared by several threads, each with its
+ * Threads (docs/c-api.md, "Thread safety"): one model shared by several threads, each with its
  * own simulator, evaluation and learner, gives the single-threaded results;
  * the last-error message is per thread; the solver's team of threads (started
  * once per solve, given one round per time slice) gives the one-thread values,

@@ -118,7 +118,7 @@ def group_help():
     if not has_calibrate:
         fails(2, ["calibrate"], "unknown subcommand")
     else:
-        # smoke test of the option plumbing only (the search is the lead's calibrate.cpp)
+        # smoke test of the option plumbing only (the search itself is calibrate.cpp's)
         out = ok("calibrate", "--iterations", "2", "--episodes", "200", "--format", "json")
         try:
             fit = json.loads(out)
@@ -650,7 +650,7 @@ def no_raw_controls(text, where):
 
 
 def group_hardening():
-    """Issue 14: one check per defect and per other place of the same class."""
+    """docs/hardening.md, round two: one check per defect and per other place of the same class."""
     # --- 1. out of memory: an error, never an abort; the parse's memory bounded
     objs = os.path.join(WORK, "objs.json")
     with open(objs, "w") as f:

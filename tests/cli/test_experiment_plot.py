@@ -75,6 +75,34 @@ if check(r.returncode == 0, f"learners --plot: exit {r.returncode}, {r.stderr!r}
     check([x["name"] for x in saved["learners"]] == ["mc", "q"], "learners")
     check_png(os.path.join(d, "learners.png"), 900, 600)
 
+# The learners plot's interval and colours, from the script's own functions:
+# with 2 seeds the t interval (t = 12.7) would run far outside what a mean
+# return can be; it is clipped to [0, the action set's solver upper bound],
+# the plot says so, and every learner has a colour of its own.
+import importlib.util  # noqa: E402
+
+spec = importlib.util.spec_from_file_location("experiment_plot", SCRIPT)
+plot = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(plot)
+doc2 = {"seeds": 2, "optimum": {"macro": {"upper": 173.9}, "primitive": {"upper": 190.2}}}
+check(plot.clipped_interval(150.0, 300.0, plot.upper_bound(doc2, "macro")) == (0.0, 173.9),
+      "a 2-seed interval of a macro learner is clipped to [0, the macro upper bound]")
+check(plot.clipped_interval(150.0, 300.0, plot.upper_bound(doc2, "primitive")) == (0.0, 190.2),
+      "a 2-seed interval of a primitive learner is clipped to [0, the primitive upper bound]")
+check(plot.upper_bound({"optimum": {"primitive": {"upper": 190.2}}}, "macro") == 190.2,
+      "the primitive bound also bounds a macro learner")
+check(plot.upper_bound({"optimum": {"macro": {"upper": 173.9}}}, "primitive") is None,
+      "the macro bound does not bound a primitive learner")
+check(plot.clipped_interval(150.0, 2.0, 173.9) == (148.0, 152.0), "a narrow interval is left as it is")
+check(plot.clipped_interval(-5.0, 1.0, None) == (0.0, 0.0), "an interval below 0 is empty at 0")
+note = plot.interval_note(2, True)
+check("clipped" in note and "2 seeds" in note and "more --seeds" in note, f"the 2-seed note: {note!r}")
+check("no interval" in plot.interval_note(1, False), "the one-seed note")
+check("clipped" not in plot.interval_note(10, False) and "more --seeds" not in plot.interval_note(10, False),
+      "the note of a 10-seed run with nothing clipped")
+colours = plot.learner_colours(11)
+check(len(set(colours)) == 11, f"11 learners, {len(set(colours))} colours")
+
 # experiment variants, table on stdout (unchanged by --plot), with the solver's bracket.
 d = os.path.join(WORK, "variants")
 small = ["experiment", "variants", "--candidates", "1,2", "--episodes", "300", "--learn-episodes", "2000",

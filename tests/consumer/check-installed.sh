@@ -111,21 +111,44 @@ LD_LIBRARY_PATH="$libpath" "$work/quickstart_pc" 200 > "$work/quickstart_pc.out"
 check_quickstart_output "$work/quickstart_pc.out" "pkg-config build"
 ok "pkg-config build of examples/c/quickstart.c runs"
 
+# A program linked statically must not need librover-mdp.so, although the
+# shared library is installed beside the archive and on LD_LIBRARY_PATH.
+check_no_shared_rover() {
+    local exe="$1" what="$2" deps
+    deps=$(LD_LIBRARY_PATH="$libpath" ldd "$exe" 2>&1 || true)
+    case "$deps" in
+        *librover-mdp*) fail "$what still needs librover-mdp.so: $(echo "$deps" | grep librover-mdp)" ;;
+    esac
+}
+
 if [ -e "$libpath/librover-mdp.a" ]; then
-    scflags=$(pkg-config --static --cflags rover-mdp)
-    # -l:librover-mdp.a: the archive, although the shared library sits beside it.
-    slibs=$(pkg-config --static --libs rover-mdp | sed 's/-lrover-mdp\b/-l:librover-mdp.a/')
-    # shellcheck disable=SC2086
-    "$cc" -std=c99 -Wall -Wextra -pedantic -Werror $scflags "$example" -o "$work/quickstart_static" $slibs \
-        || fail "building quickstart.c statically with pkg-config --static"
-    if readelf -d "$work/quickstart_static" | grep -q 'librover-mdp'; then
-        fail "the static build still needs librover-mdp.so"
-    fi
+    [ -e "$libpath/pkgconfig/rover-mdp-static.pc" ] || fail "librover-mdp.a is installed without rover-mdp-static.pc"
+    # rover-mdp-static.pc: the archive, the rest of the program shared.
+    sflags=$(pkg-config --cflags --libs rover-mdp-static) || fail "pkg-config does not find rover-mdp-static"
+    # shellcheck disable=SC2086 # the flags are meant to be split
+    "$cc" -std=c99 -Wall -Wextra -pedantic -Werror "$example" -o "$work/quickstart_static" $sflags \
+        || fail "building quickstart.c with pkg-config --cflags --libs rover-mdp-static ($sflags)"
+    check_no_shared_rover "$work/quickstart_static" "the rover-mdp-static.pc build"
     "$work/quickstart_static" 200 > "$work/quickstart_static.out" || fail "quickstart (static) exited with $?"
     check_quickstart_output "$work/quickstart_static.out" "static build"
     cmp -s "$work/quickstart_pc.out" "$work/quickstart_static.out" \
         || fail "static and shared builds print different results"
-    ok "pkg-config --static build links librover-mdp.a and prints the same results"
+    ok "pkg-config rover-mdp-static build ($sflags) needs no librover-mdp.so and prints the same results"
+
+    # rover-mdp.pc with --static, linked -static: a program with no shared
+    # library at all (what pkg-config --static is for).
+    scflags=$(pkg-config --static --cflags rover-mdp)
+    slibs=$(pkg-config --static --libs rover-mdp)
+    fflags="$scflags $slibs"
+    # shellcheck disable=SC2086
+    "$cc" -std=c99 -Wall -Wextra -pedantic -Werror $scflags "$example" -o "$work/quickstart_full_static" $slibs -static \
+        > "$work/full-static.log" 2>&1 \
+        || { cat "$work/full-static.log" >&2; fail "building quickstart.c with pkg-config --static --cflags --libs rover-mdp -static"; }
+    check_no_shared_rover "$work/quickstart_full_static" "the pkg-config --static -static build"
+    "$work/quickstart_full_static" 200 > "$work/quickstart_full_static.out" || fail "quickstart (-static) exited with $?"
+    cmp -s "$work/quickstart_pc.out" "$work/quickstart_full_static.out" \
+        || fail "the -static build prints different results"
+    ok "pkg-config --static build linked -static ($fflags) needs no shared library and prints the same results"
 fi
 
 # --- CMake package ------------------------------------------------------------
@@ -147,11 +170,34 @@ check_quickstart_output "$work/quickstart_cmake.out" "CMake build"
 cmp -s "$work/quickstart_pc.out" "$work/quickstart_cmake.out" \
     || fail "the pkg-config and CMake builds print different results"
 ok "find_package(rover-mdp CONFIG) + rover-mdp::rover-mdp build runs"
-if [ -e "$work/cmake/quickstart_static" ]; then
-    "$work/cmake/quickstart_static" 200 > "$work/quickstart_cmake_static.out" || fail "quickstart_static (CMake) exited with $?"
-    cmp -s "$work/quickstart_pc.out" "$work/quickstart_cmake_static.out" \
-        || fail "the CMake static build prints different results"
-    ok "rover-mdp::rover-mdp-static build runs"
+if [ -e "$libpath/librover-mdp.a" ]; then
+    for t in quickstart_static quickstart_static_long; do
+        [ -e "$work/cmake/$t" ] || fail "the CMake project built no $t although librover-mdp.a is installed"
+        check_no_shared_rover "$work/cmake/$t" "the CMake build $t"
+        "$work/cmake/$t" 200 > "$work/$t.cmake.out" || fail "$t (CMake) exited with $?"
+        cmp -s "$work/quickstart_pc.out" "$work/$t.cmake.out" \
+            || fail "the CMake static build $t prints different results"
+    done
+    ok "rover-mdp::static and rover-mdp::rover-mdp-static builds need no librover-mdp.so and print the same results"
+fi
+
+# --- doc-base ----------------------------------------------------------------------
+# Installed only with the HTML reference; its paths are those of this
+# installation (under R, the files' own prefix P).
+docbase="$top/share/doc-base/rover-mdp-doc"
+if [ -e "$docbase" ]; then
+    index=$(sed -n 's/^Index: *//p' "$docbase")
+    files=$(sed -n 's/^Files: *//p' "$docbase")
+    case "$index" in "$prefix"/*) ;; *) fail "doc-base Index '$index' is not under the prefix $prefix" ;; esac
+    [ -e "$root$index" ] || fail "doc-base Index names a missing file: $index"
+    # shellcheck disable=SC2086 # Files is a glob
+    set -- $root$files
+    [ -e "$1" ] || fail "doc-base Files matches no file: $files"
+    ok "doc-base file names $index, which is installed"
+elif [ -e "$top/share/doc/rover-mdp-doc/html/index.html" ]; then
+    fail "the HTML reference is installed but not registered with doc-base"
+else
+    echo "skip - no HTML reference installed, and no doc-base file (right)"
 fi
 
 # --- the command ----------------------------------------------------------------

@@ -54,6 +54,34 @@ if(NOT text MATCHES "\nlibdir=\\\${exec_prefix}/lib/x86_64-linux-gnu\n" OR NOT t
   math(EXPR failures "${failures} + 1")
 endif()
 
+# No home page configured: no URL field at all (an empty one is not valid
+# metadata), for rover-mdp.pc and rover-mdp-static.pc alike.
+foreach(pc rover-mdp rover-mdp-static)
+  rover_write_pc(TEMPLATE ${SOURCE_DIR}/${pc}.pc.in OUTPUT ${WORK_DIR}/no-url/${pc}.pc
+    PREFIX /opt/rover LIBDIR lib INCLUDEDIR include VERSION 0.0.0 DESCRIPTION "path test" URL "")
+  file(READ ${WORK_DIR}/no-url/${pc}.pc text)
+  if(text MATCHES "\nURL:")
+    message("FAIL no-url: ${pc}.pc has a URL field:\n${text}")
+    math(EXPR failures "${failures} + 1")
+  else()
+    message("ok no-url: ${pc}.pc has no URL field")
+  endif()
+endforeach()
+
+# rover-mdp-static.pc names the archive itself, under the same libdir.
+execute_process(
+  COMMAND ${CMAKE_COMMAND} -E env PKG_CONFIG_LIBDIR=${WORK_DIR}/no-url PKG_CONFIG_PATH=
+          PKG_CONFIG_ALLOW_SYSTEM_CFLAGS=1 PKG_CONFIG_ALLOW_SYSTEM_LIBS=1 --unset=PKG_CONFIG_SYSROOT_DIR
+          ${PKG_CONFIG} --cflags --libs rover-mdp-static
+  OUTPUT_VARIABLE got OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc)
+set(want "-I/opt/rover/include -DROVER_STATIC -L/opt/rover/lib -l:librover-mdp.a -lstdc++ -lm -pthread")
+if(NOT rc EQUAL 0 OR NOT got STREQUAL want)
+  message("FAIL static: pkg-config --cflags --libs rover-mdp-static gave '${got}' (exit ${rc}), expected '${want}'")
+  math(EXPR failures "${failures} + 1")
+else()
+  message("ok static: ${got}")
+endif()
+
 if(failures)
   message(FATAL_ERROR "${failures} pkg-config path checks failed")
 endif()

@@ -108,6 +108,7 @@ fi
 doc_deb=$(deb_of rover-mdp-doc)
 if [ -n "$doc_deb" ]; then
     has "$doc_deb" /usr/share/doc/rover-mdp-doc/html/index.html
+    has "$doc_deb" /usr/share/doc-base/rover-mdp-doc
     has "$doc_deb" /usr/share/doc/rover-mdp-doc/model.md
     has "$doc_deb" /usr/share/doc/rover-mdp-doc/cli.md
     has "$doc_deb" /usr/share/doc/rover-mdp-doc/README.md
@@ -123,6 +124,7 @@ if contents "$dev_deb" | grep -qx "$libdir/librover-mdp.a"; then
         fail "librover-mdp.a in $dev is not stripped of its debug information"
     fi
     ok "$dev: librover-mdp.a stripped"
+    has "$dev_deb" "$libdir/pkgconfig/rover-mdp-static.pc"
 fi
 
 # The MPI sweep runner, in its own package when MPI was found (docs/sweep.md):

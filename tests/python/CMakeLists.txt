@@ -136,7 +136,7 @@ set_tests_properties(python-example-quickstart python-example-gym-loop python-ex
   ENVIRONMENT "${_py_env}"
   TIMEOUT 600
   LABELS "python;example")
-# The examples a user starts from (issue 19): tabular Q-learning on RoverEnv,
+# The examples a user starts from (README.md, docs/python.md): tabular Q-learning on RoverEnv,
 # a vector-env training loop, a planner on the copyable simulator state.
 add_test(NAME python-example-q-learning
   COMMAND "${ROVER_PYTHON}" "${_examples}/q_learning.py" --quick)

@@ -1,5 +1,5 @@
 """Closing an object while another thread is inside a call that uses it
-(issue 14, defect 12): the call finishes with the object it started with,
+(docs/hardening.md, round two, defect 12): the call finishes with the object it started with,
 new calls see it closed, and the handle is released when the call returns.
 Without the hold this was a use-after-free (ASan: heap-use-after-free in
 TabularPolicy::choose); scripts/sanitize.sh runs this file under ASan."""
