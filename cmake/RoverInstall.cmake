@@ -195,6 +195,7 @@ if(EXISTS ${ROVER_LUA_MODULE})
   # The experimental families' modules (docs/lua.md), beside it.
   install(FILES ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp_solver.lua ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp_learners.lua
                 ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp_variants.lua
+                ${PROJECT_SOURCE_DIR}/bindings/lua/rover_mdp_benchmark.lua
           DESTINATION ${ROVER_INSTALL_LUADIR} COMPONENT lua)
   set(ROVER_HAVE_LUA ON)
 else()

@@ -140,6 +140,7 @@ if [ -n "$cli_deb" ]; then
     if field "$cli_deb" Depends | grep -qi "mpi"; then fail "rover-mdp depends on MPI: $(field "$cli_deb" Depends)"; fi
     has "$cli_deb" /usr/share/rover-mdp/sweep_plot.py
     has "$cli_deb" /usr/share/rover-mdp/experiment_plot.py
+    has "$cli_deb" /usr/share/rover-mdp/benchmark_reference.json
 fi
 
 root="$work/root"

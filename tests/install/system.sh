@@ -36,6 +36,9 @@ ok "dpkg -i ${pkgs[*]}"
 
 rover-mdp --version | grep -q "^rover-mdp " || fail "the installed command does not run"
 rover-mdp thresholds --episodes 200 --format csv > /dev/null || fail "rover-mdp thresholds failed"
+# benchmark finds the installed reference file (no --reference, no variable)
+env -u ROVER_MDP_BENCHMARK_REFERENCE rover-mdp benchmark --policy threshold:3 --episodes 100 --format json \
+    | grep -q '"score_low"' || fail "rover-mdp benchmark did not find the installed reference file"
 man -w rover-mdp > /dev/null 2>&1 || [ -e /usr/share/man/man1/rover-mdp.1.gz ] || fail "no manual page"
 for page in /usr/share/man/man1/rover-mdp*.1.gz; do
     zcat "$page" | grep -q '^\.TH ' || fail "$page is not a manual page"
@@ -44,7 +47,7 @@ ok "rover-mdp runs; its manual pages are installed"
 
 completion=$(bash -c 'source /usr/share/bash-completion/completions/rover-mdp
     COMP_WORDS=(rover-mdp ""); COMP_CWORD=1; _rover_mdp; echo "${COMPREPLY[*]}"')
-for sub in thresholds learn evaluate policy; do
+for sub in thresholds learn evaluate policy benchmark; do
     case " $completion " in *" $sub "*) ;; *) fail "rover-mdp <TAB> gives '$completion', without $sub" ;; esac
 done
 ok "rover-mdp <TAB> completes the subcommands"
@@ -59,7 +62,7 @@ fi
 if command -v luajit > /dev/null; then
     luajit -e 'local r = require("rover_mdp"); assert(r.version())' || fail "require('rover_mdp') failed"
     ok "luajit: require('rover_mdp')"
-    for m in rover_mdp_solver rover_mdp_learners rover_mdp_variants; do
+    for m in rover_mdp_solver rover_mdp_learners rover_mdp_variants rover_mdp_benchmark; do
         luajit -e "require('$m')" || fail "require('$m') failed"
     done
     ok "luajit: require the experimental modules"

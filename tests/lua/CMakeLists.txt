@@ -55,7 +55,7 @@ set_tests_properties(lua-solver PROPERTIES
   FAIL_REGULAR_EXPRESSION "${_lua_fail}")
 
 # The bindings of the learners and of the model variants (experimental tier).
-foreach(_lua_family learners variants)
+foreach(_lua_family learners variants benchmark)
   add_test(NAME lua-${_lua_family}
     COMMAND "${ROVER_LUAJIT}" "${CMAKE_CURRENT_SOURCE_DIR}/test_${_lua_family}.lua")
   set_tests_properties(lua-${_lua_family} PROPERTIES
