@@ -142,13 +142,13 @@ def greedy(torch: Any, agent: Any, scale: Any) -> Any:
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--actions", choices=["macro", "primitive", "both"], default="both")
-    p.add_argument("--total-steps", type=int, default=1_000_000, help="environment steps per action set")
-    p.add_argument("--num-envs", type=int, default=64)
-    p.add_argument("--num-steps", type=int, default=128, help="steps per env per update")
-    p.add_argument("--lr", type=float, default=2.5e-4)
+    p.add_argument("--total-steps", type=int, default=500_000, help="environment steps per action set")
+    p.add_argument("--num-envs", type=int, default=16)
+    p.add_argument("--num-steps", type=int, default=64, help="steps per env per update")
+    p.add_argument("--lr", type=float, default=3e-4)
     p.add_argument("--gamma", type=float, default=0.999)
     p.add_argument("--gae-lambda", type=float, default=0.95)
-    p.add_argument("--epochs", type=int, default=4)
+    p.add_argument("--epochs", type=int, default=10)
     p.add_argument("--minibatches", type=int, default=4)
     p.add_argument("--clip", type=float, default=0.2)
     p.add_argument("--ent-coef", type=float, default=0.01)
@@ -159,7 +159,11 @@ def main() -> int:
     p.add_argument("--out-dir", default="ppo-out")
     p.add_argument("--quick", action="store_true", help="a tiny run (the test runs this; it measures nothing)")
     p.add_argument("--quiet", action="store_true")
+    p.add_argument("--plot-only", nargs="+", metavar="JSON", help="draw the curves of these ppo.json files into --out-dir")
     args = p.parse_args()
+    if args.plot_only:
+        os.makedirs(args.out_dir, exist_ok=True)
+        return plot([json.load(open(f)) for f in args.plot_only], os.path.join(args.out_dir, "ppo-learning-curve.png"))
     try:
         import torch
     except ImportError:
@@ -185,6 +189,12 @@ def main() -> int:
         print(f"{actions}: greedy policy {b.mean:.3f} (se {b.se:.3f}, {b.episodes} benchmark episodes){score}", flush=True)
     with open(os.path.join(args.out_dir, "ppo.json"), "w") as f:
         json.dump(results, f, indent=1)
+    print(f"wrote {args.out_dir}/ppo.json")
+    return plot([results], os.path.join(args.out_dir, "ppo-learning-curve.png"))
+
+
+def plot(all_results: List[Dict[str, Any]], path: str) -> int:
+    """The learning curves of one or several ppo.json documents in one PNG."""
     try:
         import matplotlib
 
@@ -194,18 +204,25 @@ def main() -> int:
         print("matplotlib is not importable: no learning-curve PNG")
         return 0
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    for actions, run in results["runs"].items():
-        c = np.array(run["curve"]) if run["curve"] else np.zeros((0, 2))
-        ax.plot(c[:, 0], c[:, 1], label=f"{actions} actions")
+    for results in all_results:
+        st = results["settings"]
+        for actions, run in results["runs"].items():
+            c = np.array(run["curve"]) if run["curve"] else np.zeros((0, 2))
+            b = run["benchmark"]
+            ax.plot(c[:, 0], c[:, 1], label=f"{actions} actions ({st['num_envs']} envs, seed {st['seed']}); "
+                    f"greedy {b['mean']:.1f}")
     ref = rm.benchmarking.benchmark_reference()
     ax.axhline(ref["zero"]["mean"], color="grey", ls=":", label=f"best threshold ({ref['zero']['policy']})")
+    for actions, style in (("macro", "--"), ("primitive", "-.")):
+        ax.axhline(ref["optimum"][actions]["lower"], color="black", ls=style, lw=0.8,
+                   label=f"solver's policy, {actions}")
     ax.set_xlabel("environment steps")
-    ax.set_ylabel("mean return of the days ended (training, exploring)")
-    ax.set_title(f"PPO on RoverVectorEnv ({args.num_envs} envs, seed {args.seed})")
-    ax.legend()
+    ax.set_ylabel("mean return of the days ended in training")
+    ax.set_title("PPO on RoverVectorEnv (examples/python/ppo.py)")
+    ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out_dir, "ppo-learning-curve.png"), dpi=100)
-    print(f"wrote {args.out_dir}/ppo.json and ppo-learning-curve.png")
+    fig.savefig(path, dpi=100)
+    print(f"wrote {path}")
     return 0
 
 

@@ -118,7 +118,11 @@ def abi_version() -> int:
 
 def _register_gymnasium_envs():
     """Register RoverMDP-v0 (primitive actions) and RoverMDPMacro-v0 (the
-    two-action view) with gymnasium, once."""
+    two-action view) with gymnasium, once. A script that never imports
+    rover_mdp names them "rover_mdp:RoverMDP-v0": gymnasium.make imports the
+    module before the lookup, and the import registers them. No step cap:
+    a day ends on its own; max_episode_steps of make (TimeLimit) or of
+    make_vec (RoverVectorEnv's own limit) adds one."""
     import gymnasium  # type: ignore[import]
 
     registry = getattr(gymnasium, "registry", None)
