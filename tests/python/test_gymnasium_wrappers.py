@@ -97,7 +97,7 @@ def check_run(vec, steps, mode, per_env_stats, seed=11, step_reset_info=True):
             assert np.allclose(ep["r"][done], ret[done], rtol=0, atol=1e-9)
             assert np.array_equal(ep["l"][done], length[done])
             ended += int(done.sum())
-            # the step of the reported crash: a reset's info and an end's statistics merged
+            # steps where a reset's info and an end's statistics meet in one info dict
             if mode == AutoresetMode.NEXT_STEP and restarting.any():
                 both += 1
             if mode == AutoresetMode.SAME_STEP and done.sum() >= 2:
