@@ -21,6 +21,7 @@ set(ROVER_CORE_SOURCES
   learn/hierarchical_learner.cpp
   learn/shaping.cpp
   learn/warm_start.cpp
+  solver/grid.cpp
   solver/solver.cpp
   stats/ttest.cpp
   capi/common.cpp

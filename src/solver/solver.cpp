@@ -7,18 +7,18 @@
 #include <limits>
 #include <string>
 
+#include "solver/grid.hpp"
 #include "util/memory.hpp"
 #include "util/parallel.hpp"
 #include "util/error.hpp"
 
 namespace rover {
 
+using namespace grid;
+
 namespace {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-// Widening, in cells, of every cell index computed from a non-lattice real
-// number, so that rounding can only add a neighbouring cell, never drop one.
-constexpr double kWiden = 1e-9;
 constexpr int kPrimitiveLocals = 180;  // 3 pictures x 2 spectrometer x 3 difficulty x 10 importance
 // With the difficulty observed; with it hidden the 3 difficulties become
 // the belief states (Beliefs below), and the counts grow with them.
@@ -126,191 +126,6 @@ double expected_max(const std::vector<Outcome> &vp, int K, double rho, int i0) {
     return e;
 }
 
-// One primitive action as the battery and the clock see it.
-struct ActionSpec {
-    double tmin, tmax;   // duration, uniform on [tmin, tmax] (a point when equal)
-    double energy;       // fixed energy of the action (picture, spectrometer)
-    double rate;         // energy per hour of the action (leave)
-    double recharge;     // recharge rate outside the window (wait)
-    double afford;       // the battery it needs outside the window; < 0: always affordable
-};
-
-// The four primitive actions of the model, in rover::Action order.
-std::array<ActionSpec, 4> action_specs(const Model &m) {
-    return {ActionSpec{m.traverse_time_min, m.traverse_time_min + m.traverse_time_span, 0.0, m.traverse_energy_rate,
-                       0.0, m.traverse_energy_max},
-            ActionSpec{m.picture_time_min, m.picture_time_min + m.picture_time_span, m.picture_energy, 0.0, 0.0,
-                       m.picture_energy},
-            ActionSpec{m.spectrometer_time_min, m.spectrometer_time_min + m.spectrometer_time_span,
-                       m.spectrometer_energy, 0.0, 0.0, m.spectrometer_energy},
-            ActionSpec{m.wait_time, m.wait_time, 0.0, 0.0, m.wait_recharge_rate, -1.0}};
-}
-
-// A piece of the duration's range, with the block of successor cells that
-// the (time, battery) cell reaches for every duration in the piece: the
-// time cells m_lo .. m_hi and, per time cell, its own battery cells (the
-// battery after an action that ends past the window's exit depends on how
-// far past it the action ends, so on the successor's time cell).
-struct Entry {
-    // A piece of length at most h reaches at most 4 time cells, the
-    // widening of a non-lattice cell index included.
-    static constexpr int kRows = 4;
-    double p;            // probability of the piece
-    int m_lo, m_hi;      // successor time cells (m_hi < 0: the day ends for every state)
-    std::array<int, kRows> jl, jh;  // successor battery cells of time cell m_lo + r
-    bool end;            // the day may end (tau >= T) for some state of the cell
-    int j_lo(int m) const { return jl[static_cast<std::size_t>(m - m_lo)]; }
-    int j_hi(int m) const { return jh[static_cast<std::size_t>(m - m_lo)]; }
-};
-
-struct Kernel {
-    std::vector<Entry> entries;
-    bool affordable = true, unaffordable = false;
-    bool self = false;  // an entry reaches the cell's own time slice
-};
-
-struct Geometry {
-    double h, a, L, cap, wl, wh;
-    int nT, nB;
-    double eps;  // tolerance of the window and threshold tests, in hours or Ah
-    // h is a power of two: n h and k h are then exact, and a duration equal
-    // to n h in floating point is n h in real numbers.
-    bool dyadic;
-
-    double lo(int k) const { return k * h; }
-    double hi(int k) const { return k + 1 == nT ? L : (k + 1) * h; }
-    bool hi_lattice(int k) const { return k + 1 < nT || static_cast<double>(nT) * h == L; }
-    double blo(int j) const { return j * a; }
-    double bhi(int j) const { return j + 1 == nB ? cap : (j + 1) * a; }
-};
-
-// n with n h == t exactly, if there is one. Only for a dyadic h: with
-// another h, n h == t in floating point does not make n h equal to t in
-// real numbers, and a successor a rounding away could fall outside the block.
-bool lattice_index(const Geometry &g, double t, long &n) {
-    if (!g.dyadic) return false;
-    double q = std::floor(t / g.h + 0.5);
-    n = static_cast<long>(q);
-    return q * g.h == t;
-}
-
-// The lowest successor time cell of a duration ending at t1 from time cell
-// k, by the widened real-number path (below the lattice path's k - n when
-// t1 = n h). Correctly rounded operations are monotone, so it never rises
-// as t1 grows: its value at the longest duration bounds every piece's.
-int widened_m_lo(const Geometry &g, int k, double t1) {
-    return static_cast<int>(std::floor((g.lo(k) - t1) / g.h - kWiden));
-}
-
-// The successor battery cells in time cell m of a piece [t0, t1] from cell
-// (k, j): the union of the simulator's three ways (docs/solver.md, step 3),
-// with the successor's time T' = T - tau in (am, bm], the part of time cell
-// m that the piece reaches from the cell.
-void battery_rows(const Geometry &g, int k, int j, const ActionSpec &act, double t0, double t1, int m, int &jl,
-                  int &jh) {
-    const double lo = g.lo(k), hi = g.hi(k), blo = g.blo(j), bhi = g.bhi(j);
-    const double am = std::max(g.lo(m), lo - t1), bm = std::min(g.hi(m), hi - t0);
-    // The battery change over a whole duration outside the window.
-    double dmin, dmax;
-    if (act.rate > 0.0) {
-        dmin = -act.rate * t1;
-        dmax = -act.rate * t0;
-    } else {
-        dmin = act.recharge * t0 - act.energy;
-        dmax = act.recharge * t1 - act.energy;
-    }
-    double bl = INFINITY, bh = -INFINITY;
-    const bool morning = bm > g.wh - g.eps;                               // T' > 2L/3
-    const bool afternoon = lo < g.wl + g.eps && am < g.wl + g.eps;        // T < L/3
-    const bool touch = hi >= g.wl - g.eps && am <= g.wh + g.eps && bm + t1 >= g.wl - g.eps;  // T >= L/3, T' <= 2L/3
-    if (morning || afternoon) {
-        bl = std::min(bl, std::clamp(blo + dmin, 0.0, g.cap));
-        bh = std::max(bh, std::clamp(bhi + dmax, 0.0, g.cap));
-    }
-    if (touch) {
-        // Full at the window, then the part after its exit, L/3 - T' (0
-        // when T' >= L/3), which lies in [pmin, pmax] and is at most tau.
-        const double pmax = std::clamp(g.wl - am + g.eps, 0.0, t1);
-        const double pmin = std::clamp(g.wl - bm - g.eps, 0.0, t1);
-        // A fixed energy is used at the rate e / tau: part / tau of it.
-        const double dlo = act.recharge * pmin - act.rate * pmax - act.energy * std::min(1.0, pmax / t0);
-        const double dhi = act.recharge * pmax - act.rate * pmin - act.energy * std::min(1.0, pmin / t1);
-        bl = std::min(bl, std::clamp(g.cap + std::min(0.0, dlo), 0.0, g.cap));
-        bh = std::max(bh, std::clamp(g.cap + std::min(0.0, dhi), 0.0, g.cap));
-    }
-    if (!(bl <= bh)) {
-        // A cell reached only through the widening of its index: the
-        // neighbour's range (every way possible) keeps the block sound.
-        bl = std::clamp(blo + std::min(0.0, dmin), 0.0, g.cap);
-        bh = g.cap;
-    }
-    jh = std::min(g.nB - 1, static_cast<int>(std::floor(bh / g.a + kWiden)));
-    jl = std::min(jh, std::max(0, static_cast<int>(std::floor(bl / g.a - kWiden))));
-}
-
-Kernel build_kernel(const Geometry &g, int k, int j, const ActionSpec &act, int ring_span) {
-    Kernel K;
-    const double lo = g.lo(k), hi = g.hi(k), blo = g.blo(j), bhi = g.bhi(j);
-    if (act.afford >= 0.0) {
-        const bool in_window = hi >= g.wl - g.eps && lo < g.wh + g.eps;
-        const bool out_window = lo < g.wl + g.eps || hi > g.wh - g.eps;
-        K.affordable = in_window || bhi >= act.afford - g.eps;
-        K.unaffordable = out_window && blo < act.afford + g.eps;
-    }
-
-    // Pieces of the duration: split at the time lattice (so that each piece
-    // reaches at most two time cells) and, for the drive, into parts whose
-    // energy spread is at most one battery step.
-    std::vector<double> cuts;
-    cuts.push_back(act.tmin);
-    if (act.tmax > act.tmin) {
-        long n0 = static_cast<long>(std::floor(act.tmin / g.h)) + 1;
-        for (long n = n0; n * g.h < act.tmax; ++n) {
-            if (n * g.h > act.tmin) cuts.push_back(n * g.h);
-        }
-        cuts.push_back(act.tmax);
-        if (act.rate > 0.0) {
-            std::vector<double> fine;
-            const double width = g.a / act.rate;
-            for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
-                fine.push_back(cuts[c]);
-                const double len = cuts[c + 1] - cuts[c];
-                const int parts = static_cast<int>(std::ceil(len / width));
-                for (int q = 1; q < parts; ++q) fine.push_back(cuts[c] + len * q / parts);
-            }
-            fine.push_back(cuts.back());
-            cuts.swap(fine);
-        }
-    } else {
-        cuts.push_back(act.tmax);
-    }
-    const double span = act.tmax - act.tmin;
-    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
-        const double t0 = cuts[c], t1 = cuts[c + 1];
-        Entry e{};
-        e.p = span > 0.0 ? (t1 - t0) / span : 1.0;
-        long n;
-        // T' = T - tau lies in (lo - t1, hi - t0].
-        if (lattice_index(g, t1, n)) e.m_lo = k - static_cast<int>(n);
-        else e.m_lo = widened_m_lo(g, k, t1);
-        if (g.hi_lattice(k) && lattice_index(g, t0, n)) e.m_hi = k - static_cast<int>(n);
-        else e.m_hi = static_cast<int>(std::ceil((hi - t0) / g.h + kWiden)) - 1;
-        // ring_slots() sizes the ring from widened_m_lo at the longest duration.
-        if (e.m_lo < k - ring_span + 1 && e.m_lo >= 0) fail(ROVER_E_INTERNAL, "a successor lies beyond the kept slices");
-        e.end = e.m_lo < 0;
-        e.m_lo = std::max(e.m_lo, 0);
-        e.m_hi = std::min(e.m_hi, g.nT - 1);
-        if (e.m_hi >= k) K.self = true;
-        if (e.m_hi - e.m_lo + 1 > Entry::kRows) fail(ROVER_E_INTERNAL, "a duration piece reaches more than 4 time cells");
-        for (int mc = e.m_lo; mc <= e.m_hi; ++mc) {
-            const auto r = static_cast<std::size_t>(mc - e.m_lo);
-            battery_rows(g, k, j, act, t0, t1, mc, e.jl[r], e.jh[r]);
-        }
-        K.entries.push_back(e);
-    }
-    return K;
-}
-
 void check_options(const Model &m, const SolverOptions &o) {
     if (!(std::isfinite(o.time_step) && o.time_step > 0.0)) {
         fail(ROVER_E_INVALID_ARGUMENT, "time_step = " + format_double(o.time_step) + " must be positive and finite");
@@ -344,37 +159,7 @@ void check_options(const Model &m, const SolverOptions &o) {
     }
 }
 
-Geometry geometry(const Model &m, const SolverOptions &o) {
-    Geometry g{};
-    g.h = o.time_step;
-    g.a = o.battery_step;
-    g.L = m.day_length;
-    g.cap = m.battery_capacity;
-    g.wl = m.window_low;
-    g.wh = m.window_high;
-    g.nT = std::max(1, static_cast<int>(std::ceil(g.L / g.h)));
-    if ((g.nT - 1) * g.h >= g.L) --g.nT;
-    g.nB = std::max(1, static_cast<int>(std::ceil(g.cap / g.a)));
-    if ((g.nB - 1) * g.a >= g.cap) --g.nB;
-    g.eps = 1e-9 * std::max(1.0, g.L);
-    int e2 = 0;
-    g.dyadic = std::frexp(g.h, &e2) == 0.5;
-    return g;
-}
-
-// The slices a successor can reach, counted from the same expression that
-// places the successors (widened_m_lo, at or below every piece's m_lo), so
-// that the count cannot fall short of a piece by rounding: a duration of
-// 0.3 h is 2.9999999999999996 steps of 0.1 h in floating point, and its
-// successors reach back 4 slices, not 3.
-int ring_slots(const Model &m, const Geometry &g) {
-    const double longest = std::max({m.wait_time, m.picture_time_min + m.picture_time_span,
-                                     m.spectrometer_time_min + m.spectrometer_time_span,
-                                     m.traverse_time_min + m.traverse_time_span});
-    int reach = 1;
-    for (int k = 0; k < g.nT; ++k) reach = std::max(reach, k - std::max(0, widened_m_lo(g, k, longest)));
-    return std::min(g.nT, reach + 1);
-}
+Geometry geometry(const Model &m, const SolverOptions &o) { return make_geometry(m, o.time_step, o.battery_step); }
 
 }  // namespace
 
