@@ -5,6 +5,7 @@
 --   local rover = require("rover_mdp")
 --   local solver = require("rover_mdp_solver")
 --   local s = solver.Solver(rover.Model(), { actions = "macro", time_step = 0.0625, battery_step = 0.2 })
+--   -- or { actions = "macro", precision = "fine" }: a preset grid (a step given overrides it)
 --   s:run()
 --   print(s:upper(), s:lower(10000, 1).mean)
 --   local policy = s:policy()   -- a rover_mdp.Policy
@@ -25,6 +26,7 @@ typedef struct rover_solver_options {
 } rover_solver_options;
 typedef int (*rover_solver_progress_fn)(double fraction, void *user_data);
 int rover_solver_options_init(rover_solver_options *opts, unsigned int version);
+int rover_solver_options_preset(rover_solver_options *opts, int precision);
 int rover_solver_create(rover_solver **out, const rover_model *model, const rover_solver_options *opts);
 void rover_solver_destroy(rover_solver *solver);
 int rover_solver_run(rover_solver *solver, rover_solver_progress_fn progress, void *user_data);
@@ -40,6 +42,7 @@ int rover_policy_act(const rover_policy *policy, const rover_sim *sim, int *out)
 local M = {}
 local OPTIONS_VERSION = 2
 local ACTIONS = { macro = 0, primitive = 1 }
+local PRECISIONS = { default = 0, fine = 1 }
 
 local function check(status)
   if status ~= 0 then
@@ -57,6 +60,10 @@ M.Solver = setmetatable({}, { __call = function(_, model, opts)
   local actions = opts.actions or "primitive"
   if ACTIONS[actions] == nil then error("rover_mdp_solver: actions must be 'macro' or 'primitive'", 2) end
   o.actions = ACTIONS[actions]
+  -- The preset's grid for the action set; a step given overrides it.
+  local precision = opts.precision or "default"
+  if PRECISIONS[precision] == nil then error("rover_mdp_solver: precision must be 'default' or 'fine'", 2) end
+  check(C.rover_solver_options_preset(o, PRECISIONS[precision]))
   if opts.time_step then o.time_step = opts.time_step end
   if opts.battery_step then o.battery_step = opts.battery_step end
   if opts.threads then o.threads = opts.threads end

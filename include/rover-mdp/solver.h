@@ -72,6 +72,25 @@ typedef struct rover_solver_options {
  */
 ROVER_API int rover_solver_options_init(rover_solver_options *opts, unsigned int version);
 
+/** The solver's named grids (docs/solver.md, "Presets"). */
+typedef enum rover_solver_precision {
+    ROVER_SOLVER_PRECISION_DEFAULT = 0, /**< The default grid, 1/32 h x 0.1 Ah (ROVER_SOLVER_OPTIONS_INIT's). */
+    ROVER_SOLVER_PRECISION_FINE = 1     /**< A finer grid per action set: a tighter bracket in minutes, up to about 1.4 GB. */
+} rover_solver_precision;
+
+/**
+ * @brief Set @p opts' time_step and battery_step to a preset's grid for its
+ *        action set (opts->actions); every other field is left as it is.
+ *
+ * Set a step after this call to override the preset's.
+ * @param opts Initialised options (rover_solver_options_init()), their
+ *             action set chosen.
+ * @param precision A rover_solver_precision value.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, unknown version, action
+ *         set or precision; @p opts is then unchanged).
+ */
+ROVER_API int rover_solver_options_preset(rover_solver_options *opts, int precision);
+
 /** Opaque solver handle. */
 typedef struct rover_solver rover_solver;
 
@@ -103,6 +122,17 @@ ROVER_API void rover_solver_destroy(rover_solver *solver);
  */
 ROVER_API int rover_solver_memory_estimate(const rover_model *model, const rover_solver_options *opts,
                                            uint64_t *out);
+
+/**
+ * @brief Whether the greedy policy of this solver could be saved, checked
+ *        before solving: a grid whose solver-policy file would exceed the
+ *        file size limit whatever its policy (its values alone) is refused.
+ * @param solver A solver (run or not).
+ * @return ROVER_OK (the file may still exceed the limit through its policy
+ *         table: rover_policy_save() then fails with ROVER_E_LIMIT);
+ *         ROVER_E_LIMIT (the message gives the size); ROVER_E_INVALID_ARGUMENT.
+ */
+ROVER_API int rover_solver_check_save(const rover_solver *solver);
 
 /**
  * @brief Progress of a solve.

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "capi/capi.hpp"
+#include "io/solver_io.hpp"
 #include "solver/solver.hpp"
 
 using namespace rover;
@@ -93,6 +94,32 @@ int rover_solver_create(rover_solver **out, const rover_model *model, const rove
 }
 
 void rover_solver_destroy(rover_solver *solver) { delete solver; }
+
+int rover_solver_options_preset(rover_solver_options *opts, int precision) {
+    return guard(__func__, [&] {
+        rover_solver_options &o = require(opts, "opts");
+        // Validates the version and the action set before anything is written.
+        const SolverOptions checked = from_c(o);
+        if (precision != ROVER_SOLVER_PRECISION_DEFAULT && precision != ROVER_SOLVER_PRECISION_FINE) {
+            fail(ROVER_E_INVALID_ARGUMENT, "precision = " + std::to_string(precision) +
+                                               " is neither ROVER_SOLVER_PRECISION_DEFAULT (0) nor "
+                                               "ROVER_SOLVER_PRECISION_FINE (1)");
+        }
+        const GridSteps g = solver_preset(checked.actions, precision == ROVER_SOLVER_PRECISION_FINE ? Precision::fine
+                                                                                                 : Precision::standard);
+        o.time_step = g.time_step;
+        o.battery_step = g.battery_step;
+    });
+}
+
+int rover_solver_check_save(const rover_solver *solver) {
+    return guard(__func__, [&] {
+        const rover_solver &s = require(solver, "solver");
+        const Model &m = *s.model;
+        io::check_solution_fits(solver_cells(m, s.options),
+                                m.candidate_sites > 1 || m.candidate_importance_correlation > 0.0);
+    });
+}
 
 int rover_solver_memory_estimate(const rover_model *model, const rover_solver_options *opts, uint64_t *out) {
     return guard(__func__, [&] {

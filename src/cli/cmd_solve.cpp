@@ -23,6 +23,19 @@ rover_solver_options solver_defaults() {
 
 const char *actions_name(int actions) { return actions == ROVER_SOLVER_MACRO ? "macro" : "primitive"; }
 
+// A preset's grids, for the help: "1/32 h x 0.1 Ah" per action set.
+std::string preset_text(int precision) {
+    std::string text;
+    for (int a : {ROVER_SOLVER_MACRO, ROVER_SOLVER_PRIMITIVE}) {
+        rover_solver_options o = solver_defaults();
+        o.actions = a;
+        check(rover_solver_options_preset(&o, precision), "cannot read the solver's preset");
+        if (!text.empty()) text += ", ";
+        text += std::string(actions_name(a)) + " " + strf("1/%.0f h x %g Ah", 1.0 / o.time_step, o.battery_step);
+    }
+    return text;
+}
+
 struct SolveOptions {
     SolveOptions() {
         const rover_solver_options d = solver_defaults();
@@ -42,6 +55,8 @@ struct SolveOptions {
     std::uint64_t seed = kDefaultSeed;
     std::uint64_t memory_mb = 0;
     std::uint32_t belief_runs = 0;
+    std::string precision = "default";
+    bool time_step_given = false, battery_step_given = false;
     std::string out;
     std::string export_path;
     std::string format = "table";
@@ -56,8 +71,12 @@ int run_solve(const SolveOptions &o) {
     const std::string &actions = o.actions;
     rover_solver_options opts = solver_defaults();
     opts.actions = actions == "macro" ? ROVER_SOLVER_MACRO : ROVER_SOLVER_PRIMITIVE;
-    opts.time_step = o.time_step;
-    opts.battery_step = o.battery_step;
+    // The preset's grid for the action set, then the steps given override it.
+    check(rover_solver_options_preset(&opts, o.precision == "fine" ? ROVER_SOLVER_PRECISION_FINE
+                                                                   : ROVER_SOLVER_PRECISION_DEFAULT),
+          "cannot read the solver's preset");
+    if (o.time_step_given) opts.time_step = o.time_step;
+    if (o.battery_step_given) opts.battery_step = o.battery_step;
     opts.threads = o.threads;
     const std::uint64_t episodes = o.episodes, seed = o.seed;
     opts.memory_limit = o.memory_mb * 1000000ull;
@@ -69,6 +88,8 @@ int run_solve(const SolveOptions &o) {
     rover_solver *raw = nullptr;
     check(rover_solver_create(&raw, model.get(), &opts), "cannot create the solver");
     Solver solver(raw);
+    // A policy file that cannot fit is refused now, not after the solve.
+    if (!o.out.empty()) check(rover_solver_check_save(solver.get()), "cannot save the policy of this grid");
     if (!o.export_path.empty()) {
         check(rover_solver_export(solver.get(), o.export_path.c_str()), "cannot export the MDP");
     }
@@ -144,11 +165,17 @@ void register_solve(CLI::App &app, Action &action) {
     sub->add_option("--actions", o->actions, "Action set: macro|primitive (default: " + o->actions + ")")
         ->type_name("SET")
         ->check(OneOf({"macro", "primitive"}));
-    sub->add_option("--time-step", o->time_step, "Time cell width in hours, positive (default: " + shown(o->time_step) + ")")
+    sub->add_option("--precision", o->precision,
+                    "Grid preset: default (" + preset_text(ROVER_SOLVER_PRECISION_DEFAULT) + ") or fine (" +
+                        preset_text(ROVER_SOLVER_PRECISION_FINE) + "); --time-step and --battery-step override it")
+        ->type_name("PRESET")
+        ->check(OneOf({"default", "fine"}));
+    CLI::Option *ts = sub->add_option("--time-step", o->time_step,
+                                      "Time cell width in hours, positive (default: the preset's)")
         ->type_name("H")
         ->transform(RealNumber(0.0, HUGE_VAL, true, false));
-    sub->add_option("--battery-step", o->battery_step,
-                    "Battery cell width in Ah, positive (default: " + shown(o->battery_step) + ")")
+    CLI::Option *bs = sub->add_option("--battery-step", o->battery_step,
+                                      "Battery cell width in Ah, positive (default: the preset's)")
         ->type_name("A")
         ->transform(RealNumber(0.0, HUGE_VAL, true, false));
     sub->add_option("--belief-runs", o->belief_runs,
@@ -172,7 +199,11 @@ void register_solve(CLI::App &app, Action &action) {
         ->check(NonEmptyFile);
     add_params_option(sub, o->params);
     add_format_option(sub, o->format, {"table", "json"});
-    sub->callback([o, &action] { action = [o] { return run_solve(*o); }; });
+    sub->callback([o, ts, bs, &action] {
+        o->time_step_given = ts->count() > 0;
+        o->battery_step_given = bs->count() > 0;
+        action = [o] { return run_solve(*o); };
+    });
 }
 
 }  // namespace rover_cli

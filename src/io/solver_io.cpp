@@ -80,6 +80,16 @@ std::string origin_of(const std::string &path) { return "'" + path + "'"; }
 
 }  // namespace
 
+void check_solution_fits(std::uint64_t cells, bool typed) {
+    const std::uint64_t least = cells * (sizeof(double) + (typed ? 30 * sizeof(float) : 0));
+    if (least > kMaxFileBytes) {
+        fail(ROVER_E_LIMIT, "the policy file of this grid would take at least " + std::to_string(least / 1000000) +
+                                " MB (" + std::to_string(least) + " bytes of values for " + std::to_string(cells) +
+                                " cells), over the file size limit of " + std::to_string(kMaxFileBytes) +
+                                " bytes: take coarser steps to save it");
+    }
+}
+
 void save_solution(const Solution &s, const Model &m, const std::string &path) {
     static_assert(sizeof(double) == 8 && sizeof(float) == 4, "the payload stores IEEE doubles and floats");
     // A base model's file stays version 1, byte for byte.

@@ -2,6 +2,7 @@
 // (docs/solver.md, "The solver-policy file").
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "io/policy_io.hpp"
@@ -12,6 +13,12 @@ namespace rover::io {
 inline constexpr const char *kSolverPolicyFormat = "rover-mdp/solver-policy";
 
 void save_solution(const Solution &s, const Model &m, const std::string &path);
+
+// Refuses (ROVER_E_LIMIT, with the size) a grid of this many cells whose
+// file could not fit the size limit whatever its policy: its arrival values
+// (8 bytes a cell) and, typed (K > 1 or rho > 0), its values per type (120
+// bytes a cell) alone exceed it. Checked before a solve that will be saved.
+void check_solution_fits(std::uint64_t cells, bool typed);
 
 // True when the file starts with a solver-policy header (nothing else is read).
 bool is_solution_file(const std::string &path);

@@ -163,6 +163,23 @@ Geometry geometry(const Model &m, const SolverOptions &o) { return make_geometry
 
 }  // namespace
 
+GridSteps solver_preset(ActionSet actions, Precision precision) {
+    // Powers of two in time, so that the cell edges, the window's edges and
+    // the 0.25 h wait are exact (step 2 of the bound's argument).
+    if (precision == Precision::standard) return {1.0 / 32.0, 0.1};
+    // The finest time step whose solve stays within about 1.4 GB (the
+    // estimate: 754 MB macro, 1,348 MB primitive): the time step is the
+    // larger share of the bound's excess (docs/solver.md, "Where the gap
+    // comes from").
+    return actions == ActionSet::macro ? GridSteps{1.0 / 512.0, 0.025} : GridSteps{1.0 / 256.0, 0.025};
+}
+
+std::uint64_t solver_cells(const Model &m, const SolverOptions &o) {
+    check_options(m, o);
+    const Geometry g = geometry(m, o);
+    return static_cast<std::uint64_t>(g.nT) * g.nB * (static_cast<std::uint64_t>(m.storage_capacity) + 1);
+}
+
 std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o) {
     check_options(m, o);
     const Geometry g = geometry(m, o);

@@ -36,6 +36,20 @@ struct SolverOptions {
     std::function<bool(double)> progress;
 };
 
+// The solver's named grids (docs/solver.md, "Presets"): standard is the
+// default grid (SolverOptions' steps), fine a finer one chosen by
+// measurement for a tighter bracket within minutes and about 1.4 GB.
+enum class Precision { standard = 0, fine = 1 };
+struct GridSteps {
+    double time_step;     // h
+    double battery_step;  // Ah
+};
+GridSteps solver_preset(ActionSet actions, Precision precision);
+
+// The (time, battery, storage) cells of the solve's grid (its files hold a
+// value per cell); validates as solver_memory_estimate does.
+std::uint64_t solver_cells(const Model &m, const SolverOptions &o);
+
 // Bytes the solve would allocate; throws ROVER_E_INVALID_ARGUMENT on steps
 // that are not positive and finite, a time step longer than the shortest
 // action duration, or a model the solver does not cover.

@@ -330,6 +330,53 @@ static void test_policy_and_file(void **state) {
     rover_model_destroy(m);
 }
 
+/* The presets: the default one is the init's grid for both action sets, the
+   fine one finer per action set and within the default memory limit; a
+   step set afterwards overrides the preset's; bad input changes nothing. */
+static void test_presets(void **state) {
+    (void)state;
+    rover_model *m = NULL;
+    CHECK_OK(rover_model_create(&m));
+    const rover_solver_options init = ROVER_SOLVER_OPTIONS_INIT;
+    for (int actions = 0; actions <= 1; ++actions) {
+        rover_solver_options o = ROVER_SOLVER_OPTIONS_INIT;
+        o.actions = actions;
+        o.time_step = 0.5;
+        CHECK_OK(rover_solver_options_preset(&o, ROVER_SOLVER_PRECISION_DEFAULT));
+        assert_true(o.time_step == init.time_step && o.battery_step == init.battery_step);
+        assert_int_equal(o.actions, actions);
+        CHECK_OK(rover_solver_options_preset(&o, ROVER_SOLVER_PRECISION_FINE));
+        const double fine_h = actions == ROVER_SOLVER_MACRO ? 1.0 / 512.0 : 1.0 / 256.0;
+        assert_true(o.time_step == fine_h && o.battery_step == 0.025);
+        uint64_t est = 0;
+        CHECK_OK(rover_solver_memory_estimate(m, &o, &est));
+        assert_true(est <= o.memory_limit && est < 1400000000ull);
+        rover_solver_options before = o;
+        EXPECT_ERROR(rover_solver_options_preset(&o, 2), ROVER_E_INVALID_ARGUMENT, "precision");
+        assert_memory_equal(&o, &before, sizeof o);
+        o.actions = 5;
+        EXPECT_ERROR(rover_solver_options_preset(&o, ROVER_SOLVER_PRECISION_FINE), ROVER_E_INVALID_ARGUMENT, "actions");
+        o.actions = actions;
+        o.version = 9;
+        EXPECT_ERROR(rover_solver_options_preset(&o, ROVER_SOLVER_PRECISION_FINE), ROVER_E_INVALID_ARGUMENT, "version");
+    }
+    EXPECT_ERROR(rover_solver_options_preset(NULL, 0), ROVER_E_INVALID_ARGUMENT, "opts");
+    /* The fine grid's policy file cannot fit: refused before any solve. */
+    rover_solver_options o = ROVER_SOLVER_OPTIONS_INIT;
+    o.actions = ROVER_SOLVER_MACRO;
+    rover_solver *s = NULL;
+    CHECK_OK(rover_solver_create(&s, m, &o));
+    CHECK_OK(rover_solver_check_save(s));
+    rover_solver_destroy(s);
+    CHECK_OK(rover_solver_options_preset(&o, ROVER_SOLVER_PRECISION_FINE));
+    s = NULL;
+    CHECK_OK(rover_solver_create(&s, m, &o));
+    EXPECT_ERROR(rover_solver_check_save(s), ROVER_E_LIMIT, "98 MB");
+    rover_solver_destroy(s);
+    EXPECT_ERROR(rover_solver_check_save(NULL), ROVER_E_INVALID_ARGUMENT, "solver");
+    rover_model_destroy(m);
+}
+
 /* Legal durations that are not a whole number of time steps in floating
    point (0.3 h is 2.9999999999999996 steps of 0.1 h) once made the ring of
    kept slices one slice short: every grid x duration combination solves,
@@ -387,6 +434,7 @@ int main(void) {
         cmocka_unit_test(test_cancel),
         cmocka_unit_test(test_policy_and_file),
         cmocka_unit_test(test_grid_durations),
+        cmocka_unit_test(test_presets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

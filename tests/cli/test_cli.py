@@ -836,6 +836,19 @@ def group_variants():
           f"solve --belief-runs: {h1.get('belief_runs')} {h6.get('belief_runs')} {h1.get('upper')} {h6.get('upper')}")
     check("belief_runs" not in ok_json(*coarse, "--belief-runs", "3"), "solve of the base model reports belief_runs")
     fails(2, [*coarse, "--belief-runs", "0"], "--belief-runs")
+    # solve --precision: a preset grid per action set, the steps given override it
+    fine = ok_json("solve", "--actions", "macro", "--precision", "fine", "--battery-step", "1", "--time-step", "0.1",
+                   "--episodes", "50")
+    check(fine.get("grid", {}).get("time_step") == 0.1 and fine.get("grid", {}).get("battery_step") == 1,
+          f"solve --precision fine with steps: {fine.get('grid')}")
+    fails(1, ["solve", "--actions", "macro", "--precision", "fine", "--memory-limit", "1"], "753 MB")
+    fails(1, ["solve", "--actions", "macro", "--precision", "fine", "--battery-step", "1", "--memory-limit", "1"],
+          "18 MB")
+    fails(2, ["solve", "--precision", "finest"], "--precision")
+    # a policy file that cannot fit is refused before the solve, and nothing is written
+    too_big = os.path.join(WORK, "fine.pol")
+    fails(1, ["solve", "--actions", "macro", "--precision", "fine", "--out", too_big], "policy file", "MB")
+    check(not os.path.exists(too_big), "solve --out of a fine grid wrote a file")
     small = ["experiment", "variants", "--candidates", "1,2", "--episodes", "500", "--learn-episodes", "3000",
              "--time-step", "0.1", "--battery-step", "0.4"]
     j = ok_json(*small)

@@ -48,5 +48,19 @@ test("refusals and cancel", function()
   assert(not ok and rover.is_error(err, "ROVER_E_CANCELLED") and calls == 2, tostring(err))
 end)
 
+test("presets", function()
+  -- A step given overrides the fine preset's: the same bound as without it.
+  local a = solver.Solver(model, { actions = "macro", precision = "fine", time_step = 0.1, battery_step = 0.4 })
+  local b = solver.Solver(model, { actions = "macro", time_step = 0.1, battery_step = 0.4 })
+  a:run()
+  b:run()
+  assert(a:upper() == b:upper())
+  -- The fine preset alone is refused under a 1 MB limit, with its estimate.
+  local ok, err = pcall(solver.Solver, model, { actions = "macro", precision = "fine", memory_limit = 1000000 })
+  assert(not ok and rover.is_error(err, "ROVER_E_LIMIT") and tostring(err.message):find("753 MB"), tostring(err))
+  ok, err = pcall(solver.Solver, model, { precision = "finest" })
+  assert(not ok and tostring(err):find("precision"), tostring(err))
+end)
+
 print(passed .. " passed, " .. failed .. " failed")
 os.exit(failed == 0 and 0 or 1)

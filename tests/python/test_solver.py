@@ -90,6 +90,27 @@ def test_refusals_and_cancel(model):
     assert s.upper > 0
 
 
+def test_presets(model):
+    # The default preset is the default grid; the fine one is finer per
+    # action set; a step given overrides the preset's.
+    default = rs.memory_estimate(model, actions="macro")
+    assert default == rs.memory_estimate(model, actions="macro", time_step=0.03125, battery_step=0.1)
+    fine_macro = rs.memory_estimate(model, actions="macro", precision="fine")
+    assert fine_macro == rs.memory_estimate(model, actions="macro", time_step=1 / 512, battery_step=0.025)
+    fine_prim = rs.memory_estimate(model, actions="primitive", precision="fine")
+    assert fine_prim == rs.memory_estimate(model, actions="primitive", time_step=1 / 256, battery_step=0.025)
+    assert default < fine_macro < 1.4e9 and fine_prim < 1.4e9
+    with pytest.raises(ValueError):
+        rs.memory_estimate(model, precision="coarse")
+    with pytest.raises(ValueError):
+        rm.Solver(model, precision="finest")
+    a = rm.Solver(model, actions="macro", precision="fine", **COARSE)
+    b = rm.Solver(model, actions="macro", **COARSE)
+    a.run()
+    b.run()
+    assert a.upper == b.upper
+
+
 def test_threads_identical(model):
     a = rm.Solver(model, actions="primitive", threads=1, **COARSE)
     b = rm.Solver(model, actions="primitive", threads=2, **COARSE)

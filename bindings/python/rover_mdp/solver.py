@@ -64,6 +64,7 @@ _PROTOTYPES = {
     "rover_solver_policy_table": (c_int, [c_void_p, POINTER(c_uint8), c_size_t]),
     "rover_solver_stats": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint64)]),
     "rover_solver_export": (c_int, [c_void_p, c_char_p]),
+    "rover_solver_options_preset": (c_int, [c_void_p, c_int]),
     "rover_policy_act": (c_int, [c_void_p, c_void_p, POINTER(c_int)]),
     "rover_policy_action_set": (c_int, [c_void_p, POINTER(c_int)]),
     "rover_policy_solver_grid": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint32), POINTER(c_double)]),
@@ -74,14 +75,23 @@ for _name, (_res, _args) in _PROTOTYPES.items():
     _fn.argtypes = _args
 
 
-def _options(actions, time_step, battery_step, threads, memory_limit, belief_runs=None):
+_PRECISIONS = {"default": 0, "fine": 1}
+
+
+def _options(actions, time_step, battery_step, threads, memory_limit, belief_runs=None, precision="default"):
     if actions not in _ACTIONS:
         raise ValueError(f"actions = {actions!r} is neither 'macro' nor 'primitive'")
+    if precision not in _PRECISIONS:
+        raise ValueError(f"precision = {precision!r} is neither 'default' nor 'fine'")
     o = SolverOptions_c()
     check(lib.rover_solver_options_init(byref(o), OPTIONS_VERSION))
     o.actions = _ACTIONS[actions]
-    o.time_step = float(time_step)
-    o.battery_step = float(battery_step)
+    # The preset's grid for the action set; a step given overrides it.
+    check(lib.rover_solver_options_preset(byref(o), _PRECISIONS[precision]))
+    if time_step is not None:
+        o.time_step = float(time_step)
+    if battery_step is not None:
+        o.battery_step = float(battery_step)
     o.threads = int(threads)
     if memory_limit is not None:
         o.memory_limit = int(memory_limit)
@@ -90,9 +100,12 @@ def _options(actions, time_step, battery_step, threads, memory_limit, belief_run
     return o
 
 
-def memory_estimate(model, actions="primitive", time_step=0.03125, battery_step=0.1):
-    """Bytes a solve with these steps would allocate (nothing is allocated)."""
-    o = _options(actions, time_step, battery_step, 0, None)
+def memory_estimate(model, actions="primitive", time_step=None, battery_step=None, precision="default"):
+    """Bytes a solve with these steps would allocate (nothing is allocated).
+
+    The steps default to the preset's grid (``precision``: "default" or "fine").
+    """
+    o = _options(actions, time_step, battery_step, 0, None, precision=precision)
     out = c_uint64()
     check(lib.rover_solver_memory_estimate(model._handle(), byref(o), byref(out)))
     return out.value
@@ -101,18 +114,21 @@ def memory_estimate(model, actions="primitive", time_step=0.03125, battery_step=
 class Solver:
     """A solver of the full model for one action set ("macro" or "primitive").
 
+    The grid is a preset's (``precision``: "default", 1/32 h x 0.1 Ah, or
+    "fine", docs/solver.md "Presets") unless ``time_step`` or
+    ``battery_step`` is given, which overrides that step.
     The grid is refused at construction (LimitError, with the estimate) if
     it would need more than ``memory_limit`` bytes, and (InvalidArgument) if
     a step is not positive and finite or the time step is longer than the
     model's shortest action duration.
     """
 
-    def __init__(self, model, actions="primitive", time_step=0.03125, battery_step=0.1, threads=0,
-                 memory_limit=None, belief_runs=None):
+    def __init__(self, model, actions="primitive", time_step=None, battery_step=None, threads=0,
+                 memory_limit=None, belief_runs=None, precision="default"):
         if not isinstance(model, Model):
             raise TypeError("Solver(model, ...): model must be a rover_mdp.Model")
         self.actions = actions
-        o = _options(actions, time_step, battery_step, threads, memory_limit, belief_runs)
+        o = _options(actions, time_step, battery_step, threads, memory_limit, belief_runs, precision)
         h = c_void_p()
         check(lib.rover_solver_create(byref(h), model._handle(), byref(o)))
         self._h: Optional[c_void_p] = h
