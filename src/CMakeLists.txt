@@ -13,6 +13,7 @@ set(ROVER_CORE_SOURCES
   sim/model.cpp
   policy/abstraction.cpp
   policy/policy.cpp
+  policy/lookahead.cpp
   eval/evaluate.cpp
   learn/mc_learner.cpp
   learn/learner.cpp
@@ -22,6 +23,7 @@ set(ROVER_CORE_SOURCES
   learn/shaping.cpp
   learn/warm_start.cpp
   solver/solver.cpp
+  solver/approx_values.cpp
   stats/ttest.cpp
   capi/common.cpp
   capi/model.cpp

@@ -31,6 +31,9 @@ int rover_solver_run(rover_solver *solver, rover_solver_progress_fn progress, vo
 int rover_solver_upper(const rover_solver *solver, double *out);
 int rover_solver_lower(rover_solver *solver, uint64_t episodes, uint64_t seed, uint32_t threads, rover_summary *out);
 int rover_solver_policy(const rover_solver *solver, rover_policy **out);
+int rover_solver_set_lookahead(rover_solver *solver, double time_step, double battery_step);
+int rover_solver_lookahead_policy(rover_solver *solver, rover_policy **out);
+int rover_solver_lookahead_stats(const rover_solver *solver, double *seconds, uint64_t *bytes, double steps[2]);
 int rover_solver_grid(const rover_solver *solver, uint32_t dims[4]);
 int rover_solver_value(const rover_solver *solver, double *out, size_t len);
 int rover_solver_policy_table(const rover_solver *solver, uint8_t *out, size_t len);
@@ -84,10 +87,12 @@ function Solver:upper()
   return out[0]
 end
 
---- The greedy policy simulated: {episodes, mean, sd, se, min, max}.
+--- The lower bound: the lookahead policy (where it covers the model, else
+--- the stored-choice policy) simulated: {episodes, mean, sd, se, min, max}.
+--- Seed 2501 (the default) is reserved for the lower bounds of the docs.
 function Solver:lower(episodes, seed, threads)
   local s = ffi.new("rover_summary")
-  check(C.rover_solver_lower(self._p, episodes or 100000, seed or 1, threads or 0, s))
+  check(C.rover_solver_lower(self._p, episodes or 100000, seed or 2501, threads or 0, s))
   return { episodes = tonumber(s.episodes), mean = s.mean, sd = s.sd, se = s.se, min = s.min, max = s.max }
 end
 
@@ -96,6 +101,25 @@ function Solver:policy()
   local pp = ffi.new("rover_policy *[1]")
   check(C.rover_solver_policy(self._p, pp))
   return rover.Policy._wrap(pp[0])
+end
+
+--- The lookahead's value pass's node spacing (0: the default).
+function Solver:set_lookahead(time_step, battery_step)
+  check(C.rover_solver_set_lookahead(self._p, time_step or 0, battery_step or 0))
+end
+
+--- The lookahead policy as a rover_mdp.Policy (not savable); runs the value pass if needed.
+function Solver:lookahead_policy()
+  local pp = ffi.new("rover_policy *[1]")
+  check(C.rover_solver_lookahead_policy(self._p, pp))
+  return rover.Policy._wrap(pp[0])
+end
+
+--- seconds of the value pass, bytes of its table, time step, battery step.
+function Solver:lookahead_stats()
+  local sec, mem, steps = ffi.new("double[1]"), ffi.new("uint64_t[1]"), ffi.new("double[2]")
+  check(C.rover_solver_lookahead_stats(self._p, sec, mem, steps))
+  return sec[0], tonumber(mem[0]), steps[0], steps[1]
 end
 
 --- time cells, battery cells, storage levels, local states per cell.

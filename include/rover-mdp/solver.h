@@ -133,8 +133,13 @@ ROVER_API int rover_solver_upper(const rover_solver *solver, double *out);
 /**
  * @brief The lower bound: the greedy policy simulated for @p episodes episodes.
  *
- * Equivalent to rover_evaluate() of rover_solver_policy(); the result is
- * also kept for rover_solver_bracket().
+ * Equivalent to rover_evaluate() of rover_solver_lookahead_policy() where
+ * the lookahead covers the model (the base model, both action sets; the
+ * macro set with investigate_max_spectrometer_runs 0), computing its value
+ * pass first if it has not run; otherwise of rover_solver_policy() (the
+ * stored choice; rover_solver_lookahead_stats() then says ROVER_E_STATE).
+ * The result is also kept for rover_solver_bracket(). docs/solver.md
+ * reserves seed 2501 for the lower bounds it reports.
  * @param solver A solver that has run.
  * @param episodes Number of episodes, 1..ROVER_MAX_EPISODES.
  * @param seed Seed of the episodes.
@@ -165,6 +170,58 @@ ROVER_API int rover_solver_bracket(const rover_solver *solver, double *upper, ro
  * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE (not run yet).
  */
 ROVER_API int rover_solver_policy(const rover_solver *solver, rover_policy **out);
+
+/**
+ * @brief Set the grid of the lookahead policy's value pass (docs/solver.md,
+ *        "The lower bound"). Experimental: may change or disappear in any release.
+ *
+ * The pass is an interpolating dynamic programme over nodes time_step h
+ * apart in time remaining and battery_step a apart in battery (each
+ * rounded to divide the day's length and the capacity exactly); it runs
+ * when the lookahead policy is first needed and is kept until the next
+ * rover_solver_run() or rover_solver_set_lookahead().
+ * @param solver The solver.
+ * @param time_step Hours, at most the shortest action duration; 0 for the
+ *                  default: the action set's (1/32 macro, 0.01 primitive)
+ *                  or the solve's time step, whichever is longer.
+ * @param battery_step Ah; 0 for the default: the action set's (0.1 macro,
+ *                  0.05 primitive) or the solve's battery step, whichever is longer.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (steps not positive and
+ *         finite or too long, a model the lookahead does not cover; the
+ *         message names the parameter); ROVER_E_LIMIT (the table's size
+ *         exceeds the solver's memory_limit; the message gives it).
+ */
+ROVER_API int rover_solver_set_lookahead(rover_solver *solver, double time_step, double battery_step);
+
+/**
+ * @brief The lookahead policy as a policy handle (kind ROVER_POLICY_SOLVER).
+ *        Experimental: may change or disappear in any release.
+ *
+ * At the exact continuous state it takes a one-step Bellman lookahead over
+ * the action's duration and outcomes with the successors' values
+ * interpolated in the value pass's table (run now if needed); a macro
+ * policy chooses on arrival, a primitive one the four actions. It can be
+ * evaluated, compared, simulated and used wherever a solver policy can,
+ * except rover_policy_save() (ROVER_E_INVALID_ARGUMENT: it reads a table
+ * of hundreds of MB; save rover_solver_policy() instead).
+ * @param solver A solver that has run.
+ * @param[out] out Receives the policy, owned by the caller.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (a model the lookahead does
+ *         not cover); ROVER_E_STATE (not run yet); ROVER_E_LIMIT.
+ */
+ROVER_API int rover_solver_lookahead_policy(rover_solver *solver, rover_policy **out);
+
+/**
+ * @brief The lookahead's value pass: its time, its table's size and its
+ *        steps (after rounding). Experimental: may change or disappear in any release.
+ * @param solver A solver whose lookahead pass has run.
+ * @param[out] seconds Receives the pass's seconds, or NULL.
+ * @param[out] bytes Receives the table's bytes, or NULL.
+ * @param[out] steps Caller-owned array of 2 receiving h and a, or NULL.
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT; ROVER_E_STATE (the pass has not run).
+ */
+ROVER_API int rover_solver_lookahead_stats(const rover_solver *solver, double *seconds, uint64_t *bytes,
+                                           double steps[2]);
 
 /**
  * @brief The grid's dimensions.

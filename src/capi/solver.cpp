@@ -3,12 +3,14 @@
 #include "rover-mdp/solver.h"
 
 #include <cerrno>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <optional>
 
 #include "capi/capi.hpp"
+#include "solver/approx_values.hpp"
 #include "solver/solver.hpp"
 
 using namespace rover;
@@ -20,6 +22,8 @@ struct rover_solver {
     SolutionPtr solution;
     double seconds = 0.0;
     std::optional<Summary> lower;
+    double lookahead_steps[2] = {0.0, 0.0};  // 0: the default
+    ApproxValuesPtr lookahead;               // the value pass, once run
 };
 
 namespace {
@@ -58,6 +62,40 @@ const Solution &solved(const rover_solver *s) {
     const rover_solver &sv = require(s, "solver");
     if (!sv.solution) fail(ROVER_E_STATE, "the solver has not run yet (call rover_solver_run)");
     return *sv.solution;
+}
+
+// The lookahead's steps: those set, else the action set's default but never
+// finer than the solve's own cells (a coarse solve stays quick).
+ApproxOptions lookahead_options(const rover_solver &s) {
+    ApproxOptions o;
+    o.actions = s.options.actions;
+    double h, a;
+    default_approx_steps(o.actions, &h, &a);
+    o.time_step = s.lookahead_steps[0] != 0.0 ? s.lookahead_steps[0] : std::max(h, s.options.time_step);
+    o.battery_step = s.lookahead_steps[1] != 0.0 ? s.lookahead_steps[1] : std::max(a, s.options.battery_step);
+    o.threads = s.options.threads;
+    return o;
+}
+
+void check_lookahead_size(const rover_solver &s) {
+    const std::uint64_t bytes = approx_memory_estimate(*s.model, lookahead_options(s));
+    if (bytes > s.options.memory_limit) {
+        fail(ROVER_E_LIMIT, "the lookahead's value table needs about " + std::to_string(bytes / 1000000) +
+                                " MB, more than the limit of " + std::to_string(s.options.memory_limit / 1000000) +
+                                " MB: take coarser lookahead steps");
+    }
+}
+
+// The lookahead policy, its pass run first if needed.
+SolverPolicy lookahead_policy(rover_solver &s) {
+    solved(&s);
+    if (!s.lookahead) {
+        check_lookahead_size(s);
+        s.lookahead = approx_values(s.model, lookahead_options(s));
+    }
+    SolverPolicy p{s.solution};
+    p.lookahead = std::make_shared<const LookaheadPolicy>(LookaheadPolicy{s.lookahead});
+    return p;
 }
 
 std::size_t cells(const Solution &s) {
@@ -101,7 +139,7 @@ int rover_solver_create(rover_solver **out, const rover_model *model, const rove
                                     " bytes), more than the limit of " + std::to_string(o.memory_limit / 1000000) +
                                     " MB: take coarser steps");
         }
-        *out = new rover_solver{m, o, nullptr, 0.0, std::nullopt};
+        *out = new rover_solver{m, o, nullptr, 0.0, std::nullopt, {0.0, 0.0}, nullptr};
     });
 }
 
@@ -125,6 +163,7 @@ int rover_solver_run(rover_solver *solver, rover_solver_progress_fn progress, vo
         s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         s.solution = std::move(sol);
         s.lower.reset();
+        s.lookahead.reset();
     });
 }
 
@@ -141,7 +180,9 @@ int rover_solver_lower(rover_solver *solver, uint64_t episodes, uint64_t seed, u
         require(out, "out");
         check_episodes(episodes);
         check_threads(threads);
-        Summary sum = evaluate(solver->model, Policy{SolverPolicy{solver->solution}}, episodes, seed, threads, nullptr);
+        const bool covered = lookahead_covers(*solver->model, solver->options.actions, nullptr);
+        const Policy p = covered ? Policy{lookahead_policy(*solver)} : Policy{SolverPolicy{solver->solution}};
+        Summary sum = evaluate(solver->model, p, episodes, seed, threads, nullptr);
         solver->lower = sum;
         to_c(sum, *out);
     });
@@ -163,6 +204,45 @@ int rover_solver_policy(const rover_solver *solver, rover_policy **out) {
         solved(solver);
         require(out, "out");
         *out = new rover_policy{SolverPolicy{solver->solution}};
+    });
+}
+
+int rover_solver_set_lookahead(rover_solver *solver, double time_step, double battery_step) {
+    return guard(__func__, [&] {
+        rover_solver &s = require(solver, "solver");
+        const double old[2] = {s.lookahead_steps[0], s.lookahead_steps[1]};
+        s.lookahead_steps[0] = time_step;
+        s.lookahead_steps[1] = battery_step;
+        try {
+            check_lookahead_size(s);
+        } catch (...) {
+            s.lookahead_steps[0] = old[0];
+            s.lookahead_steps[1] = old[1];
+            throw;
+        }
+        s.lookahead.reset();
+    });
+}
+
+int rover_solver_lookahead_policy(rover_solver *solver, rover_policy **out) {
+    return guard(__func__, [&] {
+        rover_solver &s = require(solver, "solver");
+        require(out, "out");
+        SolverPolicy p = lookahead_policy(s);
+        *out = new rover_policy{std::move(p)};
+    });
+}
+
+int rover_solver_lookahead_stats(const rover_solver *solver, double *seconds, uint64_t *bytes, double steps[2]) {
+    return guard(__func__, [&] {
+        const rover_solver &s = require(solver, "solver");
+        if (!s.lookahead) fail(ROVER_E_STATE, "the lookahead's value pass has not run (call rover_solver_lookahead_policy or rover_solver_lower)");
+        if (seconds) *seconds = s.lookahead->seconds;
+        if (bytes) *bytes = s.lookahead->bytes();
+        if (steps) {
+            steps[0] = s.lookahead->grid.time_step;
+            steps[1] = s.lookahead->grid.battery_step;
+        }
     });
 }
 

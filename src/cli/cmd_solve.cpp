@@ -1,6 +1,7 @@
 // solve: the dynamic-programming solver's certified bracket on the optimal
 // value (docs/solver.md): the upper bound of the grid, and the lower bound
-// of its greedy policy simulated in the real simulator.
+// of its lookahead policy (or, where the lookahead does not reach, its
+// stored-choice policy) simulated in the real simulator.
 #define ROVER_MDP_EXPERIMENTAL
 #include "rover-mdp/experimental.h"
 
@@ -39,7 +40,9 @@ struct SolveOptions {
     double battery_step = 0.0;
     std::uint32_t threads = 0;
     std::uint64_t episodes = kDefaultEpisodes;
-    std::uint64_t seed = kDefaultSeed;
+    std::uint64_t seed = kLowerBoundSeed;
+    double lookahead_time_step = 0.0;     // 0: the library's default
+    double lookahead_battery_step = 0.0;
     std::uint64_t memory_mb = 0;
     std::uint32_t belief_runs = 0;
     std::string out;
@@ -72,6 +75,10 @@ int run_solve(const SolveOptions &o) {
     if (!o.export_path.empty()) {
         check(rover_solver_export(solver.get(), o.export_path.c_str()), "cannot export the MDP");
     }
+    if (o.lookahead_time_step != 0.0 || o.lookahead_battery_step != 0.0) {
+        check(rover_solver_set_lookahead(solver.get(), o.lookahead_time_step, o.lookahead_battery_step),
+              "cannot set the lookahead's steps");
+    }
     check(rover_solver_run(solver.get(), stderr_is_tty() ? progress_cb : nullptr, nullptr), "the solve failed");
     progress_done();
     double upper = 0, seconds = 0;
@@ -80,10 +87,14 @@ int run_solve(const SolveOptions &o) {
     check(rover_solver_upper(solver.get(), &upper), "cannot read the bound");
     check(rover_solver_stats(solver.get(), &seconds, &memory), "cannot read the solver");
     check(rover_solver_grid(solver.get(), dims), "cannot read the grid");
-    progress_line(strf("simulating the greedy policy (%llu episodes)", static_cast<unsigned long long>(episodes)));
+    progress_line(strf("the lookahead's value pass, then %llu episodes of the policy", static_cast<unsigned long long>(episodes)));
     rover_summary lower{};
     check(rover_solver_lower(solver.get(), episodes, seed, opts.threads, &lower), "cannot simulate the policy");
     progress_done();
+    // Where the lookahead does not cover the model the lower bound is the stored choice's.
+    double la_seconds = 0.0, la_steps[2] = {0.0, 0.0};
+    uint64_t la_bytes = 0;
+    const bool lookahead = rover_solver_lookahead_stats(solver.get(), &la_seconds, &la_bytes, la_steps) == ROVER_OK;
     if (!o.out.empty()) {
         rover_policy *praw = nullptr;
         check(rover_solver_policy(solver.get(), &praw), "cannot get the policy");
@@ -95,6 +106,7 @@ int run_solve(const SolveOptions &o) {
         ojson lo = summary_json(lower);
         lo["episodes"] = lower.episodes;
         lo["seed"] = seed;
+        lo["policy"] = lookahead ? "lookahead" : "stored-choice";
         Record r;
         r.add("actions", actions)
             .add("params", o.params.empty() ? Cell() : Cell(o.params))
@@ -113,8 +125,18 @@ int run_solve(const SolveOptions &o) {
             .add("gap", gap)
             .add("gap_fraction", upper > 0 ? gap / upper : 0.0)
             .add("seconds", seconds)
-            .add("memory_bytes", memory)
-            .add("threads", opts.threads)
+            .add("memory_bytes", memory);
+        if (lookahead) {
+            r.add_json("lookahead", Record()
+                                        .add("time_step", la_steps[0])
+                                        .add("battery_step", la_steps[1])
+                                        .add("seconds", la_seconds)
+                                        .add("memory_bytes", la_bytes)
+                                        .json());
+        } else {
+            r.add("lookahead", Cell());
+        }
+        r.add("threads", opts.threads)
             .add("out", o.out.empty() ? Cell() : Cell(o.out))
             .add("export", o.export_path.empty() ? Cell() : Cell(o.export_path));
         out_json(r.json());
@@ -126,10 +148,15 @@ int run_solve(const SolveOptions &o) {
         outf("grid: time step %g h x battery step %g Ah: %u x %u cells x %u storage levels\n", opts.time_step,
              opts.battery_step, dims[0], dims[1], dims[2]);
         outf("upper bound (certified)     %10.3f\n", upper);
-        outf("lower bound (greedy policy) %10.3f  se %.3f  (%llu episodes, seed %llu)\n", lower.mean, lower.se,
+        outf("lower bound (%s) %10.3f  se %.3f  (%llu episodes, seed %llu)\n",
+             lookahead ? "lookahead policy" : "stored choice   ", lower.mean, lower.se,
              static_cast<unsigned long long>(lower.episodes), static_cast<unsigned long long>(seed));
         outf("gap                         %10.3f  (%.2f%% of the upper bound)\n", gap, upper > 0 ? 100.0 * gap / upper : 0.0);
         outf("solve time %.2f s, memory %.1f MB\n", seconds, static_cast<double>(memory) / 1e6);
+        if (lookahead) {
+            outf("lookahead's value pass: %g h x %g Ah nodes, %.2f s, %.1f MB\n", la_steps[0], la_steps[1], la_seconds,
+                 static_cast<double>(la_bytes) / 1e6);
+        }
         if (!o.out.empty()) outf("policy saved to '%s'\n", o.out.c_str());
         if (!o.export_path.empty()) outf("optimistic MDP exported to '%s'\n", o.export_path.c_str());
     }
@@ -158,7 +185,17 @@ void register_solve(CLI::App &app, Action &action) {
         ->transform(WholeNumber(1, 64));
     add_threads_option(sub, o->threads);
     add_episodes_option(sub, o->episodes, "Episodes simulated for the lower bound");
-    add_seed_option(sub, o->seed, " of the lower bound's episodes");
+    add_seed_option(sub, o->seed, " of the lower bound's episodes (its default is reserved for the lower bound: docs/solver.md)");
+    sub->add_option("--lookahead-time-step", o->lookahead_time_step,
+                    "Node spacing in hours of the lookahead policy's value pass, at most the shortest duration "
+                    "(default 0: 1/32 macro, 0.01 primitive, or --time-step if longer)")
+        ->type_name("H")
+        ->transform(RealNumber(0.0, HUGE_VAL, false, false));
+    sub->add_option("--lookahead-battery-step", o->lookahead_battery_step,
+                    "Node spacing in Ah of the lookahead policy's value pass (default 0: 0.1 macro, 0.05 primitive, or "
+                    "--battery-step if longer)")
+        ->type_name("A")
+        ->transform(RealNumber(0.0, HUGE_VAL, false, false));
     sub->add_option("--memory-limit", o->memory_mb,
                     "Refuse a grid whose estimate exceeds this many MB (default: " + shown(o->memory_mb) + ")")
         ->type_name("MB")

@@ -33,6 +33,10 @@ extern const CLI::Validator NonEmptyFile;
 // seeds default to 0 and it has no episode count).
 constexpr std::uint64_t kDefaultSeed = 1;
 constexpr std::uint64_t kDefaultEpisodes = 100000;
+// The seed of the solver's lower bounds (solve, reproduce, the experiments): no other
+// figure of the docs uses it, so a lower bound is never read off episodes
+// another table was chosen on (docs/solver.md, "The lower bound").
+constexpr std::uint64_t kLowerBoundSeed = 2501;
 
 // The library's defaults (rover_*_options_init()).
 rover_evaluate_options library_evaluate_defaults();

@@ -1,6 +1,8 @@
 #include "eval/evaluate.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -36,10 +38,25 @@ Summary summarize(const Moments &m) {
     return s;
 }
 
+namespace {
+
+std::string hex16(std::uint64_t v) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+    return buf;
+}
+
+}  // namespace
+
 void check_fits(const Model &m, const Policy &p) {
     if (const auto *sp = std::get_if<SolverPolicy>(&p)) {
         // A solver policy's cells know the variant it was solved for, and
         // nothing else (docs/model.md, "Variants").
+        if (sp->lookahead && sp->lookahead->table->model->params.fingerprint() != m.params.fingerprint()) {
+            fail(ROVER_E_MISMATCH, "the lookahead policy was solved for a model with fingerprint " +
+                                       hex16(sp->lookahead->table->model->params.fingerprint()) +
+                                       "; this model's is " + hex16(m.params.fingerprint()));
+        }
         const Solution &s = *sp->solution;
         const bool hidden = m.hidden_difficulty != 0;
         if (s.candidates != m.candidate_sites || m.candidate_importance_correlation != s.importance_correlation ||

@@ -493,6 +493,13 @@ void save_policy(const Policy &p, const Model &m, const std::string &path) {
         doc["abstraction"] = abstraction_json(pt->abstraction);
         doc["actions"] = pt->table;
     } else if (auto *sp = std::get_if<SolverPolicy>(&p)) {
+        if (sp->lookahead) {
+            fail(ROVER_E_INVALID_ARGUMENT,
+                 "a lookahead policy cannot be saved: it decides from a value table of " +
+                     std::to_string(sp->lookahead->table->bytes() / 1000000) +
+                     " MB at the exact state; save the solver's stored-choice policy (rover_solver_policy, solve --out) "
+                     "or solve again");
+        }
         save_solution(*sp->solution, m, path);
         return;
     } else {

@@ -35,6 +35,7 @@ std::size_t solver_cell(const SolverGrid &g, const State &s) { return g.cell(s.t
 }  // namespace
 
 Choice SolverPolicy::choose(const State &s) const {
+    if (lookahead) return lookahead->choose(s);
     if (primitive()) {
         fail(ROVER_E_INVALID_ARGUMENT,
              "a primitive-action solver policy chooses primitive actions, not leave/investigate (use rover_policy_act)");
@@ -49,6 +50,7 @@ Choice SolverPolicy::choose(const State &s) const {
 }
 
 Action SolverPolicy::act(const State &s) const {
+    if (lookahead) return lookahead->act(s);
     if (!primitive()) {
         // The macro's choice, turned into the primitive action the simulator's decide() would start with.
         if (choose(s) == Choice::leave) return Action::leave;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "policy/abstraction.hpp"
+#include "policy/lookahead.hpp"
 #include "rover-mdp/policy.h"
 #include "sim/simulator.hpp"
 #include "policy/solution.hpp"
@@ -46,8 +47,13 @@ struct CallbackPolicy {
 // K > 1 candidates it also chooses the candidate of a departure
 // (candidate()): the one of largest bound on the arrival value, which the
 // evaluation engine's run_episode below drives to.
+//
+// With `lookahead` set (rover_solver_lookahead_policy) it decides instead by
+// the lookahead at the exact state (policy/lookahead.hpp); the solution
+// still gives its grid and bound, and such a policy is not saved.
 struct SolverPolicy {
     SolutionPtr solution;
+    std::shared_ptr<const LookaheadPolicy> lookahead = nullptr;
     Choice choose(const State &s) const;
     Action act(const State &s) const;
     bool primitive() const { return solution->actions == ActionSet::primitive; }

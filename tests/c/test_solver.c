@@ -330,6 +330,75 @@ static void test_policy_and_file(void **state) {
     rover_model_destroy(m);
 }
 
+/* The lookahead policy: the lower bound simulates it, it is a policy handle
+   of its own (not savable), its steps are checked, and on a variant it does
+   not cover the lower bound falls back to the stored choice. */
+static void test_lookahead(void **state) {
+    (void)state;
+    rover_model *m = NULL;
+    CHECK_OK(rover_model_create(&m));
+    for (int actions = 0; actions <= 1; ++actions) {
+        rover_solver_options o = ROVER_SOLVER_OPTIONS_INIT;
+        o.actions = actions;
+        o.time_step = 0.1;
+        o.battery_step = 0.5;
+        rover_solver *s = NULL;
+        CHECK_OK(rover_solver_create(&s, m, &o));
+        rover_policy *p = NULL;
+        EXPECT_ERROR(rover_solver_lookahead_policy(s, &p), ROVER_E_STATE, "not run");
+        EXPECT_ERROR(rover_solver_lookahead_stats(s, NULL, NULL, NULL), ROVER_E_STATE, "has not run");
+        EXPECT_ERROR(rover_solver_set_lookahead(s, -1.0, 0.0), ROVER_E_INVALID_ARGUMENT, "positive");
+        EXPECT_ERROR(rover_solver_set_lookahead(s, 0.2, 0.0), ROVER_E_INVALID_ARGUMENT, "shortest");
+        EXPECT_ERROR(rover_solver_set_lookahead(s, 0.0005, 0.0005), ROVER_E_LIMIT, "MB");
+        CHECK_OK(rover_solver_set_lookahead(s, 0.1, 0.5));
+        CHECK_OK(rover_solver_run(s, NULL, NULL));
+        rover_summary lo, r, stored;
+        CHECK_OK(rover_solver_lower(s, 3000, 5, 0, &lo));
+        double sec = -1, steps[2] = {0, 0};
+        uint64_t bytes = 0;
+        CHECK_OK(rover_solver_lookahead_stats(s, &sec, &bytes, steps));
+        assert_true(sec >= 0 && bytes > 0 && steps[0] == 0.1 && steps[1] == 0.5);
+        CHECK_OK(rover_solver_lookahead_policy(s, &p));
+        CHECK_OK(rover_evaluate(m, p, 3000, 5, 0, &r, NULL, 0));
+        assert_true(r.mean == lo.mean && r.sd == lo.sd);
+        int kind = -1;
+        CHECK_OK(rover_policy_kind_get(p, &kind));
+        assert_int_equal(kind, ROVER_POLICY_SOLVER);
+        char dir[256], path[512];
+        test_mkdtemp(dir, sizeof dir);
+        snprintf(path, sizeof path, "%s/lookahead.pol", dir);
+        EXPECT_ERROR(rover_policy_save(p, m, path), ROVER_E_INVALID_ARGUMENT, "cannot be saved");
+        test_rmdir(dir);
+        rover_policy *q = NULL;
+        CHECK_OK(rover_solver_policy(s, &q));
+        CHECK_OK(rover_evaluate(m, q, 3000, 5, 0, &stored, NULL, 0));
+        assert_true(stored.mean != lo.mean);
+        /* another model: refused */
+        rover_model *other = NULL;
+        CHECK_OK(rover_model_create(&other));
+        CHECK_OK(rover_model_set(other, "picture_energy", 0.05));
+        EXPECT_ERROR(rover_evaluate(other, p, 10, 1, 0, &r, NULL, 0), ROVER_E_MISMATCH, "fingerprint");
+        rover_model_destroy(other);
+        rover_policy_destroy(q);
+        rover_policy_destroy(p);
+        rover_solver_destroy(s);
+    }
+    /* a variant the lookahead does not cover: the stored choice's lower bound */
+    CHECK_OK(rover_model_set(m, "candidate_sites", 2));
+    rover_solver *s = solve_with(m, 0, 0.1, 0.5, 0);
+    rover_policy *p = NULL;
+    EXPECT_ERROR(rover_solver_lookahead_policy(s, &p), ROVER_E_INVALID_ARGUMENT, "candidate_sites");
+    rover_summary lo, r;
+    CHECK_OK(rover_solver_lower(s, 500, 5, 0, &lo));
+    EXPECT_ERROR(rover_solver_lookahead_stats(s, NULL, NULL, NULL), ROVER_E_STATE, "has not run");
+    CHECK_OK(rover_solver_policy(s, &p));
+    CHECK_OK(rover_evaluate(m, p, 500, 5, 0, &r, NULL, 0));
+    assert_true(r.mean == lo.mean);
+    rover_policy_destroy(p);
+    rover_solver_destroy(s);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_options),
@@ -340,6 +409,7 @@ int main(void) {
         cmocka_unit_test(test_explicit_model),
         cmocka_unit_test(test_cancel),
         cmocka_unit_test(test_policy_and_file),
+        cmocka_unit_test(test_lookahead),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

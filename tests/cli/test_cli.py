@@ -574,9 +574,14 @@ def group_solve():
         check(lo.get("episodes") == 2000, f"{where}: lower.episodes {lo.get('episodes')}")
         check(is_num(j.get("upper")) and j["upper"] >= lo["mean"] - 3 * lo["se"], f"{where}: upper below lower: {j}")
         check(is_num(j.get("seconds")) and j.get("memory_bytes", 0) > 0, f"{where}: seconds/memory_bytes: {j}")
-        # the saved policy is the one simulated: evaluate reproduces the lower bound exactly
-        e = ok_json("evaluate", "--policy", path, "--episodes", "2000", "--seed", "1")
-        check(e.get("mean") == lo.get("mean") and e.get("sd") == lo.get("sd"), f"{where}: evaluate {e} != lower {lo}")
+        # the lower bound is the lookahead policy's, on the reserved seed, its pass no finer than the solve's cells
+        la = j.get("lookahead") or {}
+        check(lo.get("policy") == "lookahead" and lo.get("seed") == 2501, f"{where}: lower policy/seed {lo}")
+        check(la.get("time_step", 0) >= 0.1 - 1e-12 and la.get("battery_step", 0) >= 0.4 - 1e-12
+              and la.get("memory_bytes", 0) > 0, f"{where}: lookahead {la}")
+        # the saved (stored-choice) policy is the solve's own: evaluate on the lower bound's episodes differs
+        e = ok_json("evaluate", "--policy", path, "--episodes", "2000", "--seed", "2501")
+        check(is_num(e.get("mean")) and e.get("mean") != lo.get("mean"), f"{where}: evaluate {e} vs lower {lo}")
         # thread count does not matter
         j1 = ok_json("solve", "--actions", actions, *coarse, "--threads", "1")
         j2 = ok_json("solve", "--actions", actions, *coarse, "--threads", "2")

@@ -11,7 +11,7 @@ COARSE = dict(time_step=0.1, battery_step=0.4)
 
 
 @pytest.mark.parametrize("actions", ["macro", "primitive"])
-def test_bracket_and_arrays(model, actions):
+def test_bracket_and_arrays(model, actions, tmp_path):
     with rm.Solver(model, actions=actions, **COARSE) as s:
         s.run()
         up = s.upper
@@ -41,8 +41,18 @@ def test_bracket_and_arrays(model, actions):
             assert P[..., 9].max() == 1
         p = s.policy()
         assert p.kind == "solver"
-        r = rm.evaluate(model, p, episodes=2000, seed=1)
+        # the lower bound is the lookahead policy's, which is a policy handle of its own
+        la = s.lookahead_policy()
+        assert la.kind == "solver"
+        r = rm.evaluate(model, la, episodes=2000, seed=1)
         assert r.mean == lo.mean
+        assert rm.evaluate(model, p, episodes=2000, seed=1).mean != lo.mean
+        lsec, lmem, (lh, lb) = s.lookahead_stats
+        assert lsec >= 0 and lmem > 0 and lh >= 0.1 - 1e-12 and lb >= 0.4 - 1e-12
+        with pytest.raises(rm.InvalidArgument):
+            la.save(tmp_path / "lookahead.pol", model)
+        sim = rm.Simulator(model, seed=3)
+        assert rs.act(la, sim) in (0, 1, 2, 3)
         sec, mem = s.stats
         assert sec >= 0 and mem > 0
 

@@ -59,6 +59,9 @@ _PROTOTYPES = {
     "rover_solver_lower": (c_int, [c_void_p, c_uint64, c_uint64, c_uint32, POINTER(_lib.Summary_c)]),
     "rover_solver_bracket": (c_int, [c_void_p, POINTER(c_double), POINTER(_lib.Summary_c)]),
     "rover_solver_policy": (c_int, [c_void_p, POINTER(c_void_p)]),
+    "rover_solver_set_lookahead": (c_int, [c_void_p, c_double, c_double]),
+    "rover_solver_lookahead_policy": (c_int, [c_void_p, POINTER(c_void_p)]),
+    "rover_solver_lookahead_stats": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint64), POINTER(c_double)]),
     "rover_solver_grid": (c_int, [c_void_p, POINTER(c_uint32)]),
     "rover_solver_value": (c_int, [c_void_p, POINTER(c_double), c_size_t]),
     "rover_solver_policy_table": (c_int, [c_void_p, POINTER(c_uint8), c_size_t]),
@@ -167,8 +170,10 @@ class Solver:
         check(lib.rover_solver_upper(self._handle(), byref(out)))
         return out.value
 
-    def lower(self, episodes: int = 100000, seed: int = 1, threads: int = 0) -> Summary:
-        """The greedy policy simulated for ``episodes`` episodes (the lower bound)."""
+    def lower(self, episodes: int = 100000, seed: int = 2501, threads: int = 0) -> Summary:
+        """The lower bound: the lookahead policy (where it covers the model,
+        else the stored-choice policy) simulated for ``episodes`` episodes.
+        Seed 2501 is reserved for the lower bounds of the docs."""
         s = _lib.Summary_c()
         check(lib.rover_solver_lower(self._handle(), int(episodes), int(seed), int(threads), byref(s)))
         return Summary._from_c(s)
@@ -185,6 +190,28 @@ class Solver:
         h = c_void_p()
         check(lib.rover_solver_policy(self._handle(), byref(h)))
         return Policy._from_handle(h)
+
+    def set_lookahead(self, time_step: float = 0.0, battery_step: float = 0.0) -> None:
+        """The node spacing of the lookahead policy's value pass (0: the default,
+        the action set's or the solve's step, whichever is longer)."""
+        check(lib.rover_solver_set_lookahead(self._handle(), float(time_step), float(battery_step)))
+
+    def lookahead_policy(self) -> Policy:
+        """The lookahead policy as a Policy (evaluate, compare, simulate; not savable).
+        Runs the value pass first if needed."""
+        h = c_void_p()
+        check(lib.rover_solver_lookahead_policy(self._handle(), byref(h)))
+        return Policy._from_handle(h)
+
+    @property
+    def lookahead_stats(self):
+        """(seconds of the value pass, bytes of its table, (time step, battery step));
+        StateError before the pass has run."""
+        sec = c_double()
+        mem = c_uint64()
+        steps = (c_double * 2)()
+        check(lib.rover_solver_lookahead_stats(self._handle(), byref(sec), byref(mem), steps))
+        return sec.value, mem.value, (steps[0], steps[1])
 
     @property
     def grid(self):
