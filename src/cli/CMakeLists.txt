@@ -12,6 +12,7 @@ set(ROVER_CLI_SOURCES
   cmd_simulate.cpp
   cmd_sweep.cpp
   cmd_solve.cpp
+  lookahead_spec.cpp
   cmd_experiment.cpp
   cmd_experiment_variants.cpp
   output.cpp

@@ -93,6 +93,8 @@ int run_evaluate(const EvaluateOptions &o) {
         spec.is_threshold = true;
         spec.threshold = o.threshold;
         spec.text = "threshold:" + std::to_string(spec.threshold);
+    } else if (o.policy.rfind("lookahead:", 0) == 0) {
+        spec = parse_policy_spec("--policy", o.policy);
     } else {
         spec.path = o.policy;
         spec.text = name(o.policy);
@@ -267,7 +269,7 @@ void register_thresholds(CLI::App &app, Action &action) {
 void register_evaluate(CLI::App &app, Action &action) {
     auto o = std::make_shared<EvaluateOptions>();
     CLI::App *sub = app.add_subcommand("evaluate", "Evaluate one policy by Monte Carlo simulation");
-    sub->add_option("--policy", o->policy, "Policy or learner file to evaluate")->type_name("FILE")->check(NonEmptyFile);
+    sub->add_option("--policy", o->policy, "Policy or learner file to evaluate, or lookahead:macro|primitive (the solver's lookahead policy)")->type_name("FILE")->check(NonEmptyFile);
     sub->add_option("--threshold", o->threshold, "Evaluate the threshold policy K (0..10) instead")
         ->type_name("K")
         ->transform(WholeNumber(0, 10));
@@ -283,8 +285,8 @@ void register_evaluate(CLI::App &app, Action &action) {
 void register_compare(CLI::App &app, Action &action) {
     auto o = std::make_shared<CompareOptions>();
     CLI::App *sub = app.add_subcommand("compare", "Compare two policies with a two-sample t-test");
-    sub->add_option("--a", o->a, "Policy A: a policy or learner file, or threshold:K")->type_name("POLICY")->required();
-    sub->add_option("--b", o->b, "Policy B: a policy or learner file, or threshold:K")->type_name("POLICY")->required();
+    sub->add_option("--a", o->a, "Policy A: a policy or learner file, threshold:K or lookahead:macro|primitive")->type_name("POLICY")->required();
+    sub->add_option("--b", o->b, "Policy B: a policy or learner file, threshold:K or lookahead:macro|primitive")->type_name("POLICY")->required();
     add_params_option(sub, o->params);
     add_episodes_option(sub, o->episodes,
                         "Episodes per policy, 2 to " + std::to_string(ROVER_MAX_EPISODES) + "; 500 is the paper's protocol",

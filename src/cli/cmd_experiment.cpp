@@ -317,7 +317,8 @@ int run_experiment(const ExperimentOptions &o) {
         Solver solver(raw);
         check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
         check(rover_solver_upper(solver.get(), &bounds[set].upper), "cannot read the bound");
-        check(rover_solver_lower(solver.get(), plan.final_episodes, plan.eval_seed, threads, &bounds[set].lower),
+        // On the seed reserved for lower bounds, not the learners' evaluation seed.
+        check(rover_solver_lower(solver.get(), plan.final_episodes, kLowerBoundSeed, threads, &bounds[set].lower),
               "cannot simulate the solver's policy");
     }
     progress_done();
@@ -336,6 +337,12 @@ int run_experiment(const ExperimentOptions &o) {
     };
     const double upper = bounds[need[0] ? 0 : 1].upper;  // the macro bound when the macro set is in the experiment
     auto pct = [](double x, double u) { return u > 0 ? 100.0 * x / u : 0.0; };
+    // Where a mean lies as a share of its action set's optimum, which lies in
+    // [lower mean, upper]: from mean / upper to mean / lower (null when a bound is not positive).
+    auto of_optimum = [&](double x, int set) {
+        const double u = bounds[set].upper, l = bounds[set].lower.mean;
+        return u > 0 && l > 0 ? ojson::array({100.0 * x / u, 100.0 * x / l}) : ojson(nullptr);
+    };
 
     ojson js = ojson::array();
     for (std::size_t i = 0; i < plan.arms.size(); ++i) {
@@ -353,7 +360,7 @@ int run_experiment(const ExperimentOptions &o) {
         }
         const rover_summary f = summarize(finals(i));
         ojson jf = {{"mean", f.mean}, {"se", f.se}, {"ci95", ci95(f)}, {"percent_of_upper", pct(f.mean, u)},
-                    {"episodes", plan.final_episodes}};
+                    {"percent_of_optimum", of_optimum(f.mean, arm.actions)}, {"episodes", plan.final_episodes}};
         ojson j = {{"name", arm.name}, {"algorithm", arm.algorithm},
                    {"actions", arm.actions == ROVER_ACTIONS_MACRO ? "macro" : "primitive"},
                    {"abstraction",
@@ -391,7 +398,16 @@ int run_experiment(const ExperimentOptions &o) {
             if (!need[set]) continue;
             ojson lo = summary_json(bounds[set].lower);
             lo["episodes"] = bounds[set].lower.episodes;
+            lo["seed"] = kLowerBoundSeed;
+            lo["policy"] = "lookahead";
             opt[set == 0 ? "macro" : "primitive"] = {{"upper", bounds[set].upper}, {"lower", lo}};
+        }
+        if (need[0] && need[1]) {
+            // The macro optimum in [its lower, its upper], as a share of the primitive optimum.
+            const double pu = bounds[1].upper, pl = bounds[1].lower.mean;
+            opt["macro"]["percent_of_primitive_optimum"] =
+                pu > 0 && pl > 0 ? ojson::array({100.0 * bounds[0].lower.mean / pu, std::min(100.0, 100.0 * bounds[0].upper / pl)})
+                                 : ojson(nullptr);
         }
         opt["grid"] = "the solver's default (1/32 h x 0.1 Ah)";
         j["optimum"] = opt;
@@ -407,8 +423,14 @@ int run_experiment(const ExperimentOptions &o) {
          static_cast<unsigned long long>(plan.eval_seed), static_cast<unsigned long long>(plan.final_episodes));
     for (int set = 0; set < 2; ++set) {
         if (!need[set]) continue;
-        outf("optimum (%s, solver's default grid): upper %.3f, lower %.3f (se %.3f)\n", set == 0 ? "macro" : "primitive",
-             bounds[set].upper, bounds[set].lower.mean, bounds[set].lower.se);
+        outf("optimum (%s, solver's default grid): upper %.3f, lower %.3f (se %.3f, lookahead policy, seed %llu)\n",
+             set == 0 ? "macro" : "primitive", bounds[set].upper, bounds[set].lower.mean, bounds[set].lower.se,
+             static_cast<unsigned long long>(kLowerBoundSeed));
+    }
+    if (need[0] && need[1] && bounds[1].upper > 0 && bounds[1].lower.mean > 0) {
+        outf("the macro optimum lies in [%.3f, %.3f]: %.1f to %.1f%% of the primitive optimum\n", bounds[0].lower.mean,
+             bounds[0].upper, 100.0 * bounds[0].lower.mean / bounds[1].upper,
+             std::min(100.0, 100.0 * bounds[0].upper / bounds[1].lower.mean));
     }
     out("\nlearning curves: mean over seeds (95% interval) at each checkpoint\n");
     // A column is as wide as its learner's name, at least as the figures.
@@ -434,7 +456,7 @@ int run_experiment(const ExperimentOptions &o) {
     Table final({{"learner", "", name_format.c_str()},
                  {"mean", "", "%10.3f", kAll, " "},
                  {"se", "", "%8.3f", kAll, " "},
-                 {"% upper", "", "%10s", kAll, " "},
+                 {"of the optimum", "", "%16s", kAll, " "},
                  {"vs mc", "", "%10s", kAll, " "},
                  {"p (Welch)", "", "%10s", kAll, " "}});
     for (const ojson &j : js) {
@@ -444,11 +466,13 @@ int run_experiment(const ExperimentOptions &o) {
             vs = strf("%+.2f", j["vs_mc"]["difference"].get<double>());
             p = strf("%.3g", j["vs_mc"]["p"].get<double>());
         }
+        const ojson &iv = f["percent_of_optimum"];
         final.row({j["name"].get<std::string>(), f["mean"].get<double>(), f["se"].get<double>(),
-                   strf("%.2f%%", f["percent_of_upper"].get<double>()), vs, p});
+                   iv.is_null() ? std::string("n/a") : strf("%.1f to %.1f%%", iv[0].get<double>(), iv[1].get<double>()),
+                   vs, p});
     }
     out(final.text());
-    out("(% upper: of the solver's upper bound of the learner's own action set)\n");
+    out("(of the optimum: of the learner's own action set's optimum, from mean / upper bound to mean / lower bound)\n");
     return kExitOk;
 }
 

@@ -47,6 +47,7 @@ struct VariantCell {
     std::string not_solved;  // why the solver does not cover the cell (its message)
     double upper = 0;
     rover_summary lower{};
+    bool lookahead = false;  // the lower bound is the lookahead policy's (else the stored choice's)
 };
 
 // The evaluation of the chosen policies uses other episodes than the choice
@@ -132,7 +133,9 @@ VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t
         Solver solver(sraw);
         check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
         check(rover_solver_upper(solver.get(), &c.upper), "cannot read the bound");
-        check(rover_solver_lower(solver.get(), episodes, fresh, threads, &c.lower), "cannot simulate the policy");
+        // On the seed reserved for lower bounds, which no policy of the table is evaluated on.
+        check(rover_solver_lower(solver.get(), episodes, kLowerBoundSeed, threads, &c.lower), "cannot simulate the policy");
+        c.lookahead = rover_solver_lookahead_stats(solver.get(), nullptr, nullptr, nullptr) == ROVER_OK;
         c.solved = true;
     }
     progress_done();
@@ -146,6 +149,15 @@ const rover_summary &best_found(const VariantCell &c) {
     if (c.learner.mean > b->mean) b = &c.learner;
     if (c.solved && c.lower.mean > b->mean) b = &c.lower;
     return *b;
+}
+
+// Where a mean lies as a share of the cell's optimum, which lies in [the
+// best policy found, the upper bound]: mean / upper to mean / found (null
+// without an upper bound).
+ojson share_of_optimum(double mean, const VariantCell &c, double upper) {
+    const double found = best_found(c).mean;
+    if (std::isnan(upper) || !(upper > 0) || !(found > 0)) return nullptr;
+    return ojson::array({mean / upper, mean / found});
 }
 
 ojson summary_with_episodes(const rover_summary &s) {
@@ -235,9 +247,14 @@ int run_variants(const VariantsOptions &o) {
             ojson pl = summary_with_episodes(c.primitive);
             pl["learner"] = kPrimitiveLearner;
             r["primitive_learner"] = pl;
+            const double up = upper_of(c, cells);
+            r["best_threshold"]["fraction_of_optimum"] = share_of_optimum(c.threshold.mean, c, up);
+            r["mc_learner"]["fraction_of_optimum"] = share_of_optimum(c.learner.mean, c, up);
             if (c.solved) {
-                r["solver"] = {{"upper", c.upper}, {"lower", summary_with_episodes(c.lower)},
-                               {"time_step", time_step}, {"battery_step", battery_step}};
+                ojson lo = summary_with_episodes(c.lower);
+                lo["seed"] = kLowerBoundSeed;
+                lo["policy"] = c.lookahead ? "lookahead" : "stored-choice";
+                r["solver"] = {{"upper", c.upper}, {"lower", lo}, {"time_step", time_step}, {"battery_step", battery_step}};
             } else {
                 r["solver"] = nullptr;
                 if (!c.not_solved.empty()) r["solver_refused"] = c.not_solved;
@@ -293,6 +310,16 @@ int run_variants(const VariantsOptions &o) {
                    c.threshold.se, c.learner.mean, c.learner.se, c.primitive.mean, c.primitive.se, solver});
     }
     out(table.text());
+    out("each policy as a share of its cell's optimum (mean / upper bound to mean / best policy found):\n");
+    for (const VariantCell &c : cells) {
+        const double up = upper_of(c, cells);
+        const ojson t = share_of_optimum(c.threshold.mean, c, up), l = share_of_optimum(c.learner.mean, c, up);
+        if (t.is_null()) continue;
+        outf("  K=%d, difficulty %-8s  best threshold %.1f to %.1f%%, MC learner %.1f to %.1f%%%s\n", c.k,
+             c.hidden ? "hidden" : "observed", 100.0 * t[0].get<double>(), 100.0 * t[1].get<double>(),
+             100.0 * l[0].get<double>(), 100.0 * l[1].get<double>(),
+             c.solved ? (c.lookahead ? "" : " (solver's lower bound: stored choice)") : "");
+    }
     outf("(prim. learner: %s, %llu episodes, the default candidate; not in the bounds below, which are\n"
          "the two-action view's)\n",
          kPrimitiveLearner, static_cast<unsigned long long>(learn_episodes));

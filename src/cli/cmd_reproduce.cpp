@@ -68,8 +68,9 @@ struct SeedResult {
     std::vector<int> thresholds;
 };
 
-// One action set solved at the solver's default grid, and its greedy policy
-// simulated: the bracket [lower.mean, upper] on that set's optimum.
+// One action set solved at the solver's default grid, and its lower-bound
+// policy (rover_solver_lower: the lookahead) simulated: the bracket
+// [lower.mean, upper] on that set's optimum.
 struct Optimum {
     const char *actions = "";
     double upper = 0.0;
@@ -117,7 +118,7 @@ OptimumSection solve_optimum(const rover_model *model, std::uint64_t seed, std::
         check(rover_solver_run(solver.get(), stderr_is_tty() ? solve_progress : nullptr,
                                const_cast<char *>(set.name)),
               strf("the %s solve failed", set.name));
-        progress_line(strf("Against the optimum: simulating the %s solver's policy", set.name));
+        progress_line(strf("Against the optimum: the %s lookahead's value pass and its policy", set.name));
         Optimum &o = *set.o;
         o.actions = set.name;
         o.seed = seed + set.offset;
@@ -134,6 +135,20 @@ OptimumSection solve_optimum(const rover_model *model, std::uint64_t seed, std::
 // A share of the primitive upper bound; NaN (null, "n/a") when the bound is
 // not positive (a reward-free model).
 double share(double value, double upper) { return upper > 0 ? value / upper : std::nan(""); }
+
+// Where a mean lies as a share of the (primitive) optimum, which lies in
+// [lower mean, upper]: from value / upper to value / lower (the latter
+// capped at 1 for the macro optimum, which is never above the primitive
+// one); NaN when either end is not positive.
+struct Interval {
+    double lo, hi;
+};
+Interval share_of_optimum(double value, double upper, double lower, bool cap) {
+    if (!(upper > 0) || !(lower > 0)) return {std::nan(""), std::nan("")};
+    double hi = value / lower;
+    if (cap && hi > 1.0) hi = 1.0;
+    return {value / upper, hi};
+}
 
 int argmax_mean(const std::vector<rover_summary> &v) {
     int best = 0;
@@ -335,11 +350,16 @@ int run_reproduce(const ReproduceOptions &o) {
             opt["reason"] = optimum.why;
         } else {
             const double ref = optimum.primitive.upper;
+            const auto interval = [&](double v, bool cap) {
+                const Interval iv = share_of_optimum(v, ref, optimum.primitive.lower.mean, cap);
+                return std::isnan(iv.lo) ? ojson(nullptr) : ojson::array({iv.lo, iv.hi});
+            };
             const auto entry = [&](const rover_summary &s, std::uint64_t sd) {
                 ojson e = summary_json(s);
                 e["seed"] = sd;
                 const double f = share(s.mean, ref);
                 e["fraction_of_primitive_upper"] = std::isnan(f) ? ojson(nullptr) : ojson(f);
+                e["fraction_of_optimum"] = interval(s.mean, false);
                 return e;
             };
             const auto bound = [&](const Optimum &x) {
@@ -356,6 +376,15 @@ int run_reproduce(const ReproduceOptions &o) {
             opt["best_threshold"]["threshold"] = best_precise;
             opt["learned"] = entry(first.precise, seed + kLearnedPreciseOffset);
             opt["macro"] = bound(optimum.macro);
+            // The macro optimum lies in [its lower mean, its upper]: as a share
+            // of the primitive optimum, from the one's lower over the other's
+            // upper to the one's upper over the other's lower (at most 1).
+            {
+                const Interval a = share_of_optimum(optimum.macro.lower.mean, ref, optimum.primitive.lower.mean, true);
+                const Interval b = share_of_optimum(optimum.macro.upper, ref, optimum.primitive.lower.mean, true);
+                opt["macro"]["optimum_fraction_of_optimum"] =
+                    std::isnan(a.lo) ? ojson(nullptr) : ojson::array({a.lo, b.hi});
+            }
             opt["primitive"] = bound(optimum.primitive);
         }
         j["optimum"] = opt;
@@ -447,21 +476,30 @@ int run_reproduce(const ReproduceOptions &o) {
             const double f = share(v, ref);
             return std::isnan(f) ? std::string("n/a") : strf("%.1f%%", 100.0 * f);
         };
-        outf("default grid %g h x %g Ah; %llu episodes per mean; %% of the primitive upper bound\n", optimum.time_step,
-             optimum.battery_step, ull(kPreciseEpisodes));
-        Table table({{"policy", "", "%-42s"}, {"mean", "", "%8.2f"}, {"se", "", "%7.3f"}, {"%", "", "%7s"}, {"seed", "", "%u"}});
+        const auto of_optimum = [&](double lo_value, double hi_value, bool cap) {
+            const Interval a = share_of_optimum(lo_value, ref, optimum.primitive.lower.mean, cap);
+            const Interval b = share_of_optimum(hi_value, ref, optimum.primitive.lower.mean, cap);
+            return std::isnan(a.lo) ? std::string("n/a") : strf("%.1f to %.1f%%", 100.0 * a.lo, 100.0 * b.hi);
+        };
+        outf("default grid %g h x %g Ah; %llu episodes per mean; the optimum is the primitive one, in [its lower "
+             "bound, its upper bound]\n",
+             optimum.time_step, optimum.battery_step, ull(kPreciseEpisodes));
+        Table table({{"policy", "", "%-44s"}, {"mean", "", "%8.2f"}, {"se", "", "%7.3f"}, {"of the optimum", "", "%16s"},
+                     {"seed", "", "%u"}});
         const auto row = [&](const std::string &label, const rover_summary &s, std::uint64_t sd) {
-            table.row({label, s.mean, s.se, pct(s.mean), sd});
+            table.row({label, s.mean, s.se, of_optimum(s.mean, s.mean, false), sd});
         };
         row(strf("best threshold policy (threshold %d)", best_precise), best_summary,
             seed + kThresholdPreciseOffset + static_cast<std::uint64_t>(best_precise));
         row(strf("learned policy (learning seed %llu)", ull(first.seed)), first.precise, seed + kLearnedPreciseOffset);
-        row("macro optimum, lower bound (greedy policy)", optimum.macro.lower, optimum.macro.seed);
-        row("primitive optimum, lower bound", optimum.primitive.lower, optimum.primitive.seed);
+        row("macro optimum, lower bound (lookahead policy)", optimum.macro.lower, optimum.macro.seed);
+        row("primitive optimum, lower bound (lookahead)", optimum.primitive.lower, optimum.primitive.seed);
         out(table.text());
-        outf("upper bounds: macro %.3f (%s), primitive %.3f (%s); solves %.1f s + %.1f s\n", optimum.macro.upper,
-             pct(optimum.macro.upper).c_str(), optimum.primitive.upper, pct(optimum.primitive.upper).c_str(),
-             optimum.macro.seconds, optimum.primitive.seconds);
+        outf("the macro optimum lies in [%.3f, %.3f]: %s of the optimum\n", optimum.macro.lower.mean,
+             optimum.macro.upper, of_optimum(optimum.macro.lower.mean, optimum.macro.upper, true).c_str());
+        outf("upper bounds: macro %.3f (%s of the primitive upper bound), primitive %.3f; solves %.1f s + %.1f s\n",
+             optimum.macro.upper, pct(optimum.macro.upper).c_str(), optimum.primitive.upper, optimum.macro.seconds,
+             optimum.primitive.seconds);
     }
     if (degenerate) outf("\nnote: %s\n", kDegenerateNote);
     outf("\nverdict: %s\n", verdict.c_str());

@@ -154,6 +154,8 @@ int run_simulate(const SimulateOptions &o) {
         spec.is_threshold = true;
         spec.threshold = o.threshold;
         spec.text = "threshold:" + std::to_string(spec.threshold);
+    } else if (o.policy.rfind("lookahead:", 0) == 0) {
+        spec = parse_policy_spec("--policy", o.policy);
     } else {
         spec.path = o.policy;
         spec.text = name(o.policy);
@@ -395,7 +397,7 @@ void register_simulate(CLI::App &app, Action &action) {
     sub->add_option("--threshold", o->threshold, "Follow the threshold policy K (0..10)")
         ->type_name("K")
         ->transform(WholeNumber(0, 10));
-    sub->add_option("--policy", o->policy, "Follow the policy of a policy or learner file")
+    sub->add_option("--policy", o->policy, "Follow the policy of a policy or learner file, or lookahead:macro|primitive (the solver's lookahead policy)")
         ->type_name("FILE")
         ->check(NonEmptyFile);
     add_params_option(sub, o->params);

@@ -233,12 +233,19 @@ Policy load_policy_file(const rover_model *model, const std::string &path, bool 
 PolicySpec parse_policy_spec(const std::string &option, const std::string &text) {
     PolicySpec s;
     s.text = name(text);  // for display; path keeps the bytes
-    const std::string prefix = "threshold:";
+    const std::string prefix = "threshold:", lookahead = "lookahead:";
     if (text.compare(0, prefix.size(), prefix) == 0) {
         s.is_threshold = true;
         s.threshold = static_cast<int>(parse_uint(option + " threshold:K", text.substr(prefix.size()), 0, 10));
+    } else if (text.compare(0, lookahead.size(), lookahead) == 0) {
+        s.lookahead = text.substr(lookahead.size());
+        if (s.lookahead != "macro" && s.lookahead != "primitive") {
+            throw UsageError(option + ": expected lookahead:macro or lookahead:primitive, got " + quoted(text));
+        }
     } else {
-        if (text.empty()) throw UsageError(option + ": expected a policy file or threshold:K, got an empty string");
+        if (text.empty()) {
+            throw UsageError(option + ": expected a policy file, threshold:K or lookahead:SET, got an empty string");
+        }
         s.path = text;
     }
     return s;
@@ -246,6 +253,7 @@ PolicySpec parse_policy_spec(const std::string &option, const std::string &text)
 
 Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch) {
     if (spec.is_threshold) return make_threshold_policy(spec.threshold);
+    if (!spec.lookahead.empty()) return make_lookahead_policy(model, spec.lookahead);
     return load_policy_file(model, spec.path, allow_mismatch);
 }
 

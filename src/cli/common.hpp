@@ -108,8 +108,12 @@ struct PolicySpec {
     bool is_threshold = false;
     int threshold = 0;
     std::string path;
+    std::string lookahead;  // lookahead:SET: "macro" or "primitive"
 };
 PolicySpec parse_policy_spec(const std::string &option, const std::string &text);
+// lookahead:SET: the solver's lookahead policy of the action set, solved
+// here at the library's default grid (lookahead_spec.cpp).
+Policy make_lookahead_policy(const rover_model *model, const std::string &actions);
 Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch);
 
 // Parameters used to describe a model in outputs.

@@ -546,6 +546,17 @@ def group_reproduce():
                   f"reproduce optimum {part}: lower above upper: {b}")
             check(abs(b["lower"].get("fraction_of_primitive_upper", -1) - b["lower"]["mean"] / ref) < 1e-12,
                   f"reproduce optimum {part}: fraction is not mean / primitive upper")
+        # each figure as an interval of the optimum: mean / primitive upper to mean / primitive lower
+        plo = opt["primitive"]["lower"]["mean"]
+        for name in ("best_threshold", "learned"):
+            iv = opt[name].get("fraction_of_optimum") or [0, 0]
+            m = opt[name]["mean"]
+            check(abs(iv[0] - m / ref) < 1e-12 and abs(iv[1] - m / plo) < 1e-12 and iv[0] <= iv[1],
+                  f"reproduce optimum {name}: interval {iv}")
+        mi = opt["macro"].get("optimum_fraction_of_optimum") or [0, 0]
+        check(abs(mi[0] - opt["macro"]["lower"]["mean"] / ref) < 1e-12
+              and abs(mi[1] - min(1.0, opt["macro"]["upper"] / plo)) < 1e-12,
+              f"reproduce optimum macro: the macro optimum's interval {mi}")
         s = ok_json("solve", "--actions", "macro", "--episodes", "100000", "--seed", str(5 + 5000))
         check(s.get("upper") == opt["macro"]["upper"] and s.get("lower", {}).get("mean") == opt["macro"]["lower"]["mean"],
               "reproduce optimum: macro bracket differs from solve --actions macro --seed S+5000")
@@ -555,6 +566,8 @@ def group_reproduce():
     out = ok("reproduce")
     check("Table 2" in out and "verdict: learned policy" in out.splitlines()[-1], "reproduce table: no Table 2 or verdict")
     check("Against the optimum" in out and "primitive optimum, lower bound" in out, "reproduce table: no optimum section")
+    check(re.search(r"macro optimum lies in \[[0-9.]+, [0-9.]+\]: [0-9.]+ to [0-9.]+% of the optimum", out) is not None,
+          "reproduce table: no interval of the macro optimum")
 
 
 def group_solve():
@@ -862,6 +875,13 @@ def group_variants():
         for policy in ("best_threshold", "mc_learner"):
             s = c.get(policy, {})
             check(sv["upper"] >= s.get("mean", 0) - 4 * s.get("se", 0), f"{where}: {policy} above the upper bound")
+            iv = s.get("fraction_of_optimum") or [0, 0]
+            check(math.isclose(iv[0], s.get("mean", 0) / sv["upper"], rel_tol=1e-12) and iv[0] <= iv[1] <= 1 + 1e-12,
+                  f"{where}: {policy} interval of the optimum {iv}")
+        # the lower bound: the lookahead where it covers the cell (the base model), on the reserved seed
+        base = c.get("candidate_sites") == 1 and c.get("difficulty") == "observed"
+        check(sv["lower"].get("seed") == 2501 and sv["lower"].get("policy") == ("lookahead" if base else "stored-choice"),
+              f"{where}: solver lower {sv['lower']}")
     # the differences are those of the best policies found in the cells
     def found(k, d):
         c = next(c for c in cells if c["candidate_sites"] == k and c["difficulty"] == d)
