@@ -7,8 +7,9 @@
 # Prints a Markdown table (one row per action set and grid; the primitive set
 # skips the 1/256 h rows, which need over 1 GB) and then the least-squares
 # fit upper = U0 + alpha h + beta a + gamma h a + delta a^2 per action set.
-# One thread, 1,000 episodes for the (indicative) lower bound: the upper
-# bounds are deterministic, the times depend on the machine.
+# One thread; the lower bound is not part of the table (a coarse lookahead
+# and one episode keep it cheap): the upper bounds are deterministic, the
+# times depend on the machine.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cli=${1:-$root/build/src/cli/rover-mdp}
@@ -18,12 +19,12 @@ for act in macro primitive; do
   for ts in 0.03125 0.015625 0.0078125 0.00390625; do
     for bs in 0.1 0.05 0.025; do
       if [ "$act" = primitive ] && [ "$ts" = 0.00390625 ]; then continue; fi
-      "$cli" solve --actions "$act" --time-step "$ts" --battery-step "$bs" --episodes 1000 --seed 1 \
-        --threads 1 --format json | /usr/bin/python3 -c '
+      "$cli" solve --actions "$act" --time-step "$ts" --battery-step "$bs" --episodes 1 \
+        --lookahead-time-step 0.1 --lookahead-battery-step 1 --threads 1 --format json | /usr/bin/python3 -c '
 import json, sys
 d = json.load(sys.stdin)
-print(sys.argv[1], d["grid"]["time_step"], d["grid"]["battery_step"], repr(d["upper"]), d["lower"]["mean"],
-      d["seconds"], d["memory_bytes"])' "$act" >> "$rows"
+print(sys.argv[1], d["grid"]["time_step"], d["grid"]["battery_step"], repr(d["upper"]), d["seconds"],
+      d["memory_bytes"])' "$act" >> "$rows"
     done
   done
 done
@@ -32,11 +33,11 @@ import sys
 import numpy as np
 rows = [line.split() for line in open(sys.argv[1])]
 names = {0.03125: "1/32", 0.015625: "1/64", 0.0078125: "1/128", 0.00390625: "1/256"}
-print("| actions | time step (h) | battery step (Ah) | upper | lower (1,000 episodes) | solve time (s, 1 thread) | memory MB (estimate) |")
-print("|---|---|---|---|---|---|---|")
+print("| actions | time step (h) | battery step (Ah) | upper | solve time (s, 1 thread) | memory MB (estimate) |")
+print("|---|---|---|---|---|---|")
 for r in rows:
-    print(f"| {r[0]} | {names.get(float(r[1]), r[1])} | {r[2]} | {float(r[3]):.3f} | {float(r[4]):.2f} | "
-          f"{float(r[5]):.1f} | {int(r[6]) / 1e6:.0f} |")
+    print(f"| {r[0]} | {names.get(float(r[1]), r[1])} | {r[2]} | {float(r[3]):.3f} | "
+          f"{float(r[4]):.1f} | {int(r[5]) / 1e6:.0f} |")
 print()
 print("| actions | U0 | alpha | beta | gamma | delta | largest residual |")
 print("|---|---|---|---|---|---|---|")
