@@ -9,8 +9,8 @@
 # fit upper = U0 + alpha h + beta a + gamma h a + delta a^2 per action set.
 # One thread; the upper bounds are deterministic, the times depend on the
 # machine. No lower bound is printed: a level needs at least 100,000
-# episodes of a seed of its own (docs/solver.md, "Convergence"), and the
-# 100 episodes each solve simulates here only satisfy the command.
+# episodes of a seed of its own (docs/solver.md, "Convergence"); each solve
+# here simulates one episode of a coarse lookahead, only to keep it cheap.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cli=${1:-$root/build/src/cli/rover-mdp}
@@ -20,8 +20,8 @@ for act in macro primitive; do
   for ts in 0.03125 0.015625 0.0078125 0.00390625; do
     for bs in 0.1 0.05 0.025; do
       if [ "$act" = primitive ] && [ "$ts" = 0.00390625 ]; then continue; fi
-      "$cli" solve --actions "$act" --time-step "$ts" --battery-step "$bs" --episodes 100 --seed 1 \
-        --threads 1 --format json | /usr/bin/python3 -c '
+      "$cli" solve --actions "$act" --time-step "$ts" --battery-step "$bs" --episodes 1 \
+        --lookahead-time-step 0.1 --lookahead-battery-step 1 --threads 1 --format json | /usr/bin/python3 -c '
 import json, sys
 d = json.load(sys.stdin)
 print(sys.argv[1], d["grid"]["time_step"], d["grid"]["battery_step"], repr(d["upper"]), d["seconds"],

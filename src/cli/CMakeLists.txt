@@ -13,6 +13,7 @@ set(ROVER_CLI_SOURCES
   cmd_sweep.cpp
   cmd_solve.cpp
   cmd_benchmark.cpp
+  lookahead_spec.cpp
   cmd_experiment.cpp
   cmd_experiment_variants.cpp
   output.cpp
