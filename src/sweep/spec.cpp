@@ -290,6 +290,10 @@ std::string spec_hash(const Spec &spec) {
     if (!spec.model_path.empty()) files.push_back(spec.model_path);
     for (const PolicySpec &p : spec.policies) {
         if (p.kind == "file") files.push_back(p.path);
+        const LearnSpec &l = p.learn;
+        for (const std::string *f : {&l.warm_start, &l.warm_start_policy, &l.potential}) {
+            if (!f->empty() && f->compare(0, 10, "threshold:") != 0) files.push_back(*f);
+        }
     }
     for (const std::string &f : files) {
         h = fnv1a(h, std::string(1, '\0') + f + std::string(1, '\0'));

@@ -150,6 +150,7 @@ def group_run():
     check(all(json.loads(x)["episodes"] == 300 for x in lines_of(d1)), "only new cells in results.jsonl")
 
     group_learners_grid()
+    group_learn_settings()
 
     # --plot writes one PNG per swept parameter.
     env = dict(os.environ, ROVER_MDP_SWEEP_PLOT=os.path.join(os.path.dirname(__file__), "..", "..", "scripts",
@@ -231,6 +232,52 @@ def group_learners_grid():
     d2 = fresh("learners-plan-tiny")
     r = run([CLI, "sweep", write_spec(os.path.join(WORK, "plan-tiny.json"), tiny), "--out", d2, "--cells-at-once", "2"])
     check("42/42 cells done" in r.stdout, f"the planned grid's settings run: {r.stdout!r}")
+
+
+def group_learn_settings():
+    """Every setting of `rover-mdp learn` runs in a cell, and gives what `learn` gives."""
+    macro = os.path.join(WORK, "settings-macro.json")
+    run([CLI, "learn", "--episodes", "2000", "--seed", "5", "--out", macro])
+    solved = os.path.join(WORK, "settings-solver.pol")
+    run([CLI, "solve", "--actions", "macro", "--time-step", "0.1", "--battery-step", "0.5", "--episodes", "10",
+         "--out", solved])
+    shaped = {"episodes": 2000, "warm_start_policy": "threshold:3", "warm_start_episodes": 1000,
+              "shaping": "solver", "shaping_time_step": 0.1, "shaping_battery_step": 0.5}
+    policies = [
+        {"learn": {"episodes": 2000, "algorithm": "sarsa", "actions": "primitive", "lambda": 0.5,
+                   "abstraction": "time=3,battery=2", "alpha": 0.05, "epsilon": 0.2, "initial_q": 1}},
+        {"learn": shaped},
+        {"learn": {"episodes": 2000, "actions": "primitive", "warm_start": os.path.basename(macro),
+                   "potential": os.path.basename(solved)}},
+        {"learn": {"episodes": 2000, "algorithm": "hierarchical", "warm_start_policy": os.path.basename(macro),
+                   "warm_start_seed": 9, "storage_bins": 2, "difficulty_bins": 3}},
+    ]
+    spec = write_spec(os.path.join(WORK, "settings.json"),
+                      dict(SMALL, params={}, policies=policies, seeds=[1, 2], episodes=300))
+    d = fresh("settings")
+    r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "2"])
+    check("8/8 cells done" in r.stdout, f"every learn setting runs: {r.stdout!r}")
+    lines = {(json.loads(x)["policy_index"], json.loads(x)["seed"]): json.loads(x) for x in lines_of(d)}
+    for k, (policy, args) in enumerate([
+            (0, ["--algorithm", "sarsa", "--actions", "primitive", "--lambda", "0.5", "--abstraction", "time=3,battery=2",
+                 "--alpha", "0.05", "--epsilon", "0.2", "--initial-q", "1"]),
+            (1, ["--warm-start-policy", "threshold:3", "--warm-start-episodes", "1000", "--shaping", "solver",
+                 "--shaping-time-step", "0.1", "--shaping-battery-step", "0.5"]),
+            (2, ["--actions", "primitive", "--warm-start", macro, "--potential", solved]),
+            (3, ["--algorithm", "hierarchical", "--warm-start-policy", macro, "--warm-start-seed", "9",
+                 "--abstraction", "storage=2,difficulty=3"])]):
+        cell = lines[(policy, 2)]
+        out = os.path.join(WORK, f"settings-{k}.json")
+        run([CLI, "learn", "--episodes", "2000", "--seed", str(cell["learn_seed"]), "--out", out] + args)
+        ev = json.loads(run([CLI, "evaluate", "--policy", out, "--episodes", "300", "--seed", "2",
+                             "--format", "json"]).stdout)
+        mean = ev["mean"] if "mean" in ev else ev["summary"]["mean"]
+        check(mean == cell["mean"], f"policy {policy}: the cell {cell['mean']} equals `learn {' '.join(args)}` "
+              f"+ `evaluate` {mean}")
+    # A changed file the spec names is a changed sweep (its bytes are in the hash).
+    run([CLI, "learn", "--episodes", "2001", "--seed", "5", "--out", macro])
+    r = run([CLI, "sweep", spec, "--out", d], ok=False)
+    check(r.returncode == 1 and "--force" in r.stderr, f"a changed warm_start file is a changed sweep: {r.stderr!r}")
 
 
 BAD = [
