@@ -1,7 +1,9 @@
 // Sweeps: a parameter x policy x seed grid of evaluations (docs/sweep.md).
 // Shared by `rover-mdp sweep` (src/cli) and rover-mdp-sweep-mpi
 // (src/sweep-mpi). A client of the public C API only, like the command: it
-// includes nothing of src/ besides its own folder, and nothing of MPI.
+// includes of src/ only its own folder and the header-only utilities that
+// every reader and writer shares (the JSON reader, the save path, CSV
+// fields), and nothing of MPI.
 #pragma once
 
 #include <cstdint>
