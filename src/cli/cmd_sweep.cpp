@@ -84,11 +84,12 @@ void register_sweep(CLI::App &app, Action &action) {
                         "; 0 = one per core (default: " + std::to_string(o->threads) + "). Results do not depend on it")
         ->type_name("N")
         ->transform(WholeNumber(0, ROVER_MAX_THREADS));
-    // The earlier name, kept for scripts; not shown (it reads as threads per cell).
-    sub->add_option("--threads", o->threads, "Same as --cells-at-once")
+    // The earlier name, kept for scripts, in a group of its own (it reads as
+    // threads per cell; a hidden option would lose its name in messages).
+    sub->add_option("--threads", o->threads, "The earlier name of --cells-at-once")
         ->type_name("N")
         ->transform(WholeNumber(0, ROVER_MAX_THREADS))
-        ->group("");
+        ->group("Deprecated");
     sub->add_flag("--force", o->force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
     sub->add_option("--status", o->status, "Print done/total of a result folder and exit")
         ->type_name("DIR")

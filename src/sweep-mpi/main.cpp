@@ -179,11 +179,12 @@ int main(int argc, char **argv) {
                    "depend on it")
         ->check(CLI::Range(1, 256))
         ->type_name("N");
-    // The earlier name, kept for scripts; not shown.
-    app.add_option("--threads", o.threads, "Same as --threads-per-rank")
+    // The earlier name, kept for scripts, in a group of its own (a hidden
+    // option would lose its name in messages).
+    app.add_option("--threads", o.threads, "The earlier name of --threads-per-rank")
         ->check(CLI::Range(1, 256))
         ->type_name("N")
-        ->group("");
+        ->group("Deprecated");
     app.add_flag("--force", o.force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
     app.footer("Run as: mpirun -n N rover-mdp-sweep-mpi SPEC --out DIR. See docs/sweep.md.");
     // Arguments first, before MPI starts: --help and --version (and the
