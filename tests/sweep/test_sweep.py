@@ -431,6 +431,17 @@ def peak_rss_kb(pid):
     return 0
 
 
+def rank_of(pid, mpirun_pid):
+    """Is /proc/PID the runner started by that mpirun?"""
+    try:
+        cmd = open(f"/proc/{pid}/cmdline", "rb").read().split(b"\0")
+        ppid = int(open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[1])
+    except (OSError, IndexError, ValueError):
+        return False
+    return bool(cmd) and os.path.basename(cmd[0].decode(errors="replace")) == os.path.basename(MPI) and \
+        ppid == mpirun_pid
+
+
 def group_harden():
     os.makedirs(WORK, exist_ok=True)
     runners = [("sweep", lambda spec, d: [CLI, "sweep", spec, "--out", d])]
@@ -494,6 +505,18 @@ def group_harden():
     check(0 < peak < 300 * 1024, f"10^9 cells: peak RSS {peak} kB under 300 MB")
     r = run([CLI, "sweep", "--status", d])
     check(r.stdout.strip().endswith("/1000000000 cells done"), f"--status of 10^9 cells: {r.stdout!r}")
+    if MPI:
+        # The MPI runner: rank 0 sends the done cells (none), not a pending list.
+        d = fresh("big-mpi")
+        p = subprocess.Popen([MPIEXEC, "-n", "1", MPI, spec, "--out", d], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, start_new_session=True)
+        started = wait_lines(os.path.join(d, "results.rank-0.jsonl"), 5, p, limit=120)
+        ranks = [pid for pid in os.listdir("/proc") if pid.isdigit() and rank_of(pid, p.pid)]
+        peak = max([peak_rss_kb(pid) for pid in ranks] or [0])
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        check(started, "MPI runner: a sweep of 10^9 cells starts running cells")
+        check(0 < peak < 300 * 1024, f"MPI runner, 10^9 cells: the rank's peak RSS {peak} kB under 300 MB")
 
     # Files planted in DIR: symlinks are never followed, FIFOs never waited on.
     spec = write_spec(os.path.join(WORK, "small.json"), dict(SMALL, policies=["threshold:3"], seeds=[1]))
