@@ -84,9 +84,9 @@ void register_sweep(CLI::App &app, Action &action) {
                         "; 0 = one per core (default: " + std::to_string(o->threads) + "). Results do not depend on it")
         ->type_name("N")
         ->transform(WholeNumber(0, ROVER_MAX_THREADS));
-    // The earlier name, kept for scripts, in a group of its own (it reads as
-    // threads per cell; a hidden option would lose its name in messages).
-    sub->add_option("--threads", o->threads, "The earlier name of --cells-at-once")
+    // A second name for scripts, in a group of its own: it reads as threads
+    // per cell (and a hidden option would lose its name in messages).
+    sub->add_option("--threads", o->threads, "Deprecated name of --cells-at-once")
         ->type_name("N")
         ->transform(WholeNumber(0, ROVER_MAX_THREADS))
         ->group("Deprecated");

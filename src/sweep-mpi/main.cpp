@@ -179,9 +179,9 @@ int main(int argc, char **argv) {
                    "depend on it")
         ->check(CLI::Range(1, 256))
         ->type_name("N");
-    // The earlier name, kept for scripts, in a group of its own (a hidden
-    // option would lose its name in messages).
-    app.add_option("--threads", o.threads, "The earlier name of --threads-per-rank")
+    // A second name for scripts, in a group of its own: it does not say per
+    // rank (and a hidden option would lose its name in messages).
+    app.add_option("--threads", o.threads, "Deprecated name of --threads-per-rank")
         ->check(CLI::Range(1, 256))
         ->type_name("N")
         ->group("Deprecated");
