@@ -565,16 +565,21 @@ def group_harden():
             many = dict(SMALL, params={}, policies=["threshold:%d" % k for k in range(11)],
                         seeds=list(range(1, 201)), episodes=1)
             spec = write_spec(os.path.join(WORK, "many.json"), many)
+            if MPI:
+                d = os.path.join(mnt, "out-mpi")
+                r = run([MPIEXEC, "-n", "1", MPI, spec, "--out", d], ok=False)
+                check(r.returncode != 0 and "No space left on device" in r.stderr,
+                      f"MPI runner, full disk: the real reason: {r.stderr[-400:]!r}")
+                shutil.rmtree(d)
             d = os.path.join(mnt, "out")
             r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "1"], ok=False)
             check(r.returncode == 1 and "No space left on device" in r.stderr
                   and "Inappropriate ioctl" not in r.stderr, f"full disk: the real reason: {r.stderr!r}")
-            if MPI:
-                d = os.path.join(mnt, "out-mpi")
-                shutil.rmtree(os.path.join(mnt, "out"), ignore_errors=True)
-                r = run([MPIEXEC, "-n", "1", MPI, spec, "--out", d], ok=False)
-                check(r.returncode != 0 and "No space left on device" in r.stderr,
-                      f"MPI runner, full disk: the real reason: {r.stderr[-400:]!r}")
+            # Room again: the sweep resumes, the torn line of the full disk dropped.
+            if subprocess.run(["mount", "-o", "remount,size=4m", mnt], capture_output=True).returncode == 0:
+                r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "1"], ok=False)
+                check(r.returncode == 0, f"full disk, then room: the sweep resumes: {r.stderr!r}")
+                check(len(lines_of(d)) == 11 * 200, "full disk, then room: every cell once")
         finally:
             subprocess.run(["umount", mnt])
             os.rmdir(mnt)
