@@ -150,6 +150,7 @@ def group_run():
     check(all(json.loads(x)["episodes"] == 300 for x in lines_of(d1)), "only new cells in results.jsonl")
 
     group_learners_grid()
+    group_learn_settings()
 
     # --plot writes one PNG per swept parameter.
     env = dict(os.environ, ROVER_MDP_SWEEP_PLOT=os.path.join(os.path.dirname(__file__), "..", "..", "scripts",
@@ -231,6 +232,52 @@ def group_learners_grid():
     d2 = fresh("learners-plan-tiny")
     r = run([CLI, "sweep", write_spec(os.path.join(WORK, "plan-tiny.json"), tiny), "--out", d2, "--cells-at-once", "2"])
     check("42/42 cells done" in r.stdout, f"the planned grid's settings run: {r.stdout!r}")
+
+
+def group_learn_settings():
+    """Every setting of `rover-mdp learn` runs in a cell, and gives what `learn` gives."""
+    macro = os.path.join(WORK, "settings-macro.json")
+    run([CLI, "learn", "--episodes", "2000", "--seed", "5", "--out", macro])
+    solved = os.path.join(WORK, "settings-solver.pol")
+    run([CLI, "solve", "--actions", "macro", "--time-step", "0.1", "--battery-step", "0.5", "--episodes", "10",
+         "--out", solved])
+    shaped = {"episodes": 2000, "warm_start_policy": "threshold:3", "warm_start_episodes": 1000,
+              "shaping": "solver", "shaping_time_step": 0.1, "shaping_battery_step": 0.5}
+    policies = [
+        {"learn": {"episodes": 2000, "algorithm": "sarsa", "actions": "primitive", "lambda": 0.5,
+                   "abstraction": "time=3,battery=2", "alpha": 0.05, "epsilon": 0.2, "initial_q": 1}},
+        {"learn": shaped},
+        {"learn": {"episodes": 2000, "actions": "primitive", "warm_start": os.path.basename(macro),
+                   "potential": os.path.basename(solved)}},
+        {"learn": {"episodes": 2000, "algorithm": "hierarchical", "warm_start_policy": os.path.basename(macro),
+                   "warm_start_seed": 9, "storage_bins": 2, "difficulty_bins": 3}},
+    ]
+    spec = write_spec(os.path.join(WORK, "settings.json"),
+                      dict(SMALL, params={}, policies=policies, seeds=[1, 2], episodes=300))
+    d = fresh("settings")
+    r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "2"])
+    check("8/8 cells done" in r.stdout, f"every learn setting runs: {r.stdout!r}")
+    lines = {(json.loads(x)["policy_index"], json.loads(x)["seed"]): json.loads(x) for x in lines_of(d)}
+    for k, (policy, args) in enumerate([
+            (0, ["--algorithm", "sarsa", "--actions", "primitive", "--lambda", "0.5", "--abstraction", "time=3,battery=2",
+                 "--alpha", "0.05", "--epsilon", "0.2", "--initial-q", "1"]),
+            (1, ["--warm-start-policy", "threshold:3", "--warm-start-episodes", "1000", "--shaping", "solver",
+                 "--shaping-time-step", "0.1", "--shaping-battery-step", "0.5"]),
+            (2, ["--actions", "primitive", "--warm-start", macro, "--potential", solved]),
+            (3, ["--algorithm", "hierarchical", "--warm-start-policy", macro, "--warm-start-seed", "9",
+                 "--abstraction", "storage=2,difficulty=3"])]):
+        cell = lines[(policy, 2)]
+        out = os.path.join(WORK, f"settings-{k}.json")
+        run([CLI, "learn", "--episodes", "2000", "--seed", str(cell["learn_seed"]), "--out", out] + args)
+        ev = json.loads(run([CLI, "evaluate", "--policy", out, "--episodes", "300", "--seed", "2",
+                             "--format", "json"]).stdout)
+        mean = ev["mean"] if "mean" in ev else ev["summary"]["mean"]
+        check(mean == cell["mean"], f"policy {policy}: the cell {cell['mean']} equals `learn {' '.join(args)}` "
+              f"+ `evaluate` {mean}")
+    # A changed file the spec names is a changed sweep (its bytes are in the hash).
+    run([CLI, "learn", "--episodes", "2001", "--seed", "5", "--out", macro])
+    r = run([CLI, "sweep", spec, "--out", d], ok=False)
+    check(r.returncode == 1 and "--force" in r.stderr, f"a changed warm_start file is a changed sweep: {r.stderr!r}")
 
 
 BAD = [
@@ -384,6 +431,17 @@ def peak_rss_kb(pid):
     return 0
 
 
+def rank_of(pid, mpirun_pid):
+    """Is /proc/PID the runner started by that mpirun?"""
+    try:
+        cmd = open(f"/proc/{pid}/cmdline", "rb").read().split(b"\0")
+        ppid = int(open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[1])
+    except (OSError, IndexError, ValueError):
+        return False
+    return bool(cmd) and os.path.basename(cmd[0].decode(errors="replace")) == os.path.basename(MPI) and \
+        ppid == mpirun_pid
+
+
 def group_harden():
     os.makedirs(WORK, exist_ok=True)
     runners = [("sweep", lambda spec, d: [CLI, "sweep", spec, "--out", d])]
@@ -447,6 +505,18 @@ def group_harden():
     check(0 < peak < 300 * 1024, f"10^9 cells: peak RSS {peak} kB under 300 MB")
     r = run([CLI, "sweep", "--status", d])
     check(r.stdout.strip().endswith("/1000000000 cells done"), f"--status of 10^9 cells: {r.stdout!r}")
+    if MPI:
+        # The MPI runner: rank 0 sends the done cells (none), not a pending list.
+        d = fresh("big-mpi")
+        p = subprocess.Popen([MPIEXEC, "-n", "1", MPI, spec, "--out", d], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, start_new_session=True)
+        started = wait_lines(os.path.join(d, "results.rank-0.jsonl"), 5, p, limit=120)
+        ranks = [pid for pid in os.listdir("/proc") if pid.isdigit() and rank_of(pid, p.pid)]
+        peak = max([peak_rss_kb(pid) for pid in ranks] or [0])
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        check(started, "MPI runner: a sweep of 10^9 cells starts running cells")
+        check(0 < peak < 300 * 1024, f"MPI runner, 10^9 cells: the rank's peak RSS {peak} kB under 300 MB")
 
     # Files planted in DIR: symlinks are never followed, FIFOs never waited on.
     spec = write_spec(os.path.join(WORK, "small.json"), dict(SMALL, policies=["threshold:3"], seeds=[1]))
@@ -495,16 +565,21 @@ def group_harden():
             many = dict(SMALL, params={}, policies=["threshold:%d" % k for k in range(11)],
                         seeds=list(range(1, 201)), episodes=1)
             spec = write_spec(os.path.join(WORK, "many.json"), many)
+            if MPI:
+                d = os.path.join(mnt, "out-mpi")
+                r = run([MPIEXEC, "-n", "1", MPI, spec, "--out", d], ok=False)
+                check(r.returncode != 0 and "No space left on device" in r.stderr,
+                      f"MPI runner, full disk: the real reason: {r.stderr[-400:]!r}")
+                shutil.rmtree(d)
             d = os.path.join(mnt, "out")
             r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "1"], ok=False)
             check(r.returncode == 1 and "No space left on device" in r.stderr
                   and "Inappropriate ioctl" not in r.stderr, f"full disk: the real reason: {r.stderr!r}")
-            if MPI:
-                d = os.path.join(mnt, "out-mpi")
-                shutil.rmtree(os.path.join(mnt, "out"), ignore_errors=True)
-                r = run([MPIEXEC, "-n", "1", MPI, spec, "--out", d], ok=False)
-                check(r.returncode != 0 and "No space left on device" in r.stderr,
-                      f"MPI runner, full disk: the real reason: {r.stderr[-400:]!r}")
+            # Room again: the sweep resumes, the torn line of the full disk dropped.
+            if subprocess.run(["mount", "-o", "remount,size=4m", mnt], capture_output=True).returncode == 0:
+                r = run([CLI, "sweep", spec, "--out", d, "--cells-at-once", "1"], ok=False)
+                check(r.returncode == 0, f"full disk, then room: the sweep resumes: {r.stderr!r}")
+                check(len(lines_of(d)) == 11 * 200, "full disk, then room: every cell once")
         finally:
             subprocess.run(["umount", mnt])
             os.rmdir(mnt)
