@@ -166,55 +166,23 @@ Document parse(std::string_view text, const std::string &origin) {
 }
 
 void write_atomic(const std::string &path, const std::string &text, std::size_t max_bytes) {
-    util::SaveTarget target;
-    if (util::PathCheck c = target.open(path); !c) {
-        fail(c.problem == util::PathProblem::invalid ? ROVER_E_INVALID_ARGUMENT : ROVER_E_IO, c.message);
-    }
     // Never write a file that its reader would refuse (a tabular policy of a
     // few million abstract states exceeds the JSON limit); the old file stays.
     if (text.size() > max_bytes) {
+        if (util::PathCheck c = util::SaveTarget().open(path); !c) {
+            fail(c.problem == util::PathProblem::invalid ? ROVER_E_INVALID_ARGUMENT : ROVER_E_IO, c.message);
+        }
         fail(ROVER_E_LIMIT, util::quote(path) + " would have " + std::to_string(text.size()) +
                                 " bytes, over the limit of " + std::to_string(max_bytes) +
                                 " bytes that the loaders accept; nothing was written");
     }
-    // The temporary is created exclusively (O_EXCL, never through a symlink
-    // planted at its predictable name) and its name is unique per call, so
-    // that two threads saving to the same path do not write into one file.
-    static std::atomic<unsigned long> counter{0};
-    std::string tmp;
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        tmp = target.temp_name(counter.fetch_add(1, std::memory_order_relaxed));
-        fd = target.create(tmp);
-        if (fd < 0 && errno != EEXIST) break;
+    util::AtomicFile f;
+    util::PathCheck c = f.open(path);
+    if (c) {
+        f.write(text);
+        c = f.commit();
     }
-    if (fd < 0) fail(ROVER_E_IO, "cannot create " + target.shown(tmp) + ": " + std::strerror(errno));
-    std::FILE *f = ::fdopen(fd, "wb");
-    if (!f) {
-        int err = errno;
-        ::close(fd);
-        target.remove(tmp);
-        fail(ROVER_E_IO, "cannot create " + target.shown(tmp) + ": " + std::strerror(err));
-    }
-    // Report the first failure's errno, not a later call's.
-    int err = 0;
-    auto step = [&err](bool done) {
-        if (!done && err == 0) err = errno ? errno : EIO;
-    };
-    step(std::fwrite(text.data(), 1, text.size(), f) == text.size());
-    step(std::fflush(f) == 0);
-    step(::fsync(::fileno(f)) == 0);
-    step(std::fclose(f) == 0);
-    bool ok = err == 0;
-    if (!ok) {
-        target.remove(tmp);
-        fail(ROVER_E_IO, "cannot write " + target.shown(tmp) + ": " + std::strerror(err));
-    }
-    if (target.rename_over(tmp) != 0) {
-        err = errno;
-        target.remove(tmp);
-        fail(ROVER_E_IO, "cannot rename " + target.shown(tmp) + " to " + util::quote(path) + ": " + std::strerror(err));
-    }
+    if (!c) fail(c.problem == util::PathProblem::invalid ? ROVER_E_INVALID_ARGUMENT : ROVER_E_IO, c.message);
 }
 
 const nlohmann::json &get_member(const nlohmann::json &obj, const char *key, nlohmann::json::value_t type,

@@ -19,9 +19,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <string>
+#include <string_view>
 
 #include "escape.hpp"
 
@@ -122,11 +126,136 @@ public:
         return quote((slash == std::string::npos ? std::string() : path_.substr(0, slash + 1)) + name);
     }
     const std::string &path() const { return path_; }
+    int dirfd() const { return dirfd_; }
 
 private:
     int dirfd_ = -1;
     std::string path_, base_;
 };
+
+// The one way the project writes a file: a new temporary beside the
+// destination (SaveTarget: unique name, O_EXCL | O_NOFOLLOW, so never a
+// symlink, FIFO or device planted there), written in pieces as they come
+// (nothing need be held whole in memory), then flushed, fsync'ed, closed
+// and renamed over the destination, and the directory fsync'ed so that the
+// rename survives a power cut. Until commit() succeeds the destination is
+// untouched; a failure, or destruction without commit(), removes the
+// temporary. Errors are PathChecks (messages escaped, errno of the first
+// failing step), so that the library and the command share this code.
+class AtomicFile {
+public:
+    AtomicFile() = default;
+    AtomicFile(const AtomicFile &) = delete;
+    AtomicFile &operator=(const AtomicFile &) = delete;
+    ~AtomicFile() { discard(); }
+
+    // The checks of SaveTarget::open, then the temporary created.
+    PathCheck open(const std::string &path) {
+        PathCheck c = target_.open(path);
+        if (!c) return c;
+        static std::atomic<unsigned long> counter{0};
+        std::string name;
+        int fd = -1;
+        for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+            name = target_.temp_name(counter.fetch_add(1, std::memory_order_relaxed));
+            fd = target_.create(name);
+            if (fd < 0 && errno != EEXIST) break;
+        }
+        // A name that was taken is not ours: only a created one is ever removed.
+        if (fd < 0) return {PathProblem::io, "cannot create " + target_.shown(name) + ": " + std::strerror(errno)};
+        fd_ = fd;
+        tmp_ = std::move(name);
+        // On the heap (a save may run on a small thread stack); without
+        // memory for it every piece is written as it comes.
+        buf_.reset(new (std::nothrow) char[kBufferBytes]);
+        return {};
+    }
+
+    // Appends n bytes (buffered by 64 KiB); false once a write has failed, after
+    // which nothing more is written and commit() reports the failure.
+    bool write(const char *data, std::size_t n) {
+        if (err_ != 0 || fd_ < 0) return false;
+        if (used_ + n > kBufferBytes || !buf_) {
+            if (!flush_buffer()) return false;
+            if (n >= kBufferBytes || !buf_) return write_all(data, n);
+        }
+        std::memcpy(buf_.get() + used_, data, n);
+        used_ += n;
+        return true;
+    }
+    bool write(std::string_view text) { return write(text.data(), text.size()); }
+
+    // Flush, fsync, close, rename over the destination, fsync the directory.
+    PathCheck commit() {
+        if (fd_ < 0) return {PathProblem::io, "no file is open"};
+        if (err_ == 0) flush_buffer();
+        if (err_ == 0 && ::fsync(fd_) != 0) err_ = errno;
+        if (::close(fd_) != 0 && err_ == 0) err_ = errno;
+        fd_ = -1;
+        const std::string shown = target_.shown(tmp_);
+        if (err_ == 0 && target_.rename_over(tmp_) == 0) {
+            tmp_.clear();
+            // The rename is done: a file system that cannot sync a directory
+            // (EINVAL) still has the new file in place, so this is no error.
+            (void)::fsync(target_.dirfd());
+            return {};
+        }
+        const bool renaming = err_ == 0;
+        const int err = renaming ? errno : err_;
+        target_.remove(tmp_);
+        tmp_.clear();
+        if (renaming) {
+            return {PathProblem::io, "cannot rename " + shown + " to " + quote(target_.path()) + ": " + std::strerror(err)};
+        }
+        return {PathProblem::io, "cannot write " + shown + ": " + std::strerror(err)};
+    }
+
+    // Closes and removes the temporary (nothing happens after commit()).
+    void discard() noexcept {
+        if (fd_ >= 0) ::close(fd_);
+        fd_ = -1;
+        if (!tmp_.empty()) target_.remove(tmp_);
+        tmp_.clear();
+    }
+
+private:
+    bool write_all(const char *p, std::size_t n) {
+        while (n > 0) {
+            const ssize_t w = ::write(fd_, p, n);
+            if (w < 0 && errno == EINTR) continue;
+            if (w <= 0) {
+                // A write of 0 bytes sets no errno: never report a stale one.
+                err_ = w < 0 ? errno : EIO;
+                return false;
+            }
+            p += w;
+            n -= static_cast<std::size_t>(w);
+        }
+        return true;
+    }
+    bool flush_buffer() {
+        const bool ok = used_ == 0 || write_all(buf_.get(), used_);
+        used_ = 0;
+        return ok;
+    }
+
+    SaveTarget target_;
+    std::string tmp_;
+    int fd_ = -1;
+    int err_ = 0;
+    std::size_t used_ = 0;
+    static constexpr std::size_t kBufferBytes = 65536;
+    std::unique_ptr<char[]> buf_;
+};
+
+// A whole text saved through AtomicFile.
+inline PathCheck save_file(const std::string &path, std::string_view text) {
+    AtomicFile f;
+    PathCheck c = f.open(path);
+    if (!c) return c;
+    f.write(text);
+    return f.commit();
+}
 
 // What a save to path would meet now, checked without touching the
 // destination: the checks of SaveTarget::open, then a temporary created and
