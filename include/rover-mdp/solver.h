@@ -235,11 +235,16 @@ ROVER_API int rover_policy_act(const rover_policy *policy, const rover_sim *sim,
  * Value iteration of the written MDP gives the solver's values exactly
  * (docs/solver.md, "The exported MDP", documents the format). Meant for
  * coarse grids and outside checks; the solver need not have run.
+ * The text is streamed through the library's atomic save (as
+ * rover_policy_save()): a temporary beside @p path, renamed over it once
+ * complete, so a failed export (a full disk) leaves the old file whole; a
+ * device, FIFO or directory at @p path is refused with ROVER_E_IO.
  * @param solver A solver of the primitive action set.
- * @param path Destination file (overwritten).
- * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, macro action set);
- *         ROVER_E_LIMIT (more than ROVER_SOLVER_EXPORT_MAX_STATES cell
- *         states: nothing is written); ROVER_E_IO.
+ * @param path Destination file (replaced atomically).
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (NULL, macro action set, an
+ *         empty path); ROVER_E_LIMIT (more than
+ *         ROVER_SOLVER_EXPORT_MAX_STATES cell states: nothing is written);
+ *         ROVER_E_IO.
  */
 ROVER_API int rover_solver_export(const rover_solver *solver, const char *path);
 

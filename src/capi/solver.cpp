@@ -2,14 +2,12 @@
 #define ROVER_MDP_EXPERIMENTAL
 #include "rover-mdp/solver.h"
 
-#include <cerrno>
 #include <chrono>
-#include <cstdio>
-#include <cstring>
 #include <optional>
 
 #include "capi/capi.hpp"
 #include "solver/solver.hpp"
+#include "util/save_path.hpp"
 
 using namespace rover;
 using namespace rover::capi;
@@ -241,12 +239,20 @@ int rover_solver_export(const rover_solver *solver, const char *path) {
     return guard(__func__, [&] {
         const rover_solver &s = require(solver, "solver");
         require(path, "path");
-        const std::string text = export_mdp(*s.model, s.options, ROVER_SOLVER_EXPORT_MAX_STATES);
-        std::FILE *f = std::fopen(path, "wb");
-        if (!f) fail(ROVER_E_IO, std::string("cannot create '") + path + "': " + std::strerror(errno));
-        const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-        const bool closed = std::fclose(f) == 0;
-        if (!ok || !closed) fail(ROVER_E_IO, std::string("cannot write '") + path + "'");
+        check_export(*s.model, s.options, ROVER_SOLVER_EXPORT_MAX_STATES);
+        // Streamed through the atomic save: the old export stays until the
+        // whole new one is on disk.
+        util::AtomicFile file;
+        auto failed = [](const util::PathCheck &c) {
+            fail(c.problem == util::PathProblem::invalid ? ROVER_E_INVALID_ARGUMENT : ROVER_E_IO, c.message);
+        };
+        if (util::PathCheck c = file.open(path); !c) failed(c);
+        export_mdp(*s.model, s.options, ROVER_SOLVER_EXPORT_MAX_STATES, [&](const char *data, std::size_t n) {
+            // A failed write (a full disk) stops the export: commit() then
+            // removes the temporary and names the first error.
+            if (!file.write(data, n)) failed(file.commit());
+        });
+        if (util::PathCheck c = file.commit(); !c) failed(c);
     });
 }
 

@@ -796,7 +796,7 @@ Solution solve(const Model &m, const SolverOptions &o) {
     return sol;
 }
 
-std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max_states) {
+void check_export(const Model &m, const SolverOptions &o, std::uint64_t max_states) {
     if (o.actions != ActionSet::primitive) {
         fail(ROVER_E_INVALID_ARGUMENT, "the export covers the primitive action set only");
     }
@@ -807,13 +807,22 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
     }
     check_options(m, o);
     const Geometry g = geometry(m, o);
-    const int NS = m.storage_capacity + 1, NL = kPrimitiveLocals;
-    const std::uint64_t cells = static_cast<std::uint64_t>(g.nT) * g.nB * NS;
-    const std::uint64_t nx = cells * NL;
+    const std::uint64_t nx = static_cast<std::uint64_t>(g.nT) * g.nB * (m.storage_capacity + 1) * kPrimitiveLocals;
     if (nx > max_states) {
         fail(ROVER_E_LIMIT, "the export of this grid has " + std::to_string(nx) + " cell states, more than " +
                                 std::to_string(max_states) + ": export a coarser grid");
     }
+}
+
+namespace {
+
+// Calls tr(from, action, to, p, r) for every transition of the export, in
+// the file's order, and returns the number of states (choice nodes included).
+template <class Transition>
+std::uint64_t export_transitions(const Model &m, const Geometry &g, Transition &&tr) {
+    const int NS = m.storage_capacity + 1, NL = kPrimitiveLocals;
+    const std::uint64_t cells = static_cast<std::uint64_t>(g.nT) * g.nB * NS;
+    const std::uint64_t nx = cells * NL;
     const int R = ring_slots(m, g);
     const std::array<ActionSpec, 4> specs = action_specs(m);
     const ActionSpec &leave = specs[0], &picture = specs[1], &spectro = specs[2], &wait = specs[3];
@@ -823,13 +832,6 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
     };
     auto A = [&](int k, int j, int s) { return 1 + nx + (static_cast<std::uint64_t>(k) * g.nB + j) * NS + s; };
     std::uint64_t next = 1 + nx + cells;  // choice nodes are numbered from here
-    std::string body;
-    char line[160];
-    auto tr = [&](std::uint64_t from, int action, std::uint64_t to, double p, double r) {
-        std::snprintf(line, sizeof line, "T %llu %d %llu %.17g %.17g\n", static_cast<unsigned long long>(from), action,
-                      static_cast<unsigned long long>(to), p, r);
-        body += line;
-    };
     // A choice node: the block maximum (and the day's end) as the agent's choice.
     auto choice = [&](const Entry &e, int s2, int l2, bool arrival, double end_reward) {
         const std::uint64_t y = next++;
@@ -885,18 +887,40 @@ std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max
             }
         }
     }
+    return next;
+}
+
+}  // namespace
+
+void export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max_states, const ExportSink &out) {
+    check_export(m, o, max_states);
+    const Geometry g = geometry(m, o);
+    const int NS = m.storage_capacity + 1;
+    const std::uint64_t cells = static_cast<std::uint64_t>(g.nT) * g.nB * NS;
+    // First pass: the number of states, and every value checked before a byte is written.
+    const std::uint64_t states = export_transitions(m, g, [](std::uint64_t, int, std::uint64_t, double p, double r) {
+        if (!std::isfinite(p) || !std::isfinite(r)) fail(ROVER_E_INTERNAL, "the export holds a non-finite transition");
+    });
     const int j0 = std::clamp(static_cast<int>(std::floor(m.battery_initial / g.a)), 0, g.nB - 1);
-    std::string head = "# rover-mdp optimistic MDP of the primitive action set (docs/solver.md, \"The exported MDP\")\n";
-    head += "format rover-mdp/optimistic-mdp 1\n";
-    std::snprintf(line, sizeof line, "grid %.17g %.17g %d %d %d\n", g.h, g.a, g.nT, g.nB, NS);
-    head += line;
-    std::snprintf(line, sizeof line, "states %llu\nterminal 0\nstart %llu\narrivals %llu %llu\n",
-                  static_cast<unsigned long long>(next),
-                  static_cast<unsigned long long>(X(g.nT - 1, j0, m.storage_capacity,
-                                                    primitive_local(0, 0, m.start_difficulty, m.start_importance))),
-                  static_cast<unsigned long long>(1 + nx), static_cast<unsigned long long>(cells));
-    head += line;
-    return head + body;
+    const std::uint64_t start = 1 + ((static_cast<std::uint64_t>(g.nT - 1) * g.nB + j0) * NS + m.storage_capacity) *
+                                        kPrimitiveLocals +
+                                static_cast<std::uint64_t>(primitive_local(0, 0, m.start_difficulty, m.start_importance));
+    char line[160];
+    auto put = [&](int n) {
+        if (n < 0 || static_cast<std::size_t>(n) >= sizeof line) fail(ROVER_E_INTERNAL, "an export line does not fit");
+        out(line, static_cast<std::size_t>(n));
+    };
+    put(std::snprintf(line, sizeof line,
+                      "# rover-mdp optimistic MDP of the primitive action set (docs/solver.md, \"The exported MDP\")\n"));
+    put(std::snprintf(line, sizeof line, "format rover-mdp/optimistic-mdp 1\n"));
+    put(std::snprintf(line, sizeof line, "grid %.17g %.17g %d %d %d\n", g.h, g.a, g.nT, g.nB, NS));
+    put(std::snprintf(line, sizeof line, "states %llu\nterminal 0\nstart %llu\narrivals %llu %llu\n",
+                      static_cast<unsigned long long>(states), static_cast<unsigned long long>(start),
+                      static_cast<unsigned long long>(1 + cells * kPrimitiveLocals), static_cast<unsigned long long>(cells)));
+    export_transitions(m, g, [&](std::uint64_t from, int action, std::uint64_t to, double p, double r) {
+        put(std::snprintf(line, sizeof line, "T %llu %d %llu %.17g %.17g\n", static_cast<unsigned long long>(from), action,
+                          static_cast<unsigned long long>(to), p, r));
+    });
 }
 
 }  // namespace rover

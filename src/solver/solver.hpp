@@ -45,9 +45,20 @@ std::uint64_t solver_memory_estimate(const Model &m, const SolverOptions &o);
 // estimate exceeds o.memory_limit, ROVER_E_CANCELLED when progress says stop.
 Solution solve(const Model &m, const SolverOptions &o);
 
+// Throws what export_mdp() would refuse before it writes anything:
+// ROVER_E_INVALID_ARGUMENT (macro set, a model variant, bad steps) and
+// ROVER_E_LIMIT (more than max_states cell states).
+void check_export(const Model &m, const SolverOptions &o, std::uint64_t max_states);
+
+// Receives the export's text in pieces, in order.
+using ExportSink = std::function<void(const char *data, std::size_t size)>;
+
 // The optimistic MDP whose value iteration gives exactly the primitive
-// solve's values (docs/solver.md, "The exported MDP"), as sparse text.
-// Throws ROVER_E_LIMIT when it would have more than max_states cell states.
-std::string export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max_states);
+// solve's values (docs/solver.md, "The exported MDP"), as sparse text
+// streamed to `out` a line at a time (a first pass counts the states that
+// the header names), so that its memory does not grow with the grid. The
+// checks of check_export() come first; a transition whose probability or
+// reward is not finite throws ROVER_E_INTERNAL before anything is written.
+void export_mdp(const Model &m, const SolverOptions &o, std::uint64_t max_states, const ExportSink &out);
 
 }  // namespace rover
