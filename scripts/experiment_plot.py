@@ -15,7 +15,9 @@
 # Members the script does not know are ignored, so that the documents can
 # grow. Needs python3-matplotlib.
 import json
+import os
 import sys
+import tempfile
 
 import matplotlib
 
@@ -24,6 +26,28 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 ACTION_STYLE = {"macro": "-", "primitive": "--"}
 BOUND_COLOR = {"macro": "0.35", "primitive": "0.0"}
+
+
+def save_atomic(fig, path):
+    """The project's save rule (docs/hardening.md): a new temporary beside
+    path (O_EXCL, never a planted symlink), fsync, then a rename over it; a
+    FIFO, device or directory at path is refused."""
+    if os.path.lexists(path) and not os.path.isfile(path):
+        raise SystemExit(f"{path} exists and is not a regular file; a save replaces only a regular file")
+    folder, base = os.path.split(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".rover-tmp." + str(os.getpid()) + ".", suffix="." + base[:120], dir=folder)
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)  # mkstemp's 0600 would hide the plot from the group
+        with os.fdopen(fd, "wb") as f:
+            fig.savefig(f, format="png", dpi=100)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
 
 
 def plot_learners(doc, png):
@@ -76,7 +100,7 @@ def plot_learners(doc, png):
     # Below the axes: eight learners and four bounds would cover the curves.
     ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4)
     fig.tight_layout()
-    fig.savefig(png, dpi=100)
+    save_atomic(fig, png)
     plt.close(fig)
 
 
@@ -167,7 +191,7 @@ def plot_variants(doc, png):
     if diffs:
         bx.legend(fontsize="small", loc="best")
     fig.tight_layout()
-    fig.savefig(png, dpi=100)
+    save_atomic(fig, png)
     plt.close(fig)
 
 

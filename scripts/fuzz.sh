@@ -3,7 +3,7 @@
 #
 #   scripts/fuzz.sh [--build-only] [--seed] [--merge] [--merge-only] [--time SECONDS] [TARGET...]
 #
-# TARGET is params, files or api (default: all three, one after the other).
+# TARGET is params, files, api or solver (default: all four, one after the other).
 #   --build-only  configure and build build-fuzz (clang-14), run nothing
 #   --seed        regenerate tests/fuzz/seeds/TARGET with the library
 #                 (make_fuzz_seeds: valid files it wrote, plus malformed ones)
@@ -43,13 +43,13 @@ while [ $# -gt 0 ]; do
     --merge) merge=1 ;;
     --merge-only) merge=1; merge_only=1 ;;
     --time) seconds=$2; shift ;;
-    params|files|api) targets+=("$1") ;;
+    params|files|api|solver) targets+=("$1") ;;
     -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "fuzz.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
 done
-[ ${#targets[@]} -gt 0 ] || targets=(params files api)
+[ ${#targets[@]} -gt 0 ] || targets=(params files api solver)
 
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -71,7 +71,7 @@ mkdir -p "$logs"
 if [ $seed = 1 ]; then
   rm -rf "$build/fuzz-seeds"
   "$build/tests/fuzz/make_fuzz_seeds" "$build/fuzz-seeds"
-  for t in params files api; do
+  for t in params files api solver; do
     rm -rf "${seeds:?}/$t" && mkdir -p "$seeds/$t"
     cp "$build/fuzz-seeds/$t/"* "$seeds/$t/"
   done
@@ -89,6 +89,8 @@ for t in "${targets[@]}"; do
   cp -n "$corpus/$t/"* "$work/" 2>/dev/null || true
   extra=()
   [ "$t" != api ] && extra+=(-dict="$dict")
+  # A solver-policy seed of the default model holds about 60 KB of payload.
+  [ "$t" = solver ] && extra+=(-max_len=262144)
   if [ $merge_only = 0 ]; then
   echo "fuzz.sh: $t for ${seconds}s -> $logs/$t.log"
   start=$(date +%s)

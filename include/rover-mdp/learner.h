@@ -202,8 +202,9 @@ ROVER_API int rover_learner_policy(const rover_learner *learner, rover_policy **
  * docs/hardening.md: a process killed during the save leaves it there).
  * @param learner The learner.
  * @param path Destination path.
- * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT, ROVER_E_LIMIT (a file larger
- *         than its loader accepts; nothing is written), ROVER_E_NO_MEMORY or
+ * @return ROVER_OK, ROVER_E_INVALID_ARGUMENT (also a Q value that is not
+ *         finite: nothing is written), ROVER_E_LIMIT (a file larger than its
+ *         loader accepts; nothing is written), ROVER_E_NO_MEMORY or
  *         ROVER_E_IO.
  */
 ROVER_API int rover_learner_save(const rover_learner *learner, const char *path);

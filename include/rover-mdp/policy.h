@@ -249,7 +249,8 @@ ROVER_API int rover_policy_abstraction(const rover_policy *policy, rover_abstrac
  * @param policy The policy.
  * @param model The model the policy is meant for.
  * @param path Destination path.
- * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (callback policy);
+ * @return ROVER_OK; ROVER_E_INVALID_ARGUMENT (callback policy; a solver
+ *         policy with a value that is not finite: nothing is written);
  *         ROVER_E_MISMATCH (a tabular policy whose abstraction does not fit
  *         @p model); ROVER_E_LIMIT (the file would exceed the loaders' size
  *         limit; nothing is written); ROVER_E_IO.

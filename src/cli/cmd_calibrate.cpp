@@ -1,6 +1,7 @@
 // calibrate: the options of run_calibrate (calibrate.cpp), typed and bound to
 // CalibrateOptions, whose members are the defaults --help shows.
 // Compiled only when calibrate.cpp exists (ROVER_CLI_HAVE_CALIBRATE).
+#include <algorithm>
 #include <memory>
 
 #include "calibrate.hpp"
@@ -55,7 +56,19 @@ void register_calibrate(CLI::App &app, Action &action) {
     sub->add_option("--free", o->free_parameters,
                     "Comma-separated parameters the search moves (reward_per_picture and reward_spectrometer set the "
                     "additive reward table); default: the documented set")
-        ->type_name("LIST");
+        ->type_name("LIST")
+        ->check(CLI::Validator(
+            [](std::string &text) {
+                if (text.empty()) return std::string("expected parameter names, got an empty string");
+                std::vector<std::string> seen;
+                for (const std::string &n : split_list(text)) {
+                    if (n.empty()) continue;  // "a,,b" and a trailing comma are accepted
+                    if (std::find(seen.begin(), seen.end(), n) != seen.end()) return name(n) + " is given twice";
+                    seen.push_back(n);
+                }
+                return std::string();
+            },
+            "", "parameter list"));
     sub->add_option_function<std::string>(
            "--room-thresholds", [o](const std::string &text) { o->room_thresholds = parse_room_thresholds(text); },
            "Thresholds per time bin (6 bins, comma-separated, 0 to 10) of the time-varying policy that must "

@@ -297,6 +297,7 @@ int run_experiment(const ExperimentOptions &o) {
     const std::string &format = o.format;
     // Found before the run, so that a missing script does not cost the whole experiment.
     const std::string script = o.plot.empty() ? "" : plot_script("ROVER_MDP_EXPERIMENT_PLOT", ROVER_CLI_EXPERIMENT_PLOT);
+    if (!o.plot.empty()) check_plot_dir(o.plot, "learners");
 
     // The optimum's bracket for each action set in the experiment, at the solver's default grid.
     struct Bound {
@@ -395,9 +396,10 @@ int run_experiment(const ExperimentOptions &o) {
         }
         opt["grid"] = "the solver's default (1/32 h x 0.1 Ah)";
         j["optimum"] = opt;
-        if (format == "json") out_json(j);
-        // The plot reads the JSON document (saved beside it), whatever the format.
+        // The plot reads the JSON document (saved beside it), whatever the
+        // format; it runs first, so that a failed plot prints nothing.
         if (!o.plot.empty()) plot_experiment(script, o.plot, "learners", j);
+        if (format == "json") out_json(j);
         if (format == "json") return kExitOk;
     }
     outf("Learners: %llu seeds (from %llu) x %llu episodes; greedy policies on %llu episodes (seed %llu) at each "
@@ -508,7 +510,8 @@ void register_experiment_learners(CLI::App &experiment, Action &action) {
     add_format_option(sub, o->format, {"table", "json"});
     sub->add_option("--plot", o->plot,
                     "Also write DIR/learners.png (the learning curves) and DIR/learners.json (python3-matplotlib)")
-        ->type_name("DIR");
+        ->type_name("DIR")
+        ->check(NonEmptyDir);
     sub->callback([o, &action] { action = [o] { return run_experiment(*o); }; });
 }
 

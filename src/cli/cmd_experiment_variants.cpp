@@ -199,6 +199,7 @@ int run_variants(const VariantsOptions &o) {
     const std::string &format = o.format;
     Model base = load_model(o.params);  // refuses a bad file before any work
     const std::string script = o.plot.empty() ? "" : plot_script("ROVER_MDP_EXPERIMENT_PLOT", ROVER_CLI_EXPERIMENT_PLOT);
+    if (!o.plot.empty()) check_plot_dir(o.plot, "variants");
 
     std::vector<VariantCell> cells;
     for (int k : ks) {
@@ -262,9 +263,10 @@ int run_variants(const VariantsOptions &o) {
         }
         j["value_of_choice"] = choice;
         j["value_of_information"] = information;
-        if (format == "json") out_json(j);
-        // The plot reads the JSON document (saved beside it), whatever the format.
+        // The plot reads the JSON document (saved beside it), whatever the
+        // format; it runs first, so that a failed plot prints nothing.
         if (!o.plot.empty()) plot_experiment(script, o.plot, "variants", j);
+        if (format == "json") out_json(j);
         if (format == "json") return kExitOk;
     }
 
@@ -347,13 +349,17 @@ void register_experiment_variants(CLI::App &experiment, Action &action) {
     sub->add_option("--plot", o->plot,
                     "Also write DIR/variants.png (each cell's policies and bracket) and DIR/variants.json "
                     "(python3-matplotlib)")
-        ->type_name("DIR");
+        ->type_name("DIR")
+        ->check(NonEmptyDir);
     sub->callback([o, &action] {
         o->ks.clear();
         for (const std::string &item : split_list(o->candidates)) {
             std::uint64_t k = 0;
             const std::string problem = uint_problem(item, 1, ROVER_MAX_CANDIDATES, k);
             if (!problem.empty()) throw CLI::ValidationError("--candidates", problem);
+            if (std::find(o->ks.begin(), o->ks.end(), static_cast<int>(k)) != o->ks.end()) {
+                throw CLI::ValidationError("--candidates", name(item) + " is given twice (each number of candidate sites once)");
+            }
             o->ks.push_back(static_cast<int>(k));
         }
         action = [o] { return run_variants(*o); };

@@ -577,7 +577,8 @@ void register_learn(CLI::App &app, Action &action) {
         sub->add_option("--warm-start-policy", o->warm_start_policy,
                         "Initialise Q by a first-visit Monte Carlo evaluation of a policy: threshold:K or a policy, "
                         "learner or solver-policy file (docs/learners.md)")
-            ->type_name("POLICY");
+            ->type_name("POLICY")
+            ->check(NonEmptyFile);
     CLI::Option *warm_episodes =
         sub->add_option("--warm-start-episodes", o->warm_start_episodes,
                         "Episodes of that evaluation, 1 to " + std::to_string(ROVER_MAX_EPISODES) +

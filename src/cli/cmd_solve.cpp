@@ -63,6 +63,9 @@ int run_solve(const SolveOptions &o) {
     opts.memory_limit = o.memory_mb * 1000000ull;
     opts.belief_runs = o.belief_runs;
     const std::string &format = o.format;
+    // Every destination is checked before the solve and the episodes.
+    if (!o.out.empty()) check_writable("--out", o.out);
+    if (!o.export_path.empty()) check_writable("--export", o.export_path);
     Model model = load_model(o.params);
     const bool hidden = model_param(model.get(), "hidden_difficulty") != 0.0;
 

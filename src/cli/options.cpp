@@ -57,6 +57,10 @@ const CLI::Validator NonEmptyFile(
     [](std::string &s) { return s.empty() ? std::string("expected a file name, got an empty string") : std::string(); },
     "", "non-empty file name");
 
+const CLI::Validator NonEmptyDir(
+    [](std::string &s) { return s.empty() ? std::string("expected a directory name, got an empty string") : std::string(); },
+    "", "non-empty directory name");
+
 rover_evaluate_options library_evaluate_defaults() {
     rover_evaluate_options o;
     check(rover_evaluate_options_init(&o, ROVER_EVALUATE_OPTIONS_VERSION), "cannot read the evaluation defaults");

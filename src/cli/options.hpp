@@ -28,6 +28,8 @@ CLI::Validator OneOf(const std::vector<std::string> &names);
 
 // Refuses an empty file name.
 extern const CLI::Validator NonEmptyFile;
+// Refuses an empty directory name.
+extern const CLI::Validator NonEmptyDir;
 
 // The command's own conventions, for which the library has no default (its
 // seeds default to 0 and it has no episode count).

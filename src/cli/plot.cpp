@@ -7,8 +7,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 
+#include "../util/save_path.hpp"
 #include "common.hpp"
 
 namespace rover_cli {
@@ -46,17 +46,25 @@ void run_plot_script(const std::string &script, const std::vector<std::string> &
     }
 }
 
-void plot_experiment(const std::string &script, const std::string &dir, const std::string &name, const ojson &doc) {
+std::string check_plot_dir(const std::string &dir, const std::string &name) {
+    if (dir.empty()) throw UsageError("--plot: expected a directory name, got an empty string");
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw RuntimeError("cannot create " + dir + ": " + ec.message());
+    if (ec) throw RuntimeError("--plot: cannot create the directory " + quoted(dir) + ": " + ec.message() +
+                               " (checked before starting; nothing was run)");
     const std::string json = (std::filesystem::path(dir) / (name + ".json")).string();
     const std::string png = (std::filesystem::path(dir) / (name + ".png")).string();
-    {
-        std::ofstream f(json, std::ios::binary | std::ios::trunc);
-        f << doc.dump(2, ' ', false, ojson::error_handler_t::replace) << "\n";
-        f.close();
-        if (!f) throw RuntimeError("cannot write " + json);
+    check_writable("--plot", json);
+    check_writable("--plot", png);
+    return json;
+}
+
+void plot_experiment(const std::string &script, const std::string &dir, const std::string &name, const ojson &doc) {
+    const std::string json = check_plot_dir(dir, name);
+    const std::string png = (std::filesystem::path(dir) / (name + ".png")).string();
+    std::string text = doc.dump(2, ' ', false, ojson::error_handler_t::replace) + "\n";
+    if (const rover::util::PathCheck c = rover::util::save_file(json, text); !c) {
+        throw RuntimeError("--plot: cannot save " + quoted(json) + ": " + c.message);
     }
     run_plot_script(script, {name, json, png});
 }

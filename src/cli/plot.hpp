@@ -20,6 +20,11 @@ std::string plot_script(const char *env_var, const std::string &installed);
 // not run or did not exit with 0.
 void run_plot_script(const std::string &script, const std::vector<std::string> &args);
 
+// Before the work of `--plot DIR`: DIR created (an empty name is a
+// UsageError) and DIR/<name>.json and DIR/<name>.png checked as every save
+// destination is (check_writable); returns the JSON document's path.
+std::string check_plot_dir(const std::string &dir, const std::string &name);
+
 // --plot DIR of an experiment: creates DIR, writes the experiment's JSON
 // document to DIR/<name>.json and runs `script <name> DIR/<name>.json
 // DIR/<name>.png`.

@@ -172,6 +172,24 @@ void read_pairs(const json &doc, const char *key, std::size_t states, unsigned w
 
 std::string origin_of(const std::string &path) { return util::quote(path); }
 
+// Never a file that the loader refuses (JSON would hold null for a NaN).
+void check_finite_tables(const Learner &l) {
+    const double *q = l.q.data();
+    for (std::size_t i = 0; i < l.value_count(); ++i) {
+        if (!std::isfinite(q[i])) {
+            fail(ROVER_E_INVALID_ARGUMENT, "the learner's q[" + std::to_string(i / l.action_count()) + "][" +
+                                               std::to_string(i % l.action_count()) + "] is not finite (" +
+                                               format_double(q[i]) + "); nothing was written");
+        }
+    }
+    for (std::size_t i = 0; i < l.high.size(); ++i) {
+        if (!std::isfinite(l.high[i])) {
+            fail(ROVER_E_INVALID_ARGUMENT, "the learner's high[" + std::to_string(i) + "] is not finite (" +
+                                               format_double(l.high[i]) + "); nothing was written");
+        }
+    }
+}
+
 // --- version 2: binary payload ------------------------------------------------
 
 constexpr bool kLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
@@ -550,6 +568,7 @@ Policy load_policy(const Model &m, const std::string &path, LoadOptions opt, Loa
 }
 
 void save_learner(const Learner &l, const std::string &path) {
+    check_finite_tables(l);
     // The same bound in values as for the paper's learner.
     if (l.value_count() > 2 * kJsonLearnerMaxStates) {
         save_learner_binary(l, path);

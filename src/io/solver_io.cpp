@@ -18,6 +18,8 @@ namespace {
 // the arrival values per site type (docs/solver.md, "The solver-policy file").
 constexpr std::uint64_t kSolverVersion = 1;
 constexpr std::uint64_t kSolverVariantVersion = 2;
+// Time and battery cells of a file's grid, at most.
+constexpr long long kMaxGridCells = 1LL << 30;
 using json = nlohmann::json;
 using ojson = nlohmann::ordered_json;
 
@@ -78,12 +80,53 @@ PolicyTable rle_decode(const char *p, std::size_t n, std::size_t expect, unsigne
 
 std::string origin_of(const std::string &path) { return "'" + path + "'"; }
 
+// The decoded policy table of a file is refused above this many entries
+// (4 GiB): a few bytes of runs could otherwise ask for any amount of memory.
+// The default primitive grid's table has 34,560,000; the saver refuses
+// the same sizes, so no file the library writes is refused by its loader.
+constexpr std::uint64_t kMaxPolicyEntries = std::uint64_t{1} << 32;
+
+// a * b, or false when the product does not fit 64 bits.
+bool mul(std::uint64_t a, std::uint64_t b, std::uint64_t &out) { return !__builtin_mul_overflow(a, b, &out); }
+
+// The cells of [0, length) in steps of `step` (the solver's rule: the last
+// cell may be partial), or -1 when they exceed `most` (checked in floating
+// point before any conversion to an integer).
+long long cells_of(double length, double step, long long most) {
+    const double n = std::ceil(length / step);
+    if (!(n <= static_cast<double>(most) + 1.0)) return -1;
+    long long c = std::max(1LL, static_cast<long long>(n));
+    if (static_cast<double>(c - 1) * step >= length) --c;
+    return c <= most ? c : -1;
+}
+
+// Every arrival value (and type value) a file holds is finite: the learners'
+// potential and the greedy choice of a candidate read them.
+template <class T>
+void check_finite(const T *v, std::size_t n, const char *what, const std::string &origin) {
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(v[i])) {
+            fail(ROVER_E_PARSE, origin + ": " + what + "[" + std::to_string(i) + "] is not a finite number (" +
+                                    format_double(static_cast<double>(v[i])) + ")");
+        }
+    }
+}
+
 }  // namespace
 
 void save_solution(const Solution &s, const Model &m, const std::string &path) {
     static_assert(sizeof(double) == 8 && sizeof(float) == 4, "the payload stores IEEE doubles and floats");
     // A base model's file stays version 1, byte for byte.
     const bool variant = s.candidates != 1 || s.hidden || s.importance_correlation != 0.0;
+    // Never a file that the loader refuses: finite values, a table within its limit.
+    const std::string what = "the solver policy";
+    if (!std::isfinite(s.upper)) fail(ROVER_E_INVALID_ARGUMENT, what + "'s upper bound is not finite; nothing was written");
+    check_finite(s.arrival_value.data(), s.arrival_value.size(), "its arrival_values", what);
+    check_finite(s.type_value.data(), s.type_value.size(), "its type_values", what);
+    if (s.policy.size() > kMaxPolicyEntries) {
+        fail(ROVER_E_LIMIT, what + "'s table has " + std::to_string(s.policy.size()) + " entries, over the limit of " +
+                                std::to_string(kMaxPolicyEntries) + " that the loader accepts; nothing was written");
+    }
     const std::string rle = rle_encode(s.policy);
     std::string values(s.arrival_value.size() * sizeof(double), '\0');
     // Little-endian on every platform this library is built for (x86-64, aarch64).
@@ -156,8 +199,8 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
         if (x < 1 || x > hi) fail(ROVER_E_PARSE, origin + ": grid." + key + " = " + std::to_string(x) + " is outside [1, " + std::to_string(hi) + "]");
         return static_cast<int>(x);
     };
-    s.grid.time_cells = dim("time_cells", 1u << 30);
-    s.grid.battery_cells = dim("battery_cells", 1u << 30);
+    s.grid.time_cells = dim("time_cells", kMaxGridCells);
+    s.grid.battery_cells = dim("battery_cells", kMaxGridCells);
     s.grid.storage_levels = dim("storage_levels", 65);
     if (variant) {
         const json &w = get_member(doc, "variant", json::value_t::object, origin);
@@ -196,12 +239,11 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
     if (!(std::isfinite(s.grid.time_step) && s.grid.time_step > 0 && std::isfinite(s.grid.battery_step) && s.grid.battery_step > 0)) {
         fail(ROVER_E_PARSE, origin + ": the grid steps must be positive and finite");
     }
-    // The grid must be the one these steps give for this model.
+    // The grid must be the one these steps give for this model (a step so
+    // small that the count exceeds the limit fits no file).
     const double h = s.grid.time_step, a = s.grid.battery_step;
-    const int nT = std::max(1, static_cast<int>(std::ceil(m.day_length / h)));
-    const int nB = std::max(1, static_cast<int>(std::ceil(m.battery_capacity / a)));
-    const int tc = (nT - 1) * h >= m.day_length ? nT - 1 : nT;
-    const int bc = (nB - 1) * a >= m.battery_capacity ? nB - 1 : nB;
+    const long long tc = cells_of(m.day_length, h, kMaxGridCells);
+    const long long bc = cells_of(m.battery_capacity, a, kMaxGridCells);
     if (s.grid.time_cells != tc || s.grid.battery_cells != bc || s.grid.storage_levels != m.storage_capacity + 1) {
         fail(ROVER_E_MISMATCH, origin + ": the file's grid (" + std::to_string(s.grid.time_cells) + " x " +
                                    std::to_string(s.grid.battery_cells) + " x " + std::to_string(s.grid.storage_levels) +
@@ -213,22 +255,34 @@ SolutionPtr load_solution(const Model &m, const std::string &path, LoadOptions o
     const std::uint64_t nvalues = get_uint(p, "arrival_values", origin);
     const std::uint64_t ntypes = variant ? get_uint(p, "type_values", origin) : 0;
     const std::string sum = get_member(p, "fnv1a64", json::value_t::string, origin).get<std::string>();
-    const std::size_t cells = static_cast<std::size_t>(s.grid.time_cells) * s.grid.battery_cells * s.grid.storage_levels;
     const std::size_t payload = text.size() - nl - 1;
+    // Every size from the header in checked arithmetic: a product that wraps
+    // would otherwise pass the comparison with the payload's size.
+    std::uint64_t cells = 0, entries = 0, type_cells = 0, value_bytes = 0, type_bytes = 0;
+    const bool sized = mul(static_cast<std::uint64_t>(s.grid.time_cells), static_cast<std::uint64_t>(s.grid.battery_cells), cells) &&
+                       mul(cells, static_cast<std::uint64_t>(s.grid.storage_levels), cells) &&
+                       mul(cells, static_cast<std::uint64_t>(s.grid.locals), entries) && mul(cells, 30, type_cells) &&
+                       mul(nvalues, sizeof(double), value_bytes) && mul(ntypes, sizeof(float), type_bytes);
     // The arrival values per type exist when the departure chooses among
     // candidates or depends on the site left (K > 1 or rho > 0).
     const bool typed = s.candidates > 1 || s.importance_correlation > 0.0;
-    if (nvalues != cells || ntypes != (typed ? cells * 30 : 0) || rle_bytes > payload ||
-        payload - rle_bytes != nvalues * sizeof(double) + ntypes * sizeof(float)) {
+    if (!sized || nvalues != cells || ntypes != (typed ? type_cells : 0) || rle_bytes > payload ||
+        value_bytes > payload - rle_bytes || payload - rle_bytes - value_bytes != type_bytes) {
         fail(ROVER_E_PARSE, origin + ": the payload's size does not match its header");
+    }
+    if (entries > kMaxPolicyEntries) {
+        fail(ROVER_E_LIMIT, origin + ": the policy table would have " + std::to_string(entries) + " entries, over the limit of " +
+                                std::to_string(kMaxPolicyEntries));
     }
     const char *body = text.data() + nl + 1;
     if (fingerprint_hex(fnv1a(body, payload)) != sum) fail(ROVER_E_PARSE, origin + ": the payload's checksum does not match (the file is damaged)");
-    s.policy = rle_decode(body, rle_bytes, cells * s.grid.locals, prim ? 3u : 1u, origin);
     s.arrival_value.resize(cells);
-    std::memcpy(s.arrival_value.data(), body + rle_bytes, cells * sizeof(double));
+    std::memcpy(s.arrival_value.data(), body + rle_bytes, value_bytes);
+    check_finite(s.arrival_value.data(), s.arrival_value.size(), "arrival_values", origin);
     s.type_value.resize(static_cast<std::size_t>(ntypes));
-    if (ntypes) std::memcpy(s.type_value.data(), body + rle_bytes + cells * sizeof(double), ntypes * sizeof(float));
+    if (ntypes) std::memcpy(s.type_value.data(), body + rle_bytes + value_bytes, type_bytes);
+    check_finite(s.type_value.data(), s.type_value.size(), "type_values", origin);
+    s.policy = rle_decode(body, rle_bytes, entries, prim ? 3u : 1u, origin);
     const std::string fp = get_member(doc, "model_fingerprint", json::value_t::string, origin).get<std::string>();
     const std::string mine = fingerprint_hex(m.params.fingerprint());
     std::uint64_t fpv = 0;

@@ -53,3 +53,12 @@ add_test(NAME cli.shaping
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shaping_cli.py
                  $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-shaping)
 set_tests_properties(cli.shaping PROPERTIES LABELS cli TIMEOUT 300)
+
+# Hardening, round three (docs/hardening.md): atomic writers (symlinks, FIFOs, a full tmpfs when root may
+# mount one), destinations checked before the work, solver-policy values and sizes.
+foreach(group writers before values)
+  add_test(NAME cli.hardening_${group}
+           COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_hardening_cli.py
+                   $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-hardening-${group} ${group})
+  set_tests_properties(cli.hardening_${group} PROPERTIES LABELS "cli;hardening" TIMEOUT 300)
+endforeach()

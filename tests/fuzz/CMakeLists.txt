@@ -6,11 +6,11 @@
 # test (label "hardening"); the threaded stress test (label "threads").
 #
 # With ROVER_BUILD_FUZZERS=ON (clang only): the libFuzzer targets fuzz_params,
-# fuzz_files and fuzz_api, linked against a copy of the core compiled with
+# fuzz_files, fuzz_api and fuzz_solver, linked against a copy of the core compiled with
 # -fsanitize=fuzzer-no-link,address,undefined so that libFuzzer sees the
 # library's coverage. Run them with scripts/fuzz.sh.
 
-set(ROVER_FUZZ_TARGETS params files api)
+set(ROVER_FUZZ_TARGETS params files api solver)
 set(ROVER_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(t IN LISTS ROVER_FUZZ_TARGETS)

@@ -1,7 +1,7 @@
 /* A failed or interrupted save never replaces a good file.
  *
- * Every save (rover_model_save, rover_policy_save, rover_learner_save) goes
- * through write_atomic() in src/util/json.cpp: the text is written to a
+ * Every save goes through one atomic save (AtomicFile in
+ * src/util/save_path.hpp): the text is written to a
  * temporary file beside the destination, flushed and fsync'ed, then renamed
  * over it. This test saves a good file, then makes later saves of other
  * content fail in several ways and checks each time that the call reports
@@ -19,7 +19,15 @@
  *   6. an interrupted save: a child process is killed by SIGXFSZ in the
  *      middle of writing (the old file survives; only a stale temporary
  *      file may remain, never a truncated destination);
- *   7. a save larger than the loaders accept (ROVER_E_LIMIT, nothing written).
+ *   7. a save larger than the loaders accept (ROVER_E_LIMIT, nothing written);
+ *   8. a FIFO at the destination: refused at once (ROVER_E_IO), never opened
+ *      (which would block) and never replaced;
+ *   9. a symlink at the destination: replaced by the new file, its target
+ *      untouched.
+ *
+ * The writers: rover_model_save, rover_policy_save (a threshold policy and
+ * a solver policy), rover_learner_save and rover_solver_export (which
+ * streams its text through the same save).
  *
  * Works as root (no reliance on permission bits). Prints "N passed, 0 failed". */
 #ifndef _GNU_SOURCE
@@ -37,6 +45,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
 #include "rover-mdp/rover.h"
 
 static int passed, failed;
@@ -147,6 +157,7 @@ static int save_policy(const char *path, void *ctx) {
     return rover_policy_save(c->p, c->m, path);
 }
 static int save_learner(const char *path, void *ctx) { return rover_learner_save((rover_learner *)ctx, path); }
+static int save_export(const char *path, void *ctx) { return rover_solver_export((rover_solver *)ctx, path); }
 
 /* Case 1: RLIMIT_FSIZE below the file size, SIGXFSZ ignored: EFBIG. */
 static void case_fsize(const char *what, const char *path, save_fn save, void *ctx, const char *good, size_t n) {
@@ -258,6 +269,30 @@ static void run_cases(const char *what, const char *name, save_fn good_save, voi
     CHECK(stat(dpath, &st) == 0 && S_ISDIR(st.st_mode), "%s: the directory was replaced", what);
     rmdir(dpath);
 
+    /* Case 8: a FIFO at the destination is refused, not opened. */
+    snprintf(dpath, sizeof dpath, "%s/fifo-%s", dir, name);
+    CHECK(mkfifo(dpath, 0600) == 0, "mkfifo");
+    rc = bad_save(dpath, bad_ctx);
+    CHECK(rc == ROVER_E_IO && strstr(rover_last_error(), "FIFO"), "%s: save onto a FIFO returned %s (%s)", what,
+          rover_status_name(rc), rover_last_error());
+    CHECK(lstat(dpath, &st) == 0 && S_ISFIFO(st.st_mode), "%s: the FIFO was replaced", what);
+    unlink(dpath);
+
+    /* Case 9: a symlink at the destination is replaced, its target kept. */
+    char target[600];
+    snprintf(dpath, sizeof dpath, "%s/link-%s", dir, name);
+    snprintf(target, sizeof target, "%s/target-%s", dir, name);
+    FILE *tf = fopen(target, "wb");
+    fputs("precious\n", tf);
+    fclose(tf);
+    CHECK(symlink(target, dpath) == 0, "symlink");
+    rc = bad_save(dpath, bad_ctx);
+    CHECK(rc == ROVER_OK, "%s: save onto a symlink returned %s (%s)", what, rover_status_name(rc), rover_last_error());
+    CHECK(same_content(target, "precious\n", 9), "%s: the symlink's target was overwritten", what);
+    CHECK(lstat(dpath, &st) == 0 && S_ISREG(st.st_mode) && load_ok(dpath), "%s: the symlink was not replaced", what);
+    unlink(dpath);
+    unlink(target);
+
     /* Case 5: missing directory. */
     snprintf(dpath, sizeof dpath, "%s/missing/%s", dir, name);
     rc = bad_save(dpath, bad_ctx);
@@ -320,6 +355,25 @@ static int load_learner(const char *path) {
     return ok;
 }
 
+static rover_model *g_small;
+
+static int load_small_policy(const char *path) {
+    rover_policy *p = NULL;
+    int ok = rover_policy_load(&p, g_small, path, 0) == ROVER_OK;
+    rover_policy_destroy(p);
+    return ok;
+}
+
+/* An export is whole when it has its header and ends with a line. */
+static int load_export(const char *path) {
+    size_t n = 0;
+    char *text = slurp(path, &n);
+    int ok = text && n > 100 && strncmp(text, "# rover-mdp optimistic MDP", 26) == 0 && strstr(text, "\nstates ") &&
+             text[n - 1] == '\n';
+    free(text);
+    return ok;
+}
+
 int main(void) {
     const char *base = getenv("TMPDIR");
     snprintf(dir, sizeof dir, "%s/rover-atomic-XXXXXX", base && base[0] ? base : "/tmp");
@@ -346,6 +400,36 @@ int main(void) {
     rover_learner_create(&l2, g_default, a, 2);
     rover_learner_run(l2, 50);
     run_cases("learner", "learner.json", save_learner, l1, save_learner, l2, load_learner);
+
+    /* The solver's writers: a solver policy and the streamed export. */
+    {
+        rover_model *small = NULL;
+        rover_model_create(&small);
+        rover_model_set(small, "day_length", 1.0);
+        rover_model_set(small, "storage_capacity", 1.0);
+        g_small = small;
+        rover_solver_options o;
+        rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION);
+        o.actions = ROVER_SOLVER_PRIMITIVE;
+        o.time_step = 0.1;
+        o.battery_step = 5.0;
+        o.threads = 1;
+        rover_solver *s1 = NULL, *s2 = NULL;
+        CHECK(rover_solver_create(&s1, small, &o) == ROVER_OK, "solver: %s", rover_last_error());
+        o.battery_step = 2.5;
+        CHECK(rover_solver_create(&s2, small, &o) == ROVER_OK, "solver: %s", rover_last_error());
+        run_cases("export", "mdp.txt", save_export, s1, save_export, s2, load_export);
+        CHECK(rover_solver_run(s1, NULL, NULL) == ROVER_OK && rover_solver_run(s2, NULL, NULL) == ROVER_OK, "solve");
+        rover_policy *sp1 = NULL, *sp2 = NULL;
+        CHECK(rover_solver_policy(s1, &sp1) == ROVER_OK && rover_solver_policy(s2, &sp2) == ROVER_OK, "policies");
+        policy_ctx g1 = {sp1, small}, g2 = {sp2, small};
+        run_cases("solver policy", "solver.pol", save_policy, &g1, save_policy, &g2, load_small_policy);
+        rover_policy_destroy(sp1);
+        rover_policy_destroy(sp2);
+        rover_solver_destroy(s1);
+        rover_solver_destroy(s2);
+        rover_model_destroy(small);
+    }
 
     /* Case 7: a save bigger than the loaders accept (16 MiB) is refused with
      * ROVER_E_LIMIT, and the good file stays: a tabular policy of 1000 x 500

@@ -1,7 +1,7 @@
 /* Writes the seed corpora of the fuzz targets, made with the library itself
  * (valid files) plus a few malformed ones:
  *
- *   make_fuzz_seeds OUTDIR      -> OUTDIR/params, OUTDIR/files, OUTDIR/api
+ *   make_fuzz_seeds OUTDIR      -> OUTDIR/params, OUTDIR/files, OUTDIR/api, OUTDIR/solver
  *
  * scripts/fuzz.sh --seed runs it and merges the result into the saved
  * corpus (tests/fuzz/corpus). */
@@ -15,6 +15,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/experimental.h"
 #include "rover-mdp/rover.h"
 
 static const char *outdir;
@@ -227,14 +229,61 @@ static void api_seeds(void) {
     }
 }
 
+/* A solver-policy file as fuzz_solver reads it: the control byte (the
+ * model, and 4: repair the checksum), then the file. */
+static void solver_seed(const char *name, unsigned control, const rover_model *m, int actions) {
+    rover_solver_options o;
+    OK(rover_solver_options_init(&o, ROVER_SOLVER_OPTIONS_VERSION));
+    o.actions = actions;
+    o.time_step = 0.1; /* the default model's coarsest legal grid: 120 x 1 x 5 cells */
+    o.battery_step = 10.0;
+    o.threads = 1;
+    rover_solver *s;
+    OK(rover_solver_create(&s, m, &o));
+    OK(rover_solver_run(s, NULL, NULL));
+    rover_policy *p;
+    OK(rover_solver_policy(s, &p));
+    const char *tmp = path("solver", "tmp.pol");
+    OK(rover_policy_save(p, m, tmp));
+    FILE *f = fopen(tmp, "rb");
+    if (!f) die("reading the solver policy back");
+    static unsigned char buf[1 << 20];
+    buf[0] = (unsigned char)control;
+    size_t n = 1 + fread(buf + 1, 1, sizeof buf - 1, f);
+    fclose(f);
+    remove(tmp);
+    write_bytes("solver", name, buf, n);
+    rover_policy_destroy(p);
+    rover_solver_destroy(s);
+}
+
+static void solver_seeds(void) {
+    rover_model *base, *k2, *hidden;
+    OK(rover_model_create(&base));
+    OK(rover_model_clone(&k2, base));
+    OK(rover_model_set(k2, "candidate_sites", 2));
+    OK(rover_model_clone(&hidden, base));
+    OK(rover_model_set(hidden, "hidden_difficulty", 1));
+    solver_seed("macro.bin", 0, base, ROVER_SOLVER_MACRO);
+    solver_seed("macro-repair.bin", 4, base, ROVER_SOLVER_MACRO);
+    solver_seed("primitive-repair.bin", 4, base, ROVER_SOLVER_PRIMITIVE);
+    solver_seed("k2-macro-repair.bin", 5, k2, ROVER_SOLVER_MACRO);
+    solver_seed("hidden-macro-repair.bin", 6, hidden, ROVER_SOLVER_MACRO);
+    /* Malformed: a header alone, a header without its payload. */
+    write_text("solver", "header-only.bin", "\x04{\"format\":\"rover-mdp/solver-policy\",\"version\":1}");
+    rover_model_destroy(base);
+    rover_model_destroy(k2);
+    rover_model_destroy(hidden);
+}
+
 int main(int argc, char **argv) {
     if (argc != 2) {
         fprintf(stderr, "usage: %s OUTDIR\n", argv[0]);
         return 2;
     }
     outdir = argv[1];
-    const char *subs[] = {"", "params", "files", "api"};
-    for (int i = 0; i < 4; ++i) {
+    const char *subs[] = {"", "params", "files", "api", "solver"};
+    for (int i = 0; i < 5; ++i) {
         char d[1024];
         snprintf(d, sizeof d, "%s/%s", outdir, subs[i]);
         if (mkdir(d, 0777) != 0 && errno != EEXIST) {
@@ -245,6 +294,7 @@ int main(int argc, char **argv) {
     params_seeds();
     files_seeds();
     api_seeds();
-    printf("seeds written to %s/{params,files,api}\n", outdir);
+    solver_seeds();
+    printf("seeds written to %s/{params,files,api,solver}\n", outdir);
     return 0;
 }
