@@ -103,11 +103,12 @@ long long cells_of(double length, double step, long long most) {
 // Every arrival value (and type value) a file holds is finite: the learners'
 // potential and the greedy choice of a candidate read them.
 template <class T>
-void check_finite(const T *v, std::size_t n, const char *what, const std::string &origin) {
+void check_finite(const T *v, std::size_t n, const char *what, const std::string &origin,
+                  rover_status status = ROVER_E_PARSE, const char *tail = "") {
     for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(v[i])) {
-            fail(ROVER_E_PARSE, origin + ": " + what + "[" + std::to_string(i) + "] is not a finite number (" +
-                                    format_double(static_cast<double>(v[i])) + ")");
+            fail(status, origin + ": " + what + "[" + std::to_string(i) + "] is not a finite number (" +
+                             format_double(static_cast<double>(v[i])) + ")" + tail);
         }
     }
 }
@@ -121,8 +122,10 @@ void save_solution(const Solution &s, const Model &m, const std::string &path) {
     // Never a file that the loader refuses: finite values, a table within its limit.
     const std::string what = "the solver policy";
     if (!std::isfinite(s.upper)) fail(ROVER_E_INVALID_ARGUMENT, what + "'s upper bound is not finite; nothing was written");
-    check_finite(s.arrival_value.data(), s.arrival_value.size(), "its arrival_values", what);
-    check_finite(s.type_value.data(), s.type_value.size(), "its type_values", what);
+    check_finite(s.arrival_value.data(), s.arrival_value.size(), "arrival_values", what, ROVER_E_INVALID_ARGUMENT,
+                 "; nothing was written");
+    check_finite(s.type_value.data(), s.type_value.size(), "type_values", what, ROVER_E_INVALID_ARGUMENT,
+                 "; nothing was written");
     if (s.policy.size() > kMaxPolicyEntries) {
         fail(ROVER_E_LIMIT, what + "'s table has " + std::to_string(s.policy.size()) + " entries, over the limit of " +
                                 std::to_string(kMaxPolicyEntries) + " that the loader accepts; nothing was written");
