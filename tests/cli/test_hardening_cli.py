@@ -5,7 +5,8 @@ writers, its checks before the work, and the solver-policy reader.
 Usage: test_hardening_cli.py ROVER_MDP_BINARY WORK_DIR GROUP
 GROUP is one of:
   writers   every file the command writes (solve --export and --out, learn
-            --out, experiment --plot's JSON) goes through the atomic save:
+            --out, calibrate --out, experiment --plot's JSON) goes through
+            the atomic save:
             a symlink at the destination is replaced, not followed; a FIFO
             is refused at once; a full file system (a 64 KiB tmpfs when this
             runs as root and mount works, else skipped) leaves the old file
@@ -118,6 +119,7 @@ def writers():
         ("solve --out", ["solve", "--params", small, "--time-step", "0.1", "--battery-step", "5", "--episodes", "10",
                          "--threads", "1", "--out", "DEST"]),
         ("learn --out", ["learn", "--episodes", "100", "--out", "DEST"]),
+        ("calibrate --out", ["calibrate", "--iterations", "1", "--episodes", "100", "--threads", "1", "--out", "DEST"]),
     ]
 
 
@@ -166,6 +168,18 @@ def group_writers():
         check(stat.S_ISFIFO(os.lstat(fifo).st_mode), f"{name}: the FIFO was replaced")
         check(not temporaries(WORK), f"{name}: temporaries left in {WORK}: {temporaries(WORK)}")
 
+    # experiment --plot DIR: a symlink at DIR/learners.json is replaced, not followed
+    # (a plotting script that fails keeps the run short; the JSON is saved before it runs).
+    victim = write("victim-plot", "precious\n")
+    os.makedirs(path("plot-link"))
+    os.symlink(victim, path("plot-link", "learners.json"))
+    failing = write("failing_plot.py", "import sys\nsys.exit(3)\n")
+    fails(1, ["experiment", "learners", *TINY_EXPERIMENT, "--plot", path("plot-link")], "plotting failed",
+          env={"ROVER_MDP_EXPERIMENT_PLOT": failing})
+    check(read(victim) == b"precious\n", "experiment --plot: the symlink's target was overwritten")
+    check(os.path.isfile(path("plot-link", "learners.json")) and not os.path.islink(path("plot-link", "learners.json")),
+          "experiment --plot: the symlink at learners.json was not replaced by the document")
+
     # A full file system: the old file stays whole, no temporary is left.
     if os.geteuid() != 0 or not shutil.which("mount"):
         print("skipped: the full file system cases need root and mount (a small tmpfs)")
@@ -186,6 +200,8 @@ def group_writers():
             # the same size each time: more time bins).
             if name == "learn --out":
                 bigger = argv[:-2] + ["--time-bins", "60", "--out", "DEST"]
+            elif name == "calibrate --out":
+                bigger = argv  # the file system is full to the last byte
             else:
                 bigger = [a if a != "5" else "2.5" for a in argv]  # twice the battery cells
             r = run(*with_dest(bigger, dest))
