@@ -15,7 +15,10 @@ set(ROVER_CLI_SOURCES
   cmd_experiment.cpp
   cmd_experiment_variants.cpp
   output.cpp
+  jobs.cpp
   options.cpp
+  progress.cpp
+  suggest.cpp
   plot.cpp)
 
 # `rover-mdp calibrate` exists only when the lead's calibrate.cpp is present.

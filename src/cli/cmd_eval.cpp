@@ -28,13 +28,15 @@ int run_thresholds(const ThresholdsOptions &o) {
 
     std::vector<rover_summary> results;
     int best = 0;
+    ProgressMeter meter(strf("evaluating the thresholds 0..9 (%llu episodes each)", static_cast<unsigned long long>(episodes)),
+                        10.0 * static_cast<double>(episodes), "episodes");
     for (int k = 0; k <= 9; ++k) {
-        progress_line(strf("evaluating threshold %d of 0..9 (%llu episodes)", k, static_cast<unsigned long long>(episodes)));
+        meter.update(static_cast<double>(k) * static_cast<double>(episodes));
         Policy p = make_threshold_policy(k);
         results.push_back(evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(k), threads));
         if (results.back().mean > results[static_cast<std::size_t>(best)].mean) best = k;
     }
-    progress_done();
+    meter.finish();
 
     Table table({{"threshold", "", "%9d"},
                  {"seed", "", "", kCsv | kJson},
@@ -94,6 +96,7 @@ int run_evaluate(const EvaluateOptions &o) {
         spec.threshold = o.threshold;
         spec.text = "threshold:" + std::to_string(spec.threshold);
     } else {
+        refuse_policy_spec_as_file("--policy", o.policy, "--threshold");
         spec.path = o.policy;
         spec.text = name(o.policy);
     }

@@ -5,12 +5,8 @@
 #include "rover-mdp/experimental.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <memory>
-#include <mutex>
-#include <thread>
 
 #include "commands.hpp"
 #include "solver_handle.hpp"
@@ -89,7 +85,7 @@ double policy_mean(const rover_model *model, const rover_policy *p, std::uint64_
     return s.mean;
 }
 
-Run learn_one(const Plan &plan, const Arm &arm, std::uint64_t seed) {
+Run learn_one(const Plan &plan, const Arm &arm, std::uint64_t seed, LearnProgress &progress, std::size_t index) {
     LearnSettings ls;
     ls.time_bins = arm.time_bins;
     ls.battery_bins = arm.battery_bins;
@@ -102,6 +98,7 @@ Run learn_one(const Plan &plan, const Arm &arm, std::uint64_t seed) {
     ls.actions = arm.actions;
     ls.lambda = arm.lambda;
     Learner learner = create_learner(plan.model, ls);
+    LearnerReport report(learner.get(), &progress, index, plan.points.back(), false);
     Run run;
     std::uint64_t done = 0;
     for (std::uint64_t point : plan.points) {
@@ -123,35 +120,11 @@ Run learn_one(const Plan &plan, const Arm &arm, std::uint64_t seed) {
 std::vector<std::vector<Run>> run_all(const Plan &plan, unsigned workers) {
     const std::size_t jobs = plan.arms.size() * plan.seeds;
     std::vector<std::vector<Run>> runs(plan.arms.size(), std::vector<Run>(plan.seeds));
-    std::vector<std::exception_ptr> errors(jobs);
-    std::atomic<std::size_t> next{0}, finished{0};
-    std::mutex mutex;
-    auto work = [&] {
-        for (std::size_t j = next++; j < jobs; j = next++) {
-            const std::size_t arm = j / plan.seeds, k = j % plan.seeds;
-            try {
-                runs[arm][k] = learn_one(plan, plan.arms[arm], plan.seed + k);
-            } catch (...) {
-                errors[j] = std::current_exception();
-            }
-            const std::size_t f = ++finished;
-            std::lock_guard<std::mutex> lock(mutex);
-            progress_line(strf("experiment: %zu / %zu learning runs", f, jobs));
-        }
-    };
-    workers = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(jobs)));
-    std::vector<std::thread> pool;
-    try {
-        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
-    } catch (const std::exception &) {
-        // Fewer threads: the calling one does the rest.
-    }
-    work();
-    for (auto &t : pool) t.join();
-    progress_done();
-    for (auto &e : errors) {
-        if (e) std::rethrow_exception(e);
-    }
+    LearnProgress progress(strf("experiment: %zu learning runs", jobs), plan.points.back() * jobs, jobs);
+    run_jobs(jobs, workers, [&](std::size_t j) {
+        const std::size_t arm = j / plan.seeds, k = j % plan.seeds;
+        runs[arm][k] = learn_one(plan, plan.arms[arm], plan.seed + k, progress, j);
+    });
     return runs;
 }
 
@@ -308,14 +281,15 @@ int run_experiment(const ExperimentOptions &o) {
     for (const Arm &a : plan.arms) need[a.actions] = true;
     for (int set = 0; set < 2; ++set) {
         if (!need[set]) continue;
-        progress_line(std::string("solving the ") + (set == 0 ? "macro" : "primitive") + " problem for the bounds");
+        ProgressMeter meter(std::string("solving the ") + (set == 0 ? "macro" : "primitive") + " problem for the bounds", 1.0);
         rover_solver_options so = ROVER_SOLVER_OPTIONS_INIT;
         so.actions = set == 0 ? ROVER_SOLVER_MACRO : ROVER_SOLVER_PRIMITIVE;
         so.threads = threads;
         rover_solver *raw = nullptr;
         check(rover_solver_create(&raw, model.get(), &so), "cannot create the solver");
         Solver solver(raw);
-        check(rover_solver_run(solver.get(), nullptr, nullptr), "the solve failed");
+        check(rover_solver_run(solver.get(), progress_enabled() ? solver_progress : nullptr, &meter), "the solve failed");
+        progress_line(std::string("simulating the ") + (set == 0 ? "macro" : "primitive") + " solver's policy");
         check(rover_solver_upper(solver.get(), &bounds[set].upper), "cannot read the bound");
         check(rover_solver_lower(solver.get(), plan.final_episodes, plan.eval_seed, threads, &bounds[set].lower),
               "cannot simulate the solver's policy");

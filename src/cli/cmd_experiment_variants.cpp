@@ -61,7 +61,8 @@ constexpr std::uint64_t kFreshSeedOffset = 1000003;
 const char *const kPrimitiveLearner = "mc-primitive(time=12,battery=4,difficulty=3,epsilon=0.1)";
 
 VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t episodes, std::uint64_t learn_episodes,
-              std::uint64_t seed, std::uint32_t threads, double time_step, double battery_step) {
+              std::uint64_t seed, std::uint32_t threads, double time_step, double battery_step, ProgressMeter &meter,
+              double cells_done) {
     Model model = load_model(o.params);
     check(rover_model_set(model.get(), "candidate_sites", k), "cannot set candidate_sites");
     check(rover_model_set(model.get(), "hidden_difficulty", hidden ? 1 : 0), "cannot set hidden_difficulty");
@@ -72,7 +73,7 @@ VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t
     c.hidden = hidden;
     double best = -HUGE_VAL;
     for (int t = 0; t <= 9; ++t) {
-        progress_line(label + strf(": threshold %d", t));
+        meter.update(cells_done, label + strf(": threshold %d", t));
         Policy p = make_threshold_policy(t);
         rover_summary s = evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(t), threads);
         if (s.mean > best) {
@@ -86,7 +87,7 @@ VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t
     // The paper's learner over time bins x importance, with the difficulty
     // bins too: the observed difficulty, or with hidden_difficulty the
     // indication, which on arrival carries the whole belief (docs/model.md).
-    progress_line(label + ": learning");
+    meter.update(cells_done, label + ": learning");
     LearnSettings ls;
     ls.episodes = learn_episodes;
     ls.seed = seed;
@@ -98,7 +99,7 @@ VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t
     c.learned_thresholds = policy_thresholds(learned.get());
     c.learner = evaluate(model.get(), learned.get(), episodes, fresh, threads);
 
-    progress_line(label + ": learning over the primitive actions");
+    meter.update(cells_done, label + ": learning over the primitive actions");
     LearnSettings ps = ls;
     ps.actions = ROVER_ACTIONS_PRIMITIVE;
     ps.time_bins = 12;
@@ -111,7 +112,7 @@ VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t
     c.primitive = evaluate(model.get(), prim_policy.get(), episodes, fresh, threads);
 
     if (!o.no_solver) {
-        progress_line(label + ": solving");
+        meter.update(cells_done, label + ": solving");
         rover_solver_options opts = ROVER_SOLVER_OPTIONS_INIT;
         opts.actions = ROVER_SOLVER_MACRO;
         opts.time_step = time_step;
@@ -125,7 +126,6 @@ VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t
         const std::string why = rc == ROVER_OK ? "" : rover_last_error();
         if (rc == ROVER_E_INVALID_ARGUMENT && why.find("solver needs") != std::string::npos) {
             c.not_solved = why;
-            progress_done();
             return c;
         }
         check(rc, "cannot create the solver");
@@ -135,7 +135,6 @@ VariantCell run_cell(const VariantsOptions &o, int k, bool hidden, std::uint64_t
         check(rover_solver_lower(solver.get(), episodes, fresh, threads, &c.lower), "cannot simulate the policy");
         c.solved = true;
     }
-    progress_done();
     return c;
 }
 
@@ -201,11 +200,14 @@ int run_variants(const VariantsOptions &o) {
     const std::string script = o.plot.empty() ? "" : plot_script("ROVER_MDP_EXPERIMENT_PLOT", ROVER_CLI_EXPERIMENT_PLOT);
 
     std::vector<VariantCell> cells;
+    ProgressMeter meter("experiment variants", 2.0 * static_cast<double>(ks.size()), "cells");
     for (int k : ks) {
         for (bool hidden : {false, true}) {
-            cells.push_back(run_cell(o, k, hidden, episodes, learn_episodes, seed, threads, time_step, battery_step));
+            cells.push_back(run_cell(o, k, hidden, episodes, learn_episodes, seed, threads, time_step, battery_step,
+                                     meter, static_cast<double>(cells.size())));
         }
     }
+    meter.finish();
     auto find = [&](int k, bool hidden) -> const VariantCell & {
         for (const VariantCell &c : cells) {
             if (c.k == k && c.hidden == hidden) return c;

@@ -1,13 +1,10 @@
-// learn: first-visit Monte Carlo control; also the learning used by reproduce.
+// learn: the learners of docs/learners.md; also the learning, the progress
+// report and the signal handling used by reproduce and the experiments.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <csignal>
-#include <exception>
 #include <memory>
 #include <mutex>
-#include <new>
-#include <system_error>
 #include <thread>
 
 #include <signal.h>
@@ -19,45 +16,72 @@
 
 namespace rover_cli {
 
-struct LearnProgress {
-    std::mutex mutex;
-    std::string label;
-    std::vector<std::uint64_t> done;
-    std::uint64_t total = 0;
-    double last_mean = 0.0;
-};
+// --- checkpoints and signals (docs/cli.md, "learn") -------------------------
 
 namespace {
 
-struct ProgressSlot {
-    LearnProgress *shared;
-    std::size_t index;
-};
+// Set by the handler, read at each episode boundary by the progress
+// callback: the handler does nothing else (async-signal-safe).
+volatile std::sig_atomic_t g_stop_signal = 0;
 
-// Called through the C API: no exception may leave it. A progress line that
-// cannot be formatted (out of memory) is skipped, the learning goes on.
-int on_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) noexcept try {
-    auto *slot = static_cast<ProgressSlot *>(user_data);
-    LearnProgress &p = *slot->shared;
-    std::string text;
-    {
-        std::lock_guard<std::mutex> lock(p.mutex);
-        p.done[slot->index] = episodes_done;
-        p.last_mean = mean_return;
-        std::uint64_t sum = 0;
-        for (std::uint64_t d : p.done) sum += d;
-        text = strf("%s: %llu / %llu episodes (%.0f%%)", p.label.c_str(), static_cast<unsigned long long>(sum),
-                    static_cast<unsigned long long>(p.total),
-                    p.total ? 100.0 * static_cast<double>(sum) / static_cast<double>(p.total) : 100.0);
-        if (p.done.size() == 1) text += strf(", recent mean return %.1f", mean_return);
-    }
-    progress_line(text);
-    return 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+// The one progress callback of every learner the command runs. Called
+// through the C API: no exception may leave it. A line that cannot be
+// formatted (out of memory) is skipped, the learning goes on.
+int on_progress(uint64_t episodes_done, uint64_t episodes_total, double mean_return, double, void *user_data) noexcept try {
+    return static_cast<LearnerReport *>(user_data)->on_report(episodes_done, episodes_total, mean_return);
 } catch (...) {
     return 0;
 }
 
 }  // namespace
+
+LearnProgress::LearnProgress(const std::string &label, std::uint64_t total, std::size_t learners)
+    : meter(label, static_cast<double>(total), "episodes"), done_(learners, 0) {}
+
+void LearnProgress::report(std::size_t index, std::uint64_t episodes, double mean_return) {
+    std::uint64_t sum = 0;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_[index] = episodes;
+        for (std::uint64_t d : done_) sum += d;
+    }
+    meter.update(static_cast<double>(sum), done_.size() == 1 ? strf("recent mean return %.1f", mean_return) : "");
+}
+
+LearnerReport::LearnerReport(rover_learner *learner, LearnProgress *progress, std::size_t index, std::uint64_t target,
+                             bool stop_on_signal)
+    : learner_(learner), progress_(progress_enabled() ? progress : nullptr), index_(index),
+      stop_on_signal_(stop_on_signal) {
+    std::uint64_t done = 0;
+    check(rover_learner_episodes(learner, &done), "cannot read the learner");
+    last_ = done;
+    print_every_ = std::max<std::uint64_t>((target - std::min(done, target)) / 100, 1000);
+    if (!progress_ && !stop_on_signal_) return;
+    // A stop is seen at the next episode boundary: a report every episode.
+    const std::uint64_t every = stop_on_signal_ ? 1 : print_every_;
+    check(rover_learner_set_progress(learner, on_progress, every, 0, this), "cannot set the progress report");
+    attached_ = true;
+}
+
+LearnerReport::~LearnerReport() {
+    // This object is the callback's user data: detach before it goes.
+    if (attached_) rover_learner_set_progress(learner_, nullptr, 0, 0, nullptr);
+}
+
+int LearnerReport::on_report(std::uint64_t episodes_done, std::uint64_t episodes_total, double mean_return) {
+    if (stop_on_signal_ && g_stop_signal != 0) return 1;
+    sum_ += mean_return;
+    ++since_;
+    if (progress_ && (episodes_done >= last_ + print_every_ || episodes_done == episodes_total)) {
+        progress_->report(index_, episodes_done, sum_ / static_cast<double>(since_));
+        sum_ = 0.0;
+        since_ = 0;
+        last_ = episodes_done;
+    }
+    return 0;
+}
 
 unsigned worker_count(std::uint32_t threads) {
     if (threads != 0) return threads;
@@ -91,54 +115,20 @@ Learner create_learner(const rover_model *model, const LearnSettings &s) {
 
 Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index) {
     Learner learner = create_learner(model, s);
-    ProgressSlot slot{progress, index};
-    if (progress && stderr_is_tty()) {
-        std::uint64_t every = std::max<std::uint64_t>(s.episodes / 100, 1000);
-        check(rover_learner_set_progress(learner.get(), on_progress, every, 0, &slot), "cannot set the progress report");
-    }
-    int rc = rover_learner_run(learner.get(), s.episodes);
-    // The slot lives on this stack frame: detach the callback before returning.
-    rover_learner_set_progress(learner.get(), nullptr, 0, 0, nullptr);
-    check(rc, "learning failed");
+    LearnerReport report(learner.get(), progress, index, s.episodes, false);
+    check(rover_learner_run(learner.get(), s.episodes), "learning failed");
     return learner;
 }
 
 std::vector<Learner> learn_seeds(const rover_model *model, const LearnSettings &base,
                                  const std::vector<std::uint64_t> &seeds, unsigned workers, const std::string &label) {
-    LearnProgress progress;
-    progress.label = label;
-    progress.done.assign(seeds.size(), 0);
-    progress.total = base.episodes * seeds.size();
+    LearnProgress progress(label, base.episodes * seeds.size(), seeds.size());
     std::vector<Learner> result(seeds.size());
-    std::vector<std::exception_ptr> errors(seeds.size());
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-        for (std::size_t i = next++; i < seeds.size(); i = next++) {
-            try {
-                LearnSettings s = base;
-                s.seed = seeds[i];
-                result[i] = learn(model, s, &progress, i);
-            } catch (...) {
-                errors[i] = std::current_exception();
-            }
-        }
-    };
-    workers = std::max(1u, std::min<unsigned>(workers, static_cast<unsigned>(seeds.size())));
-    // The calling thread is one of the workers. A thread the system cannot
-    // start (EAGAIN under a thread or memory limit) leaves its seeds to the
-    // others: each seed's result does not depend on which thread learns it.
-    std::vector<std::thread> pool;
-    try {
-        for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
-    } catch (const std::system_error &) {
-    } catch (const std::bad_alloc &) {
-    }
-    work();
-    for (auto &t : pool) t.join();
-    progress_done();
-    for (auto &e : errors) {
-        if (e) std::rethrow_exception(e);
-    }
+    run_jobs(seeds.size(), workers, [&](std::size_t i) {
+        LearnSettings s = base;
+        s.seed = seeds[i];
+        result[i] = learn(model, s, &progress, i);
+    });
     return result;
 }
 
@@ -201,14 +191,6 @@ void warm_start_from_policy(rover_learner *l, const rover_model *model, const Le
           "--warm-start-policy " + quoted(o.warm_start_policy));
 }
 
-// --- checkpoints and signals (docs/cli.md, "learn") -------------------------
-
-// Set by the handler, read at each episode boundary by the progress
-// callback: the handler does nothing else (async-signal-safe).
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
-
 // Catches SIGINT and SIGTERM while it lives. SA_RESETHAND: a second signal
 // kills the command at once (the files are written atomically, so a
 // checkpoint already written stays whole).
@@ -237,34 +219,6 @@ private:
     struct sigaction old_int_ {}, old_term_ {};
 };
 
-struct DriveProgress {
-    bool show = false;
-    std::uint64_t print_every = 1;
-    std::uint64_t target = 0;
-    double sum = 0.0;
-    std::uint64_t since = 0;
-};
-
-// Called after every episode when signals are caught, so that a stop is
-// seen at the next episode boundary; prints on a terminal only.
-int on_drive_progress(uint64_t episodes_done, uint64_t, double mean_return, double, void *user_data) noexcept try {
-    if (g_stop_signal != 0) return 1;
-    auto *p = static_cast<DriveProgress *>(user_data);
-    p->sum += mean_return;
-    ++p->since;
-    if (p->show && (episodes_done % p->print_every == 0 || episodes_done == p->target)) {
-        progress_line(strf("learning: %llu / %llu episodes (%.0f%%), recent mean return %.1f",
-                           static_cast<unsigned long long>(episodes_done), static_cast<unsigned long long>(p->target),
-                           p->target ? 100.0 * static_cast<double>(episodes_done) / static_cast<double>(p->target) : 100.0,
-                           p->sum / static_cast<double>(p->since)));
-        p->sum = 0.0;
-        p->since = 0;
-    }
-    return 0;
-} catch (...) {
-    return 0;
-}
-
 std::uint64_t episodes_of(const rover_learner *l) {
     std::uint64_t n = 0;
     check(rover_learner_episodes(l, &n), "cannot read the learner");
@@ -283,32 +237,26 @@ void save(const rover_learner *l, const std::string &out) {
 int drive(rover_learner *l, std::uint64_t target, std::uint64_t every, const std::string &out) {
     const bool catching = every > 0;
     StopSignals signals(catching);
-    DriveProgress p;
-    p.show = stderr_is_tty();
-    p.target = target;
     std::uint64_t done = episodes_of(l);
-    p.print_every = std::max<std::uint64_t>((target - std::min(done, target)) / 100, 1000);
-    if (catching) {
-        check(rover_learner_set_progress(l, on_drive_progress, 1, 0, &p), "cannot set the progress report");
-    } else if (p.show) {
-        check(rover_learner_set_progress(l, on_drive_progress, p.print_every, 0, &p), "cannot set the progress report");
-    }
+    LearnProgress progress("learning", target, 1);
+    progress.meter.start_from(static_cast<double>(std::min(done, target)));
     int rc = ROVER_OK;
-    while (done < target && g_stop_signal == 0) {
-        std::uint64_t chunk = target - done;
-        if (every) chunk = std::min(chunk, every - done % every);
-        rc = rover_learner_run(l, chunk);
-        done = episodes_of(l);
-        if (rc == ROVER_E_CANCELLED && g_stop_signal != 0) {
-            rc = ROVER_OK;
-            break;
+    {
+        LearnerReport report(l, &progress, 0, target, catching);
+        while (done < target && g_stop_signal == 0) {
+            std::uint64_t chunk = target - done;
+            if (every) chunk = std::min(chunk, every - done % every);
+            rc = rover_learner_run(l, chunk);
+            done = episodes_of(l);
+            if (rc == ROVER_E_CANCELLED && g_stop_signal != 0) {
+                rc = ROVER_OK;
+                break;
+            }
+            if (rc != ROVER_OK) break;
+            if (every && done < target) save(l, out);
         }
-        if (rc != ROVER_OK) break;
-        if (every && done < target) save(l, out);
     }
-    // p lives on this stack frame: detach the callback before returning.
-    rover_learner_set_progress(l, nullptr, 0, 0, nullptr);
-    progress_done();
+    progress.meter.finish();
     check(rc, "learning failed");
     save(l, out);
     // A signal that comes once every episode is done changes nothing.
@@ -379,77 +327,50 @@ void parse_abstraction(const std::string &text, bool time_bins_given, const rove
     }
 }
 
-int run_learn(const LearnOptions &o) {
-    LearnSettings s = o.settings;
-    std::string algorithm = o.algorithm, actions = o.actions;
-    const std::string &format = o.format;
-    // --algorithm is checked against the names when it is read (OneOf), so
-    // the library's parser only maps it.
-    check(rover_learner_algorithm_parse(o.algorithm.c_str(), &s.algorithm), "--algorithm");
-    s.actions = o.actions == "primitive" ? ROVER_ACTIONS_PRIMITIVE : ROVER_ACTIONS_MACRO;
-    if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
-    if (!o.warm_start.empty() && s.actions != ROVER_ACTIONS_PRIMITIVE) {
-        throw UsageError("--warm-start: starts a primitive-action learner from a macro one; give --actions primitive");
-    }
-    Model model = load_model(o.params);
-    if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
-    check_writable("--out", o.out);
-
+// The learner to drive: the one of --resume (its settings read back into
+// `s`), or a new one with the settings, its shaping and its warm start.
+Learner start_learner(const rover_model *model, const LearnOptions &o, LearnSettings &s, std::string &algorithm,
+                      std::string &actions, std::uint64_t &resumed_from) {
     Learner learner;
-    std::uint64_t resumed_from = 0;
-    int stopped_by = 0;
     if (!o.resume.empty()) {
         rover_learner *l = nullptr;
-        check(rover_learner_load(&l, model.get(), o.resume.c_str(), 0), "cannot resume " + quoted(o.resume));
+        check(rover_learner_load(&l, model, o.resume.c_str(), 0), "cannot resume " + quoted(o.resume));
         learner.reset(l);
         learner_settings(learner.get(), s, algorithm, actions);
         resumed_from = episodes_of(learner.get());
-        set_shaping(learner.get(), model.get(), o, s.actions);
+        set_shaping(learner.get(), model, o, s.actions);
         if (resumed_from > s.episodes) {
             throw RuntimeError("--resume: " + quoted(o.resume) + " has already learned " + std::to_string(resumed_from) +
                                " episodes, more than --episodes " + std::to_string(s.episodes) +
                                " (the total to reach, not the episodes to add)");
         }
-        stopped_by = drive(learner.get(), s.episodes, o.checkpoint_every, o.out);
-    } else if (o.checkpoint_every > 0 || !o.warm_start.empty() || !o.warm_start_policy.empty() ||
-               !o.potential.empty() || !o.shaping.empty()) {
-        learner = create_learner(model.get(), s);
-        set_shaping(learner.get(), model.get(), o, s.actions);
-        warm_start_from_policy(learner.get(), model.get(), o, s.seed);
-        if (!o.warm_start.empty()) {
-            rover_learner *from = nullptr;
-            check(rover_learner_load(&from, model.get(), o.warm_start.c_str(), 0),
-                  "--warm-start: cannot load " + quoted(o.warm_start));
-            Learner source(from);
-            check(rover_learner_warm_start(learner.get(), source.get()), "--warm-start " + quoted(o.warm_start));
-        }
-        stopped_by = drive(learner.get(), s.episodes, o.checkpoint_every, o.out);
-    } else {
-        LearnProgress progress;
-        progress.label = "learning";
-        progress.done.assign(1, 0);
-        progress.total = s.episodes;
-        learner = learn(model.get(), s, &progress, 0);
-        progress_done();
-        save(learner.get(), o.out);
+        return learner;
     }
-    if (stopped_by != 0) {
-        const std::uint64_t done = episodes_of(learner.get());
-        print_error(std::string("learn: stopped by ") + (stopped_by == SIGINT ? "SIGINT" : "SIGTERM") + " after " +
-                    std::to_string(done) + " of " + std::to_string(s.episodes) + " episodes; the learner is saved in " +
-                    quoted(o.out) + "; continue with: rover-mdp learn --resume " + quoted(o.out) + " --episodes " +
-                    std::to_string(s.episodes) + " --out FILE");
-        return 128 + stopped_by;
+    learner = create_learner(model, s);
+    set_shaping(learner.get(), model, o, s.actions);
+    warm_start_from_policy(learner.get(), model, o, s.seed);
+    if (!o.warm_start.empty()) {
+        rover_learner *from = nullptr;
+        check(rover_learner_load(&from, model, o.warm_start.c_str(), 0), "--warm-start: cannot load " + quoted(o.warm_start));
+        Learner source(from);
+        check(rover_learner_warm_start(learner.get(), source.get()), "--warm-start " + quoted(o.warm_start));
     }
+    return learner;
+}
 
+// The summary of a finished run, as a table or JSON.
+void print_learned(const rover_model *model, const rover_learner *learner, const LearnOptions &o,
+                   const LearnSettings &s, const std::string &algorithm, const std::string &actions,
+                   std::uint64_t resumed_from) {
+    const std::string &format = o.format;
     rover_policy *p = nullptr;
-    check(rover_learner_policy(learner.get(), &p), "cannot extract the learned policy");
+    check(rover_learner_policy(learner, &p), "cannot extract the learned policy");
     Policy policy(p);
     // A primitive-action policy has no investigate thresholds.
     std::vector<int> th;
     if (s.actions == ROVER_ACTIONS_MACRO) th = policy_thresholds(policy.get());
     std::size_t states = 0;
-    check(rover_learner_state_count(learner.get(), &states), "cannot read the learner");
+    check(rover_learner_state_count(learner, &states), "cannot read the learner");
 
     if (format == "json") {
         Record r;
@@ -468,7 +389,7 @@ int run_learn(const LearnOptions &o) {
             .add("storage_bins", s.storage_bins)
             .add("difficulty_bins", s.difficulty_bins)
             .add("states", states)
-            .add("model_fingerprint", model_fingerprint_hex(model.get()));
+            .add("model_fingerprint", model_fingerprint_hex(model));
         if (!o.resume.empty()) r.add("resumed_from", resumed_from);
         if (o.checkpoint_every > 0) r.add("checkpoint_every", o.checkpoint_every);
         if (!o.warm_start.empty()) r.add("warm_start", name(o.warm_start));
@@ -511,6 +432,37 @@ int run_learn(const LearnOptions &o) {
         }
         outf("saved to %s\n", name(o.out).c_str());
     }
+}
+
+int run_learn(const LearnOptions &o) {
+    LearnSettings s = o.settings;
+    std::string algorithm = o.algorithm, actions = o.actions;
+    // --algorithm is checked against the names when it is read (OneOf), so
+    // the library's parser only maps it.
+    check(rover_learner_algorithm_parse(o.algorithm.c_str(), &s.algorithm), "--algorithm");
+    s.actions = o.actions == "primitive" ? ROVER_ACTIONS_PRIMITIVE : ROVER_ACTIONS_MACRO;
+    if (o.out.empty()) throw UsageError("--out: expected a file name, got an empty string");
+    if (!o.warm_start.empty() && s.actions != ROVER_ACTIONS_PRIMITIVE) {
+        throw UsageError("--warm-start: starts a primitive-action learner from a macro one; give --actions primitive");
+    }
+    Model model = load_model(o.params);
+    if (!o.abstraction.empty() || o.abstraction_given) parse_abstraction(o.abstraction, o.time_bins_given, model.get(), s);
+    check_writable("--out", o.out);
+
+    std::uint64_t resumed_from = 0;
+    Learner learner = start_learner(model.get(), o, s, algorithm, actions, resumed_from);
+    const int stopped_by = drive(learner.get(), s.episodes, o.checkpoint_every, o.out);
+    if (stopped_by != 0) {
+        const std::uint64_t done = episodes_of(learner.get());
+        const std::string every =
+            o.checkpoint_every > 0 ? " --checkpoint-every " + std::to_string(o.checkpoint_every) : std::string();
+        print_error(std::string("learn: stopped by ") + (stopped_by == SIGINT ? "SIGINT" : "SIGTERM") + " after " +
+                    std::to_string(done) + " of " + std::to_string(s.episodes) + " episodes; the learner is saved in " +
+                    quoted(o.out) + "; continue with: rover-mdp learn --resume " + quoted(o.out) + " --episodes " +
+                    std::to_string(s.episodes) + every + " --out FILE");
+        return 128 + stopped_by;
+    }
+    print_learned(model.get(), learner.get(), o, s, algorithm, actions, resumed_from);
     return kExitOk;
 }
 
@@ -518,7 +470,7 @@ int run_learn(const LearnOptions &o) {
 
 void register_learn(CLI::App &app, Action &action) {
     auto o = std::make_shared<LearnOptions>();
-    CLI::App *sub = app.add_subcommand("learn", "Learn a policy by first-visit Monte Carlo control and save the learner");
+    CLI::App *sub = app.add_subcommand("learn", "Learn a policy by one of the learners of docs/learners.md and save the learner");
     sub->add_option("--out", o->out, "Where to write the learner file (JSON, or binary over 65536 abstract states; also loadable as a policy)")
         ->type_name("FILE")
         ->required()
@@ -548,9 +500,14 @@ void register_learn(CLI::App &app, Action &action) {
         ->transform(RealNumber(-HUGE_VAL, HUGE_VAL));
     add_seed_option(sub, ls.seed, "; learning episode k uses the stream (seed, k)");
     add_format_option(sub, o->format, {"table", "json"});
-    sub->add_option("--algorithm", o->algorithm, "Learning algorithm: mc (the paper's first-visit Monte Carlo), mc-every, q, sarsa, hierarchical (default: mc; docs/learners.md)")
+    const std::vector<std::string> algorithms = learner_algorithm_names();
+    std::string others;
+    for (std::size_t i = 1; i < algorithms.size(); ++i) others += ", " + algorithms[i];
+    sub->add_option("--algorithm", o->algorithm,
+                    "Learning algorithm: " + algorithms.front() + " (the paper's first-visit Monte Carlo)" + others +
+                        " (default: " + o->algorithm + "; docs/learners.md)")
         ->type_name("NAME")
-        ->check(OneOf({"mc", "mc-every", "q", "sarsa", "hierarchical"}));
+        ->check(OneOf(algorithms));
     sub->add_option("--actions", o->actions, "Action set: macro (leave/investigate on arrival) or primitive (the four actions at every step; default: macro)")
         ->type_name("SET")
         ->check(OneOf({"macro", "primitive"}));

@@ -88,12 +88,6 @@ struct OptimumSection {
     Optimum macro, primitive;
 };
 
-int solve_progress(double fraction, void *label) {
-    progress_line(strf("Against the optimum: solving the %s set, %.0f%% of the time slices",
-                       static_cast<const char *>(label), 100.0 * fraction));
-    return 0;
-}
-
 OptimumSection solve_optimum(const rover_model *model, std::uint64_t seed, std::uint32_t threads) {
     OptimumSection sec;
     rover_solver_options opts;
@@ -114,9 +108,11 @@ OptimumSection solve_optimum(const rover_model *model, std::uint64_t seed, std::
         }
         check(rc, strf("cannot create the %s solver", set.name));
         Solver solver(raw);
-        check(rover_solver_run(solver.get(), stderr_is_tty() ? solve_progress : nullptr,
-                               const_cast<char *>(set.name)),
-              strf("the %s solve failed", set.name));
+        {
+            ProgressMeter meter(strf("Against the optimum: solving the %s set", set.name), 1.0);
+            check(rover_solver_run(solver.get(), progress_enabled() ? solver_progress : nullptr, &meter),
+                  strf("the %s solve failed", set.name));
+        }
         progress_line(strf("Against the optimum: simulating the %s solver's policy", set.name));
         Optimum &o = *set.o;
         o.actions = set.name;
@@ -203,14 +199,15 @@ int run_reproduce(const ReproduceOptions &o) {
 
     // Table 2, both columns.
     std::vector<rover_summary> t500, tprecise;
+    ProgressMeter thresholds_meter("Table 2: evaluating the thresholds", 10.0, "thresholds");
     for (int k = 0; k <= 9; ++k) {
-        progress_line(strf("Table 2: evaluating threshold %d of 0..9", k));
+        thresholds_meter.update(k);
         Policy p = make_threshold_policy(k);
         const std::uint64_t uk = static_cast<std::uint64_t>(k);
         t500.push_back(evaluate(model.get(), p.get(), kPaperEpisodes, seed + kThreshold500Offset + uk, threads));
         tprecise.push_back(evaluate(model.get(), p.get(), kPreciseEpisodes, seed + kThresholdPreciseOffset + uk, threads));
     }
-    progress_done();
+    thresholds_meter.finish();
     const int best500 = argmax_mean(t500), best_precise = argmax_mean(tprecise);
 
     // Learning, one run per seed.
@@ -222,8 +219,9 @@ int run_reproduce(const ReproduceOptions &o) {
 
     std::vector<SeedResult> results;
     bool degenerate = false;
+    ProgressMeter evaluating("evaluating the learned policies", static_cast<double>(nseeds), "seeds");
     for (std::uint64_t j = 0; j < nseeds; ++j) {
-        progress_line(strf("evaluating the learned policy of seed %llu", static_cast<unsigned long long>(seed + j)));
+        evaluating.update(static_cast<double>(j));
         rover_policy *raw = nullptr;
         check(rover_learner_policy(learners[j].get(), &raw), "cannot extract the learned policy");
         Policy policy(raw);

@@ -155,6 +155,7 @@ int run_simulate(const SimulateOptions &o) {
         spec.threshold = o.threshold;
         spec.text = "threshold:" + std::to_string(spec.threshold);
     } else {
+        refuse_policy_spec_as_file("--policy", o.policy, "--threshold");
         spec.path = o.policy;
         spec.text = name(o.policy);
     }

@@ -47,11 +47,6 @@ struct SolveOptions {
     std::string format = "table";
 };
 
-int progress_cb(double fraction, void *) {
-    progress_line(strf("solving: %.0f%% of the time slices", 100.0 * fraction));
-    return 0;
-}
-
 int run_solve(const SolveOptions &o) {
     const std::string &actions = o.actions;
     rover_solver_options opts = solver_defaults();
@@ -72,8 +67,10 @@ int run_solve(const SolveOptions &o) {
     if (!o.export_path.empty()) {
         check(rover_solver_export(solver.get(), o.export_path.c_str()), "cannot export the MDP");
     }
-    check(rover_solver_run(solver.get(), stderr_is_tty() ? progress_cb : nullptr, nullptr), "the solve failed");
-    progress_done();
+    {
+        ProgressMeter meter("solving (share of the time slices)", 1.0);
+        check(rover_solver_run(solver.get(), progress_enabled() ? solver_progress : nullptr, &meter), "the solve failed");
+    }
     double upper = 0, seconds = 0;
     uint64_t memory = 0;
     uint32_t dims[4] = {0, 0, 0, 0};

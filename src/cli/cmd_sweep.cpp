@@ -50,13 +50,12 @@ int run_sweep(const SweepOptions &o) {
         std::vector<std::uint64_t> pending = rover_sweep::pending_cells(spec, done);
         const std::uint64_t total = spec.cell_count();
         {
+            ProgressMeter meter("sweep", static_cast<double>(total), "cells");
+            meter.start_from(static_cast<double>(done.size()));
             rover_sweep::Appender out(dir.results_path());
-            rover_sweep::run_local(spec, pending, worker_count(threads), out, [&](std::uint64_t n) {
-                progress_line(strf("sweep: %llu/%llu cells", static_cast<unsigned long long>(done.size() + n),
-                                   static_cast<unsigned long long>(total)));
-            });
+            rover_sweep::run_local(spec, pending, worker_count(threads), out,
+                                   [&](std::uint64_t n) { meter.update(static_cast<double>(done.size() + n)); });
         }
-        progress_done();
         dir.write_summary(spec);
         outf("%llu/%llu cells done (%zu this run): %s, %s/summary.csv\n", static_cast<unsigned long long>(total),
              static_cast<unsigned long long>(total), pending.size(), dir.results_path().c_str(), o.out.c_str());

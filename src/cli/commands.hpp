@@ -5,14 +5,17 @@
 
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "common.hpp"
+#include "jobs.hpp"
 #include "options.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 
 namespace rover_cli {
 
@@ -55,9 +58,42 @@ struct LearnSettings {
     double lambda = 0.8;
 };
 
-// Shared progress of one or several learners running at once (shown on a
-// terminal only).
-struct LearnProgress;
+// Progress of one or several learners running at once, on one meter whose
+// total is the episodes of all of them.
+class LearnProgress {
+public:
+    LearnProgress(const std::string &label, std::uint64_t total, std::size_t learners);
+    // Learner `index` has reached `episodes`; mean_return is shown when it is the only one.
+    void report(std::size_t index, std::uint64_t episodes, double mean_return);
+    ProgressMeter meter;
+
+private:
+    std::mutex mutex_;
+    std::vector<std::uint64_t> done_;
+};
+
+// While it lives, a learner reports its episodes to `progress` (when
+// progress is shown) as learner `index`, on its way to `target`; with
+// stop_on_signal, a SIGINT or SIGTERM caught by `learn` stops the learner at
+// the next episode boundary (rover_learner_run then returns
+// ROVER_E_CANCELLED). The one progress callback of the command's learners.
+class LearnerReport {
+public:
+    LearnerReport(rover_learner *learner, LearnProgress *progress, std::size_t index, std::uint64_t target,
+                  bool stop_on_signal);
+    ~LearnerReport();
+    LearnerReport(const LearnerReport &) = delete;
+    LearnerReport &operator=(const LearnerReport &) = delete;
+    int on_report(std::uint64_t episodes_done, std::uint64_t episodes_total, double mean_return);
+
+private:
+    rover_learner *learner_;
+    LearnProgress *progress_;
+    std::size_t index_;
+    bool stop_on_signal_, attached_ = false;
+    std::uint64_t print_every_ = 1, last_ = 0, since_ = 0;
+    double sum_ = 0.0;
+};
 
 // A new learner with the settings applied (the abstraction of the settings,
 // the algorithm, the action set, alpha, epsilon, initial Q and, for sarsa,
@@ -68,9 +104,9 @@ Learner create_learner(const rover_model *model, const LearnSettings &s);
 // time_bins x 10 importance, no other bins), applies them and runs it.
 Learner learn(const rover_model *model, const LearnSettings &s, LearnProgress *progress, std::size_t index);
 
-// Runs one learner per seed, up to `workers` at a time on their own threads
-// (each learner is single-threaded and independent: results do not depend on
-// the number of workers). Shows combined progress on a terminal.
+// Runs one learner per seed, up to `workers` at a time (run_jobs: each
+// learner is single-threaded and independent, so results do not depend on
+// the number of workers), with one progress meter for all.
 std::vector<Learner> learn_seeds(const rover_model *model, const LearnSettings &base,
                                  const std::vector<std::uint64_t> &seeds, unsigned workers, const std::string &label);
 

@@ -13,6 +13,7 @@
 #include <mutex>
 
 #include "../util/escape.hpp"
+#include "../util/progress.hpp"
 #include "../util/save_path.hpp"
 
 namespace rover_cli {
@@ -39,8 +40,6 @@ std::string vstrf(const char *fmt, va_list ap) {
     return s;
 }
 
-std::mutex g_stderr_mutex;
-bool g_progress_shown = false;
 
 }  // namespace
 
@@ -49,11 +48,8 @@ namespace {
 // One line, control and non-UTF-8 bytes escaped (a message may quote a
 // hostile file's content); a fixed text if even that cannot be allocated.
 void print_line(const char *kind, const std::string &message) noexcept {
-    std::lock_guard<std::mutex> lock(g_stderr_mutex);
-    if (g_progress_shown) {
-        std::fputs("\r\033[K", stderr);
-        g_progress_shown = false;
-    }
+    std::lock_guard<std::mutex> lock(rover::util::progress::line().mutex);
+    rover::util::progress::erase_locked();
     try {
         std::fprintf(stderr, "rover-mdp: %s: %s\n", kind, rover::util::sanitize(one_line(message)).c_str());
     } catch (...) {
@@ -244,6 +240,15 @@ PolicySpec parse_policy_spec(const std::string &option, const std::string &text)
     return s;
 }
 
+void refuse_policy_spec_as_file(const std::string &option, const std::string &text,
+                                const std::string &threshold_option) {
+    const std::string prefix = "threshold:";
+    if (text.compare(0, prefix.size(), prefix) != 0 || access(text.c_str(), F_OK) == 0) return;
+    const std::string k = text.substr(prefix.size());
+    throw UsageError(option + ": " + quoted(text) + " is a threshold policy, not a file; give " + threshold_option +
+                     " " + (k.empty() ? "K" : name(k)) + " instead");
+}
+
 Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch) {
     if (spec.is_threshold) return make_threshold_policy(spec.threshold);
     return load_policy_file(model, spec.path, allow_mismatch);
@@ -340,25 +345,8 @@ std::string join(const std::vector<int> &v, const char *sep) {
 
 // --- progress ---------------------------------------------------------------
 
-bool stderr_is_tty() {
-    static const bool tty = isatty(STDERR_FILENO) == 1;
-    return tty;
-}
+void progress_line(const std::string &text) { rover::util::progress::show(text); }
 
-void progress_line(const std::string &text) {
-    if (!stderr_is_tty()) return;
-    std::lock_guard<std::mutex> lock(g_stderr_mutex);
-    std::fprintf(stderr, "\r\033[K%s", text.c_str());
-    std::fflush(stderr);
-    g_progress_shown = true;
-}
-
-void progress_done() {
-    if (!stderr_is_tty()) return;
-    std::lock_guard<std::mutex> lock(g_stderr_mutex);
-    if (g_progress_shown) std::fputs("\r\033[K", stderr);
-    std::fflush(stderr);
-    g_progress_shown = false;
-}
+void progress_done() { rover::util::progress::clear(); }
 
 }  // namespace rover_cli

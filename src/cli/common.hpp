@@ -110,6 +110,10 @@ struct PolicySpec {
     std::string path;
 };
 PolicySpec parse_policy_spec(const std::string &option, const std::string &text);
+// Where only a file is taken: refuses "threshold:K" (when no file has that
+// name) with a message that names the option that takes a threshold.
+void refuse_policy_spec_as_file(const std::string &option, const std::string &text,
+                                const std::string &threshold_option);
 Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch);
 
 // Parameters used to describe a model in outputs.
@@ -145,10 +149,10 @@ void flush_stdout();  // throws RuntimeError if standard output could not be wri
 // Joins integers with a separator.
 std::string join(const std::vector<int> &v, const char *sep = " ");
 
-// --- progress on standard error, only when it is a terminal ---------------
+// --- progress on standard error (progress.hpp: --progress, --quiet) --------
 
-bool stderr_is_tty();
-// Overwrites the current progress line (no-op when stderr is not a terminal).
+// A stage's line without a count ("solving the macro problem"), for work
+// that reports no progress of its own; work that does uses a ProgressMeter.
 void progress_line(const std::string &text);
 // Clears the progress line.
 void progress_done();

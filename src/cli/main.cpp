@@ -6,6 +6,7 @@
 #include <new>
 
 #include "commands.hpp"
+#include "suggest.hpp"
 
 namespace rover_cli {
 
@@ -27,19 +28,36 @@ std::string selected_path(const CLI::App *app) {
     return path;
 }
 
+// Every spelling of the options of a subcommand ("--episodes", "-h").
+std::vector<std::string> option_spellings(const CLI::App *app) {
+    std::vector<std::string> names;
+    for (const CLI::Option *opt : app->get_options()) {
+        for (const std::string &n : opt->get_lnames()) names.push_back("--" + n);
+        for (const std::string &n : opt->get_snames()) names.push_back("-" + n);
+    }
+    return names;
+}
+
 // The one line of a parse error. Two of CLI11's errors get plainer words,
 // found from the exception's type and the parser's state (the words left
-// over, the option given more than once); every other error keeps CLI11's
-// own message, which names the option ("--b is required", "--episodes: 1
-// required N missing", a validator's "--episodes: ..." message).
+// over, with the nearest option to a misspelt one; the option given more
+// than once); every other error keeps CLI11's own message, which names the
+// option ("--b is required", "--episodes: 1 required N missing", a
+// validator's "--episodes: ..." message).
 std::string parse_error_line(const CLI::App *app, const CLI::ParseError &e) {
     std::string msg = e.what();
     const CLI::App *leaf = app;
     while (!leaf->get_subcommands().empty()) leaf = leaf->get_subcommands().front();
     if (dynamic_cast<const CLI::ExtrasError *>(&e) != nullptr) {
+        const std::vector<std::string> left = app->remaining(true);
         std::string words;
-        for (const std::string &w : app->remaining(true)) words += (words.empty() ? "" : " ") + w;
-        if (!words.empty()) msg = "unknown option or unexpected argument: " + words;
+        for (const std::string &w : left) words += (words.empty() ? "" : " ") + w;
+        if (!left.empty() && left.front().size() > 1 && left.front()[0] == '-') {
+            const std::string word = left.front().substr(0, left.front().find('='));
+            msg = "unknown option " + quoted(word) + did_you_mean(word, option_spellings(leaf));
+        } else if (!words.empty()) {
+            msg = "unknown option or unexpected argument: " + words;
+        }
     } else if (dynamic_cast<const CLI::ArgumentMismatch *>(&e) != nullptr) {
         for (const CLI::Option *opt : leaf->get_options()) {
             if (opt->get_items_expected_max() == 1 && opt->count() > 1) {
@@ -52,11 +70,23 @@ std::string parse_error_line(const CLI::App *app, const CLI::ParseError &e) {
     return (sub.empty() ? "" : sub + ": ") + msg + " (see 'rover-mdp " + (sub.empty() ? "" : sub + " ") + "--help')";
 }
 
+std::vector<std::string> subcommand_names(const CLI::App &app) {
+    std::vector<std::string> names;
+    for (const CLI::App *s : app.get_subcommands([](const CLI::App *) { return true; })) names.push_back(s->get_name());
+    return names;
+}
+
 bool is_subcommand(const CLI::App &app, const std::string &name) {
-    for (const CLI::App *s : app.get_subcommands([](const CLI::App *) { return true; })) {
-        if (s->get_name() == name) return true;
+    for (const std::string &s : subcommand_names(app)) {
+        if (s == name) return true;
     }
     return false;
+}
+
+// "; did you mean 'policy show'?": the nearest subcommand, with its path.
+std::string suggest_subcommand(const std::string &path, const std::string &word, const std::vector<std::string> &names) {
+    const std::string n = nearest_name(word, names);
+    return n.empty() ? std::string() : "; did you mean " + quoted((path.empty() ? "" : path + " ") + n) + "?";
 }
 
 // An unknown word where a subcommand is expected gets a clearer message
@@ -69,7 +99,8 @@ void check_subcommand_words(const CLI::App &app, int argc, char **argv) {
         if (!word.empty() && word[0] == '-') {
             // The top level has only --help and --version; subcommands' options are left to CLI11.
             if (cur == &app && word != "-h" && word != "--help" && word != "--version") {
-                throw UsageError("unknown option " + rover_cli::quoted(word) + " before the subcommand (see 'rover-mdp --help')");
+                throw UsageError("unknown option " + rover_cli::quoted(word) + " before the subcommand" +
+                                 did_you_mean(word, {"--help", "--version"}) + " (see 'rover-mdp --help')");
             }
             return;
         }
@@ -77,7 +108,8 @@ void check_subcommand_words(const CLI::App &app, int argc, char **argv) {
         auto subs = cur->get_subcommands([](const CLI::App *) { return true; });
         if (subs.empty()) return;  // positional arguments of a leaf subcommand
         if (!is_subcommand(*cur, word)) {
-            throw UsageError("unknown subcommand '" + (path.empty() ? "" : path + " ") + word + "' (see 'rover-mdp " +
+            throw UsageError("unknown subcommand " + quoted((path.empty() ? "" : path + " ") + word) +
+                             suggest_subcommand(path, word, subcommand_names(*cur)) + " (see 'rover-mdp " +
                              (path.empty() ? "" : path + " ") + "--help')");
         }
         cur = cur->get_subcommand(word);
@@ -114,6 +146,7 @@ int run(int argc, char **argv) {
 #ifdef ROVER_CLI_HAVE_CALIBRATE
     register_calibrate(app, action);
 #endif
+    add_progress_flags(app);
 
     if (argc <= 1) throw UsageError("no subcommand given (see 'rover-mdp --help')");
     check_subcommand_words(app, argc, argv);
@@ -134,6 +167,7 @@ int run(int argc, char **argv) {
     }
     if (!action) throw UsageError("no subcommand given (see 'rover-mdp --help')");
     g_subcommand = selected_path(&app);
+    apply_progress_flags();
     int rc = action();
     flush_stdout();
     return rc;

@@ -1,9 +1,13 @@
 #include "options.hpp"
 
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/learners.h"
+
 #include <cstdio>
 #include <cstdlib>
 
 #include "common.hpp"
+#include "suggest.hpp"
 
 namespace rover_cli {
 
@@ -48,7 +52,7 @@ CLI::Validator OneOf(const std::vector<std::string> &names) {
             for (const auto &a : names) {
                 if (a == s) return std::string();
             }
-            return rover_cli::quoted(s) + " is not one of " + list;
+            return rover_cli::quoted(s) + " is not one of " + list + did_you_mean(s, names);
         },
         "", "one of");
 }
@@ -73,6 +77,14 @@ rover_learner_options library_learner_defaults() {
     rover_learner_options o;
     check(rover_learner_options_init(&o, ROVER_LEARNER_OPTIONS_VERSION), "cannot read the learner defaults");
     return o;
+}
+
+std::vector<std::string> learner_algorithm_names() {
+    std::vector<std::string> names;
+    const char *n = nullptr;
+    for (int a = 0; rover_learner_algorithm_name(a, &n) == ROVER_OK; ++a) names.push_back(n);
+    if (names.empty()) throw RuntimeError("the library names no learner algorithm");
+    return names;
 }
 
 std::string shown(double v) {

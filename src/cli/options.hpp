@@ -39,6 +39,10 @@ rover_evaluate_options library_evaluate_defaults();
 rover_compare_options library_compare_defaults();
 rover_learner_options library_learner_defaults();
 
+// The learner algorithms' names in the order of their values (the
+// library's one table, rover_learner_algorithm_name()).
+std::vector<std::string> learner_algorithm_names();
+
 // A number as --help shows it: the shortest text that reads back exactly.
 std::string shown(double v);
 std::string shown(std::uint64_t v);

@@ -71,7 +71,9 @@ void Params::validate(const std::array<double, kParamCount> &v) {
         if (x < info.min || x > info.max) {
             fail(ROVER_E_INVALID_ARGUMENT, std::string("parameter ") + info.name + " = " + format_double(x) +
                                                " is outside its range [" + format_double(info.min) + ", " +
-                                               format_double(info.max) + "] " + info.unit);
+                                               format_double(info.max) + "]" +
+                                               (std::string(info.unit) == "1" ? std::string()
+                                                                              : std::string(" (unit: ") + info.unit + ")"));
         }
         if (info.integer && x != std::floor(x)) {
             fail(ROVER_E_INVALID_ARGUMENT,

@@ -8,21 +8,26 @@
 // (MPI-3 passive target: no rank serves requests, so none is a bottleneck),
 // and appends its line to its own DIR/results.rank-R.jsonl. At the end rank
 // 0 merges the parts into results.jsonl; a run that was killed has its parts
-// merged when it is started again.
+// merged when it is started again. A second counter beside it counts the
+// cells done, which rank 0 reads for its progress line.
 #include <mpi.h>
 
+#include <chrono>
 #include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "../util/progress.hpp"
 #include "sweep.hpp"
 
 namespace {
@@ -32,9 +37,14 @@ struct Options {
     std::string out;
     std::uint32_t threads = 1;
     bool force = false;
+    bool progress = false, quiet = false;
 };
 
-void error_line(const std::string &msg) { std::fprintf(stderr, "rover-mdp-sweep-mpi: error: %s\n", msg.c_str()); }
+void error_line(const std::string &msg) {
+    std::lock_guard<std::mutex> lock(rover::util::progress::line().mutex);
+    rover::util::progress::erase_locked();
+    std::fprintf(stderr, "rover-mdp-sweep-mpi: error: %s\n", msg.c_str());
+}
 
 // Rank 0's verdict, shared by all: 0 = go on, else the exit code.
 int share(int code) {
@@ -91,17 +101,27 @@ int run(const Options &o, int rank, int size) {
     pending.resize(n);
     if (n > 0) MPI_Bcast(pending.data(), static_cast<int>(n), MPI_UINT64_T, 0, MPI_COMM_WORLD);
 
-    // The shared counter: one uint64 on rank 0.
+    // The shared counters on rank 0: [0] the next cell to take, [1] the cells done.
     std::uint64_t *counter = nullptr;
     MPI_Win win;
     MPI_Info info;
     MPI_Info_create(&info);
     MPI_Info_set(info, "accumulate_ops", "same_op");
-    MPI_Win_allocate(rank == 0 ? static_cast<MPI_Aint>(sizeof(std::uint64_t)) : 0, sizeof(std::uint64_t), info,
+    MPI_Win_allocate(rank == 0 ? static_cast<MPI_Aint>(2 * sizeof(std::uint64_t)) : 0, sizeof(std::uint64_t), info,
                      MPI_COMM_WORLD, &counter, &win);
     MPI_Info_free(&info);
-    if (rank == 0) *counter = 0;
+    if (rank == 0) counter[0] = counter[1] = 0;
     MPI_Barrier(MPI_COMM_WORLD);
+    // Rank 0's line: the cells done by every rank, read after each of its own
+    // cells and, once it has none left, every half second until all are done.
+    std::unique_ptr<rover::util::progress::Meter> meter;
+    if (rank == 0) {
+        meter = std::make_unique<rover::util::progress::Meter>(
+            "sweep on " + std::to_string(size) + (size == 1 ? " rank" : " ranks"),
+            static_cast<double>(spec->cell_count()), "cells");
+        meter->start_from(static_cast<double>(spec->cell_count() - n));
+    }
+    const double before = rank == 0 ? static_cast<double>(spec->cell_count() - n) : 0.0;
 
     std::uint64_t mine = 0;
     try {
@@ -118,7 +138,20 @@ int run(const Options &o, int rank, int size) {
             rover_sweep::json line = rover_sweep::run_cell(*spec, base.get(), spec->cell(pending[k]), o.threads);
             out->append(line.dump());
             ++mine;
+            std::uint64_t done = 0;
+            MPI_Fetch_and_op(&one, &done, MPI_UINT64_T, 0, 1, MPI_SUM, win);
+            MPI_Win_flush(0, win);
+            if (meter) meter->update(before + static_cast<double>(done + 1));
         }
+        while (meter && rover::util::progress::enabled()) {
+            std::uint64_t done = 0;
+            MPI_Fetch_and_op(nullptr, &done, MPI_UINT64_T, 0, 1, MPI_NO_OP, win);
+            MPI_Win_flush(0, win);
+            meter->update(before + static_cast<double>(done));
+            if (done >= n) break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        }
+        if (meter) meter->finish();
         MPI_Win_unlock_all(win);
     } catch (const std::exception &e) {
         // The other ranks cannot finish the sweep's bookkeeping without this
@@ -136,9 +169,10 @@ int run(const Options &o, int rank, int size) {
             dir.prepare(*spec, false);  // merges the parts into results.jsonl
             dir.write_summary(*spec);
             rover_sweep::Status st = dir.status();
-            std::printf("%llu/%llu cells done (%llu this run on %d ranks): %s, %s/summary.csv\n",
+            std::printf("%llu/%llu cells done (%llu this run on %d %s): %s, %s/summary.csv\n",
                         static_cast<unsigned long long>(st.done), static_cast<unsigned long long>(st.total),
-                        static_cast<unsigned long long>(total_run), size, dir.results_path().c_str(), o.out.c_str());
+                        static_cast<unsigned long long>(total_run), size, size == 1 ? "rank" : "ranks",
+                        dir.results_path().c_str(), o.out.c_str());
         } catch (const std::exception &e) {
             error_line(e.what());
             code = 1;
@@ -168,6 +202,10 @@ int main(int argc, char **argv) {
         ->check(CLI::Range(1, 256))
         ->type_name("N");
     app.add_flag("--force", o.force, "Go on in a folder started with another sweep file (lines of other cells set aside)");
+    app.add_flag("--progress", o.progress,
+                 "Show rank 0's progress line (cells done across the ranks, with an estimate of the time left) even "
+                 "when its standard error is not a terminal (a line every 5 s)");
+    app.add_flag("--quiet", o.quiet, "Show no progress (errors are still printed)");
     app.footer("Run as: mpirun -n N rover-mdp-sweep-mpi SPEC --out DIR. See docs/sweep.md.");
     // Arguments first, before MPI starts: --help and --version (and the
     // manual page, made from --help) need no MPI job.
@@ -177,6 +215,12 @@ int main(int argc, char **argv) {
         int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
     }
+    using rover::util::progress::Mode;
+    if (o.progress && o.quiet) {
+        error_line("--progress and --quiet ask for opposite things: give one");
+        return 2;
+    }
+    rover::util::progress::set_mode(o.quiet ? Mode::never : o.progress ? Mode::always : Mode::automatic);
     MPI_Init(&argc, &argv);
     int rank = 0;
     int size = 1;

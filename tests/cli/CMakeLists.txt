@@ -53,3 +53,10 @@ add_test(NAME cli.shaping
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_shaping_cli.py
                  $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-shaping)
 set_tests_properties(cli.shaping PROPERTIES LABELS cli TIMEOUT 300)
+
+# The progress layer (docs/cli.md, "Common options"): progress lines with an ETA on a
+# pseudo-terminal, --quiet, --progress without a terminal, the SIGINT hint.
+add_test(NAME cli.progress
+         COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_progress_cli.py
+                 $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-progress)
+set_tests_properties(cli.progress PROPERTIES LABELS cli TIMEOUT 300)

@@ -81,14 +81,35 @@ def doc_sections(path):
     return sections
 
 
+def every_subcommand_options(path):
+    """Options documented once, under "Common options", as those every subcommand has."""
+    opts, inside = set(), False
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            if line.startswith("#"):
+                inside = line.strip() == "### Common options"
+                continue
+            if inside and line.startswith("* ") and "every subcommand has" in line:
+                opts.update(re.findall(r"`(--[a-z0-9][a-z0-9-]*)`", line.split("—")[0]))
+    return opts
+
+
 def main():
     binary, doc = sys.argv[1], sys.argv[2]
     docs = doc_sections(doc)
+    every = every_subcommand_options(doc)
+    if not every:
+        print(f"FAIL: {doc}: no 'every subcommand has' bullet under '### Common options'")
+        return 1
     problems = []
     commands = [()] + leaves(binary)
     for words in commands:
         name = " ".join(["rover-mdp", *words])
         opts = help_options(help_text(binary, list(words)))
+        if words:
+            for o in sorted(every - opts):
+                problems.append(f"{name}: --help lacks {o}, which the docs say every subcommand has")
+            opts -= every
         if words not in docs:
             problems.append(f"{name}: no section '## `{name}`' in {doc}")
             continue

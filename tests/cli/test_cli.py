@@ -403,6 +403,25 @@ def group_errors():
     fails(2, ["params", "validate"], "FILE")
     fails(2, ["params", "show", "a", "b"], "b")
     fails(2, ["policy", "show"], "FILE")
+    # Misspelt names: the nearest valid one is named, for every subcommand (one helper, suggest.cpp).
+    fails(2, ["lern"], "unknown subcommand 'lern'; did you mean 'learn'?")
+    fails(2, ["policy", "shw"], "did you mean 'policy show'?")
+    fails(2, ["experiment", "lerners"], "did you mean 'experiment learners'?")
+    fails(2, ["--verison"], "did you mean '--version'?")
+    fails(2, ["learn", "--out", "x.json", "--episode", "5"], "unknown option '--episode'; did you mean '--episodes'?")
+    fails(2, ["learn", "--out", "x.json", "--episode=5"], "did you mean '--episodes'?")
+    fails(2, ["learn", "--out", "x.json", "--checkpoint", "5"], "did you mean '--checkpoint-every'?")
+    fails(2, ["learn", "--out", "x.json", "--algorithm", "sarsaa"], "did you mean 'sarsa'?")
+    fails(2, ["thresholds", "--format", "jsn"], "did you mean 'json'?")
+    msg = fails(2, ["thresholds", "--xyzzy"], "unknown option '--xyzzy'")
+    check("did you mean" not in msg, f"no suggestion for a word near no option: {msg!r}")
+    for sub in ("thresholds", "evaluate", "compare --a threshold:1 --b threshold:2", "simulate", "solve", "sweep",
+                "reproduce", "learn --out x.json", "experiment learners", "experiment variants", "policy show p.json",
+                "params show", "params validate p.json"):
+        fails(2, sub.split() + ["--quiett"], "did you mean '--quiet'?")
+    # A policy spec where a file is expected names the option that takes it.
+    fails(2, ["evaluate", "--policy", "threshold:3"], "--policy", "give --threshold 3")
+    fails(2, ["simulate", "--policy", "threshold:4"], "--policy", "give --threshold 4")
 
 
 def group_files():
@@ -422,6 +441,16 @@ def group_files():
     fails(1, ["policy", "show", bad], "malformed.json")
     fails(1, ["params", "validate", write("unknown-key.json", '{"no_such_parameter": 1}')], "no_such_parameter")
     fails(1, ["params", "validate", write("out-of-range.json", '{"day_length": -3}')], "day_length")
+    # The range reads as a range; the unit, when there is one, stands apart.
+    msg = fails(1, ["params", "validate", write("out-of-range-k.json", '{"candidate_sites": 9}')],
+                "candidate_sites = 9 is outside its range [1, 8]")
+    check("[1, 8] 1" not in msg and msg.rstrip().endswith("(ROVER_E_INVALID_ARGUMENT)"), f"range message: {msg!r}")
+    fails(1, ["params", "validate", write("out-of-range-h.json", '{"day_length": 1e9}')], "] (unit: h)")
+    # A policy or learner file given as --params is named as the wrong kind of file.
+    fails(1, ["thresholds", "--params", write("a-policy.json", '{"format": "rover-mdp/policy", "version": 1, "kind": "threshold", "threshold": 3}')],
+          "is a policy file", "not a parameter file")
+    ok("learn", "--out", "kind-learner.json", "--episodes", "1000")
+    fails(1, ["evaluate", "--threshold", "3", "--params", "kind-learner.json"], "is a learner file", "--policy")
     fails(1, ["evaluate", "--policy", write("not-a-policy.json", '{"format": "something-else", "version": 1}')],
           "not-a-policy.json")
     fails(1, ["evaluate", "--policy", write("empty.json", "")], "empty.json")
