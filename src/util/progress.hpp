@@ -121,9 +121,12 @@ public:
         const double since = std::chrono::duration<double>(now - last_).count();
         const bool tty = line().tty;
         if (printed_ && since < (tty ? 0.1 : 5.0) && done < total_) return;
+        if (printed_ && done == shown_done_ && detail == shown_detail_) return;  // nothing new to show
         if (!enabled()) return;
         last_ = now;
         printed_ = true;
+        shown_done_ = done;
+        shown_detail_ = detail;
         show(text(std::chrono::duration<double>(now - start_).count(), detail));
     }
 
@@ -182,8 +185,8 @@ public:
 private:
     using Clock = std::chrono::steady_clock;
     std::mutex mutex_;
-    std::string label_, unit_;
-    double total_, done_ = 0.0, base_ = 0.0;
+    std::string label_, unit_, shown_detail_;
+    double total_, done_ = 0.0, base_ = 0.0, shown_done_ = -1.0;
     Clock::time_point start_, last_{};
     bool printed_ = false, finished_ = false;
 };
