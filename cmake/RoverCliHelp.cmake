@@ -1,7 +1,6 @@
-# Reading the rover-mdp command's own --help output, for the files made from
-# it at build time (manual pages: RoverManPage.cmake; bash completion:
-# RoverCompletion.cmake), so that none of them can drift from the program.
-# Included by those scripts; CLI must be set to the command's path.
+# Reading the rover-mdp command's own --help output, for the bash completion
+# made from it at build time (RoverCompletion.cmake), so that it cannot drift
+# from the program. CLI must be set to the command's path.
 
 # The --help text of `rover-mdp <words...>`.
 function(rover_help out)
@@ -40,7 +39,8 @@ function(rover_help_subcommands out text)
 endfunction()
 
 # The options under "Options:": sets <prefix>_names (every spelling, such as
-# -h and --help), <prefix>_files (those whose value is a FILE or a DIR) and,
+# -h and --help), <prefix>_files (those whose value is a FILE or a DIR),
+# <prefix>_valued (those that take a value) and,
 # for options whose description lists "Output format: a|b|c" or
 # "... (a|b)" values, <prefix>_values_<name-without-dashes> (a;b;c).
 function(rover_help_options prefix text)
@@ -55,6 +55,9 @@ function(rover_help_options prefix text)
         set(desc "${CMAKE_MATCH_4}")
         string(REPLACE "," ";" spellings "${spellings}")
         list(APPEND names ${spellings})
+        if(line MATCHES "^  +-[-a-zA-Z0-9,]+ [A-Za-z]")
+          list(APPEND valued ${spellings})
+        endif()
         if(type STREQUAL "FILE" OR type STREQUAL "DIR" OR type STREQUAL "POLICY")
           list(APPEND files ${spellings})
         endif()
@@ -73,4 +76,22 @@ function(rover_help_options prefix text)
   endif()
   set(${prefix}_names "${names}" PARENT_SCOPE)
   set(${prefix}_files "${files}" PARENT_SCOPE)
+  set(${prefix}_valued "${valued}" PARENT_SCOPE)
+endfunction()
+
+# The values an option of `rover-mdp <words...>` allows, when it allows a
+# list of names (its OneOf check): the command is asked with a value that no
+# list holds, and refuses it with "... is not one of a, b, c". --help comes
+# last: CLI11 checks the values before it looks at --help, and an option
+# without a list then only prints the help, so that nothing ever runs.
+# Empty for an option that takes a number or a file.
+function(rover_option_values out option)
+  execute_process(COMMAND ${CLI} ${ARGN} ${option} @@@@@@@@ --help
+    OUTPUT_VARIABLE ignored ERROR_VARIABLE err RESULT_VARIABLE rc ENCODING UTF-8)
+  set(values "")
+  if(err MATCHES "is not one of ([a-z0-9, -]+)")
+    string(REGEX REPLACE "[, ]+$" "" list "${CMAKE_MATCH_1}")
+    string(REPLACE ", " ";" values "${list}")
+  endif()
+  set(${out} "${values}" PARENT_SCOPE)
 endfunction()

@@ -1,8 +1,10 @@
 # cmake -DCLI=<rover-mdp> -DOUT=<file> -P RoverCompletion.cmake
 # Writes the bash completion of the command from its own --help output: the
 # subcommands at each level, each subcommand's options, file names after
-# options that take a FILE, DIR or POLICY, and the listed values of options
-# such as --format. Built by the target rover-mdp-completion
+# options that take a FILE, DIR or POLICY, and the values an option allows
+# when it allows a list of names (--format, --algorithm, --actions...: asked
+# of the command itself, rover_option_values), else those its description
+# lists. Built by the target rover-mdp-completion
 # (cmake/RoverInstall.cmake); needs nothing but bash (not the
 # bash-completion package's helpers).
 cmake_minimum_required(VERSION 3.25)
@@ -28,8 +30,15 @@ function(visit path)
   foreach(o IN LISTS opt_names)
     string(REGEX REPLACE "^-+" "" key "${o}")
     string(REPLACE "-" "_" key "${key}")
-    if(DEFINED opt_values_${key})
-      list(JOIN opt_values_${key} " " v)
+    set(values "")
+    if(o IN_LIST opt_valued AND NOT o IN_LIST opt_files)
+      rover_option_values(values "${o}" ${words})
+    endif()
+    if(NOT values AND DEFINED opt_values_${key})
+      set(values "${opt_values_${key}}")
+    endif()
+    if(values)
+      list(JOIN values " " v)
       string(APPEND values_cases "        \"${path}|${o}\") COMPREPLY=($(compgen -W \"${v}\" -- \"$cur\")); return ;;\n")
     endif()
   endforeach()

@@ -104,24 +104,37 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/RoverInstallPkgConfig.cmake.in
                ${PROJECT_BINARY_DIR}/cmake/RoverInstallPkgConfig.cmake @ONLY)
 install(SCRIPT ${PROJECT_BINARY_DIR}/cmake/RoverInstallPkgConfig.cmake COMPONENT development)
 
+# scdoc and the interpreter of docs/man/man_pages.py, which make the manual pages.
+macro(rover_need_scdoc)
+  find_program(ROVER_SCDOC scdoc)
+  if(NOT ROVER_SCDOC)
+    message(FATAL_ERROR "rover-mdp: scdoc (Debian package scdoc) makes the manual pages; "
+                        "install it with scripts/install-deps.sh")
+  endif()
+  set(ROVER_MAN_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter of docs/man/man_pages.py")
+endmacro()
+
 # The command: src/cli/CMakeLists.txt defines the target rover-mdp-cli and
 # its install rule (component cli, with its RPATH choice); packaging only needs
 # to know that it exists.
 if(TARGET rover-mdp-cli)
   set(ROVER_HAVE_CLI ON)
-  # Its manual pages (rover-mdp.1 and one per subcommand) and its bash
-  # completion, made from its --help output (cmake/RoverManPage.cmake,
-  # cmake/RoverCompletion.cmake). The pages point at the installed docs of
-  # rover-mdp-doc.
+  # Its manual pages (rover-mdp.1 and one per subcommand), written in
+  # docs/man/*.1.scd with their OPTIONS taken from the command's --help,
+  # made by scdoc (docs/man/man_pages.py); and its bash completion, made
+  # from --help (cmake/RoverCompletion.cmake). The pages point at the
+  # installed docs of rover-mdp-doc.
+  rover_need_scdoc()
+  file(GLOB _rover_man_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/man/*.1.scd)
   set(ROVER_MAN_DIR ${PROJECT_BINARY_DIR}/man)
   set(_rover_man_stamp ${ROVER_MAN_DIR}/rover-mdp.1.gz)
   add_custom_command(OUTPUT ${_rover_man_stamp}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${ROVER_MAN_DIR}
-    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rover-mdp-cli> -DOUTDIR=${ROVER_MAN_DIR}
-            -DVERSION=${PROJECT_VERSION} -DDOCDIR=${ROVER_INSTALL_FULL_DOCDIR}
-            -P ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake
-    DEPENDS rover-mdp-cli ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake ${PROJECT_SOURCE_DIR}/cmake/RoverCliHelp.cmake
-    COMMENT "Manual pages rover-mdp.1 and rover-mdp-*.1 from rover-mdp --help"
+    COMMAND ${ROVER_MAN_PYTHON} ${PROJECT_SOURCE_DIR}/docs/man/man_pages.py --program $<TARGET_FILE:rover-mdp-cli>
+            --src ${PROJECT_SOURCE_DIR}/docs/man --out ${ROVER_MAN_DIR} --scdoc ${ROVER_SCDOC}
+            --version ${PROJECT_VERSION} --docdir ${ROVER_INSTALL_FULL_DOCDIR}
+    DEPENDS rover-mdp-cli ${PROJECT_SOURCE_DIR}/docs/man/man_pages.py ${_rover_man_sources}
+    COMMENT "Manual pages rover-mdp.1 and rover-mdp-*.1 from docs/man"
     VERBATIM)
   add_custom_target(rover-mdp-man ALL DEPENDS ${_rover_man_stamp})
   install(DIRECTORY ${ROVER_MAN_DIR}/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT cli
@@ -147,14 +160,16 @@ endif()
 # component and package, with its manual page.
 if(TARGET rover-mdp-sweep-mpi)
   set(ROVER_HAVE_SWEEP_MPI ON)
+  rover_need_scdoc()
   # Its own directory: the command's (man/) is remade whole by rover-mdp-man.
   set(_rover_mpi_man ${PROJECT_BINARY_DIR}/man-sweep-mpi/rover-mdp-sweep-mpi.1.gz)
   add_custom_command(OUTPUT ${_rover_mpi_man}
-    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rover-mdp-sweep-mpi> -DNAME=rover-mdp-sweep-mpi
-            -DOUTDIR=${PROJECT_BINARY_DIR}/man-sweep-mpi -DVERSION=${PROJECT_VERSION}
-            -DDOCDIR=${ROVER_INSTALL_FULL_DOCDIR} -P ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake
-    DEPENDS rover-mdp-sweep-mpi ${PROJECT_SOURCE_DIR}/cmake/RoverManPage.cmake ${PROJECT_SOURCE_DIR}/cmake/RoverCliHelp.cmake
-    COMMENT "Manual page rover-mdp-sweep-mpi.1 from rover-mdp-sweep-mpi --help"
+    COMMAND ${ROVER_MAN_PYTHON} ${PROJECT_SOURCE_DIR}/docs/man/man_pages.py --program $<TARGET_FILE:rover-mdp-sweep-mpi>
+            --name rover-mdp-sweep-mpi --src ${PROJECT_SOURCE_DIR}/docs/man --out ${PROJECT_BINARY_DIR}/man-sweep-mpi
+            --scdoc ${ROVER_SCDOC} --version ${PROJECT_VERSION} --docdir ${ROVER_INSTALL_FULL_DOCDIR}
+    DEPENDS rover-mdp-sweep-mpi ${PROJECT_SOURCE_DIR}/docs/man/man_pages.py
+            ${PROJECT_SOURCE_DIR}/docs/man/rover-mdp-sweep-mpi.1.scd
+    COMMENT "Manual page rover-mdp-sweep-mpi.1 from docs/man"
     VERBATIM)
   add_custom_target(rover-mdp-sweep-mpi-man ALL DEPENDS ${_rover_mpi_man})
   install(FILES ${_rover_mpi_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT sweep_mpi)

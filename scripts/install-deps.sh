@@ -18,8 +18,9 @@ packages=(
     nlohmann-json3-dev
     libcli11-dev
     libcmocka-dev
-    # Reference documentation (the 'docs' target)
+    # Reference documentation (the 'docs' target) and the manual pages (docs/man)
     doxygen
+    scdoc
     # Bindings and their tests (scripts use /usr/bin/python3, not pyenv's)
     python3
     python3-numpy

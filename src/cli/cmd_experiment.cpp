@@ -438,7 +438,8 @@ void register_experiment_learners(CLI::App &experiment, Action &action) {
                     "battery, storage, difficulty, alpha, epsilon, lambda (default: " + o->learners + ")")
         ->type_name("LIST");
     sub->add_option("--actions", o->actions, "Action sets: macro, primitive or both (default: " + o->actions + ")")
-        ->type_name("SET");
+        ->type_name("SET")
+        ->check(OneOf({"macro", "primitive", "both"}));
     sub->add_option("--seeds", o->seeds, "Learning runs per learner, seeds SEED..SEED+K-1, 1 to 10000 (default: " +
                                              shown(o->seeds) + ")")
         ->type_name("K")

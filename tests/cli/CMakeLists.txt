@@ -28,6 +28,16 @@ if(TARGET rover-mdp-completion AND TARGET rover-mdp-man)
   # "generated": files made from --help, nothing for the sanitizers
   # (scripts/sanitize.sh leaves the label out).
   set_tests_properties(cli.generated PROPERTIES LABELS "cli;generated" TIMEOUT 120)
+  # The manual pages: one written page per subcommand, every section, every
+  # option, no troff warning (man --warnings), 80 columns.
+  set(_rover_man_test_mpi "")
+  if(TARGET rover-mdp-sweep-mpi)
+    set(_rover_man_test_mpi $<TARGET_FILE:rover-mdp-sweep-mpi> ${PROJECT_BINARY_DIR}/man-sweep-mpi)
+  endif()
+  add_test(NAME cli.man
+           COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_man_pages.py
+                   $<TARGET_FILE:rover-mdp-cli> ${ROVER_MAN_DIR} ${PROJECT_SOURCE_DIR}/docs/man ${_rover_man_test_mpi})
+  set_tests_properties(cli.man PROPERTIES LABELS "cli;generated" TIMEOUT 120)
 endif()
 
 # The learners' options of learn and experiment learners (docs/learners.md): a smoke run.
