@@ -13,8 +13,8 @@ rover-mdp-params - show or validate model parameter files
 # DESCRIPTION
 
 *rover-mdp params show* prints the parameters as a parameter file: the
-built-in defaults, or FILE's with the defaults for those it does not name,
-and the model's fingerprint. *rover-mdp params validate* checks a file: each
+built-in defaults, or FILE's with the defaults for those it does not name.
+*rover-mdp params validate* checks a file: each
 value finite, in its range, an integer where the parameter is one, and the
 rules between parameters. A policy, learner, solver-policy or sweep file is
 named as such.

@@ -13,7 +13,8 @@ rover-mdp-policy - inspect policy and learner files
 *rover-mdp policy show* prints what a file decides: for a tabular policy or
 a learner, the action of every abstract state (time bin x importance) and the
 threshold of each time bin; for a threshold policy its threshold; for a
-solver policy its action set and grid. A file made for another model is
+solver policy its action set, its grid and the certified upper bound of its
+solve. A file made for another model is
 refused unless *--allow-model-mismatch* is given.
 
 # OPTIONS

@@ -29,5 +29,6 @@
 #include "rover-mdp/solver.h"
 #include "rover-mdp/learners.h"
 #include "rover-mdp/variants.h"
+#include "rover-mdp/progress.h"
 
 #endif /* ROVER_MDP_EXPERIMENTAL_H */

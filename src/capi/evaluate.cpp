@@ -1,8 +1,10 @@
 // C API: evaluation, summaries, t-tests and policy comparison.
+#define ROVER_MDP_EXPERIMENTAL
 #include <cmath>
 #include <stdexcept>
 
 #include "capi/capi.hpp"
+#include "rover-mdp/progress.h"
 #include "eval/evaluate.hpp"
 #include "stats/ttest.hpp"
 
@@ -168,9 +170,13 @@ int rover_evaluate_options_init(rover_evaluate_options *opts, unsigned int versi
     });
 }
 
-int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uint64_t episodes,
-                       const rover_evaluate_options *opts, rover_summary *out) {
-    return guard(__func__, [&] {
+namespace {
+
+// rover_evaluate_ext() and rover_evaluate_progress(), under the name of the one called.
+int evaluate_ext(const char *func, const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                 const rover_evaluate_options *opts, rover_evaluate_progress_fn progress, void *user_data,
+                 rover_summary *out) {
+    return guard(func, [&] {
         const rover_model &m = require(model, "model");
         const Policy &p = require(policy, "policy").policy;
         require(out, "out");
@@ -189,8 +195,26 @@ int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uin
             fail(ROVER_E_INVALID_ARGUMENT, "first_episode = " + std::to_string(o.first_episode) + " plus episodes = " +
                                                std::to_string(episodes) + " passes the last episode index 2^64 - 1");
         }
-        to_c(evaluate(m.model, p, episodes, o.seed, o.threads, o.returns, o.first_episode), *out);
+        const EvalProgress report = [&](std::uint64_t done, std::uint64_t total) {
+            return progress(done, total, user_data) == 0;
+        };
+        capi::to_c(evaluate(m.model, p, episodes, o.seed, o.threads, o.returns, o.first_episode,
+                      progress ? &report : nullptr),
+             *out);
     });
+}
+
+}  // namespace
+
+int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                       const rover_evaluate_options *opts, rover_summary *out) {
+    return evaluate_ext(__func__, model, policy, episodes, opts, nullptr, nullptr, out);
+}
+
+int rover_evaluate_progress(const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                            const rover_evaluate_options *opts, rover_evaluate_progress_fn progress, void *user_data,
+                            rover_summary *out) {
+    return evaluate_ext(__func__, model, policy, episodes, opts, progress, user_data, out);
 }
 
 int rover_compare_options_init(rover_compare_options *opts, unsigned int version) {

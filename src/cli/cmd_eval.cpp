@@ -33,7 +33,8 @@ int run_thresholds(const ThresholdsOptions &o) {
     for (int k = 0; k <= 9; ++k) {
         meter.update(static_cast<double>(k) * static_cast<double>(episodes));
         Policy p = make_threshold_policy(k);
-        results.push_back(evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(k), threads));
+        results.push_back(evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(k), threads, &meter,
+                                   static_cast<double>(k) * static_cast<double>(episodes)));
         if (results.back().mean > results[static_cast<std::size_t>(best)].mean) best = k;
     }
     meter.finish();
@@ -102,9 +103,12 @@ int run_evaluate(const EvaluateOptions &o) {
     }
     Model model = load_model(o.params);
     Policy policy = make_policy(model.get(), spec, o.allow_mismatch);
-    progress_line(strf("evaluating %s (%llu episodes)", spec.text.c_str(), static_cast<unsigned long long>(episodes)));
-    rover_summary s = evaluate(model.get(), policy.get(), episodes, seed, threads);
-    progress_done();
+    rover_summary s{};
+    {
+        ProgressMeter meter("evaluating " + spec.text, static_cast<double>(episodes), "episodes");
+        meter.update(0.0);
+        s = evaluate(model.get(), policy.get(), episodes, seed, threads, &meter);
+    }
 
     Record r;
     r.add("policy", spec.text)

@@ -1,5 +1,8 @@
 #include "common.hpp"
 
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/progress.h"
+
 #include <unistd.h>
 
 #include <cerrno>
@@ -266,10 +269,37 @@ std::string model_fingerprint_hex(const rover_model *model) {
     return strf("%016" PRIx64, fp);
 }
 
+namespace {
+
+struct EvalReport {
+    rover::util::progress::Meter *meter;
+    double base;
+};
+
+// Called through the C API from the evaluation's threads, one call at a time.
+int on_eval_progress(uint64_t done, uint64_t, void *user_data) noexcept try {
+    auto *r = static_cast<EvalReport *>(user_data);
+    r->meter->update(r->base + static_cast<double>(done));
+    return 0;
+} catch (...) {
+    return 0;
+}
+
+}  // namespace
+
 rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
-                       std::uint64_t seed, std::uint32_t threads) {
+                       std::uint64_t seed, std::uint32_t threads, rover::util::progress::Meter *meter, double base) {
     rover_summary s{};
-    check(rover_evaluate(model, policy, episodes, seed, threads, &s, nullptr, 0), "evaluation failed");
+    if (meter == nullptr || !rover::util::progress::enabled()) {
+        check(rover_evaluate(model, policy, episodes, seed, threads, &s, nullptr, 0), "evaluation failed");
+        return s;
+    }
+    // The same episodes and result as rover_evaluate(), bit for bit, with a report per block.
+    rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
+    o.seed = seed;
+    o.threads = threads;
+    EvalReport report{meter, base};
+    check(rover_evaluate_progress(model, policy, episodes, &o, on_eval_progress, &report, &s), "evaluation failed");
     return s;
 }
 

@@ -14,6 +14,10 @@
 
 #include "rover-mdp/rover.h"
 
+namespace rover::util::progress {
+class Meter;
+}
+
 namespace rover_cli {
 
 using ojson = nlohmann::ordered_json;
@@ -122,8 +126,11 @@ std::string model_fingerprint_hex(const rover_model *model);
 
 // --- evaluation helpers ---------------------------------------------------
 
+// With a meter (and progress shown), the episodes done are reported to it
+// as they finish, counted from `base` (the work before this evaluation).
 rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
-                       std::uint64_t seed, std::uint32_t threads);
+                       std::uint64_t seed, std::uint32_t threads, rover::util::progress::Meter *meter = nullptr,
+                       double base = 0.0);
 
 // rover_ttest_summary(), except that two samples without variance (a
 // reward-free model: every episode returns the same value) give a result

@@ -1,6 +1,7 @@
 #include "eval/evaluate.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -70,12 +71,30 @@ namespace {
 // Block boundaries depend on the episode count only.
 std::uint64_t block_size(std::uint64_t episodes) { return std::max<std::uint64_t>(256, (episodes + 4095) / 4096); }
 
+// The episodes done, told to an EvalProgress one block at a time.
+class ProgressCount {
+public:
+    ProgressCount(const EvalProgress *fn, std::uint64_t total) : fn_(fn), total_(total) {}
+    void add(std::uint64_t n) {
+        if (!fn_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_ += n;
+        if (!(*fn_)(done_, total_)) fail(ROVER_E_CANCELLED, "the progress callback asked to stop the evaluation");
+    }
+
+private:
+    const EvalProgress *fn_;
+    std::mutex mutex_;
+    std::uint64_t done_ = 0, total_;
+};
+
 template <class Pol>
 Summary evaluate_with(const ModelPtr &model, const Pol &policy, std::uint64_t episodes, std::uint64_t seed,
-                      unsigned threads, double *returns, std::uint64_t first) {
+                      unsigned threads, double *returns, std::uint64_t first, const EvalProgress *progress) {
     const std::uint64_t block = block_size(episodes);
     const std::uint64_t blocks = (episodes + block - 1) / block;
     std::vector<Moments> parts(blocks);
+    ProgressCount count(progress, episodes);
     parallel_blocks(blocks, resolve_threads(threads), [&](std::uint64_t b) {
         Simulator sim(model);
         Moments m;
@@ -86,6 +105,7 @@ Summary evaluate_with(const ModelPtr &model, const Pol &policy, std::uint64_t ep
             m.add(g);
         }
         parts[b] = m;
+        count.add(end - b * block);
     });
     Moments all;
     for (const Moments &m : parts) all.merge(m);
@@ -127,10 +147,11 @@ PairedSummary evaluate_pair_with(const ModelPtr &model, const PolA &pa, const Po
 }  // namespace
 
 Summary evaluate(const ModelPtr &model, const Policy &policy, std::uint64_t episodes, std::uint64_t seed,
-                 unsigned threads, double *returns, std::uint64_t first) {
+                 unsigned threads, double *returns, std::uint64_t first, const EvalProgress *progress) {
     check_fits(*model, policy);
     return std::visit(
-        [&](const auto &p) { return evaluate_with(model, p, episodes, seed, threads, returns, first); }, policy);
+        [&](const auto &p) { return evaluate_with(model, p, episodes, seed, threads, returns, first, progress); },
+        policy);
 }
 
 PairedSummary evaluate_paired(const ModelPtr &model, const Policy &a, const Policy &b, std::uint64_t episodes,

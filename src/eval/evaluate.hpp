@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 
 #include "policy/policy.hpp"
 #include "sim/simulator.hpp"
@@ -88,10 +89,16 @@ inline double run_episode(Simulator &sim, const PrimitiveTabularPolicy &policy, 
 // Checks that the policy's abstraction fits the model (ROVER_E_MISMATCH).
 void check_fits(const Model &m, const Policy &p);
 
+// Told the episodes done after each block of an evaluation, one call at a
+// time, from whichever thread finished the block; returning false stops the
+// evaluation with ROVER_E_CANCELLED. The blocks, and so the result, are
+// those of an evaluation without it.
+using EvalProgress = std::function<bool(std::uint64_t done, std::uint64_t total)>;
+
 // Episodes (seed, first..first+episodes-1); returns[i] receives episode
 // first + i if not null. The caller checks that the range does not wrap.
 Summary evaluate(const ModelPtr &model, const Policy &policy, std::uint64_t episodes, std::uint64_t seed,
-                 unsigned threads, double *returns, std::uint64_t first = 0);
+                 unsigned threads, double *returns, std::uint64_t first = 0, const EvalProgress *progress = nullptr);
 
 // Both policies on the same episodes (common random numbers): the summaries
 // of A, of B and of the per-episode differences A - B. A's and B's equal

@@ -1,6 +1,9 @@
 /* Monte Carlo evaluation: statistics, thread invariance, reproducibility. */
 #include "test_common.h"
 
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/progress.h"
+
 static rover_model *stochastic_model(void) {
     return TEST_MODEL({"picture_time_min", 0.25}, {"picture_time_max", 0.75}, {"picture_storage_probability", 0.5},
                       {"spectrometer_time_min", 0.5}, {"spectrometer_time_max", 1.5},
@@ -256,6 +259,58 @@ static void argument_errors(void **state) {
     rover_model_destroy(m);
 }
 
+/* rover_evaluate_progress: the result of rover_evaluate_ext bit for bit, a
+   report per block that grows to the episode count, and a stop on request. */
+struct progress_log {
+    uint64_t calls, last, total;
+    int increasing;
+    uint64_t stop_after; /* 0: never */
+};
+
+static int log_progress(uint64_t done, uint64_t total, void *user_data) {
+    struct progress_log *l = user_data;
+    if (done <= l->last) l->increasing = 0;
+    l->last = done;
+    l->total = total;
+    ++l->calls;
+    return l->stop_after != 0 && l->calls >= l->stop_after;
+}
+
+static void evaluate_with_progress(void **state) {
+    (void)state;
+    rover_model *m = stochastic_model();
+    rover_policy *p = threshold(3);
+    const uint64_t n = 200000;
+    for (uint32_t threads = 1; threads <= 4; threads += 3) {
+        rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
+        o.seed = 11;
+        o.threads = threads;
+        rover_summary plain, reported;
+        CHECK_OK(rover_evaluate_ext(m, p, n, &o, &plain));
+        struct progress_log log = {0, 0, 0, 1, 0};
+        CHECK_OK(rover_evaluate_progress(m, p, n, &o, log_progress, &log, &reported));
+        assert_memory_equal(&plain, &reported, sizeof plain);
+        assert_true(log.calls > 1);
+        assert_true(log.increasing);
+        assert_true(log.last == n && log.total == n);
+    }
+    /* A NULL callback is rover_evaluate_ext. */
+    rover_summary a, b;
+    CHECK_OK(rover_evaluate_ext(m, p, 1000, NULL, &a));
+    CHECK_OK(rover_evaluate_progress(m, p, 1000, NULL, NULL, NULL, &b));
+    assert_memory_equal(&a, &b, sizeof a);
+    /* Stopped by the callback: ROVER_E_CANCELLED, out untouched. */
+    struct progress_log stop = {0, 0, 0, 1, 2};
+    rover_summary untouched;
+    memset(&untouched, 0x5a, sizeof untouched);
+    rover_summary before = untouched;
+    assert_int_equal(rover_evaluate_progress(m, p, n, NULL, log_progress, &stop, &untouched), ROVER_E_CANCELLED);
+    assert_memory_equal(&before, &untouched, sizeof before);
+    assert_true(strstr(rover_last_error(), "rover_evaluate_progress") != NULL);
+    rover_policy_destroy(p);
+    rover_model_destroy(m);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(summary_matches_returns),
@@ -265,6 +320,7 @@ int main(void) {
         cmocka_unit_test(episode_is_a_simulator_episode),
         cmocka_unit_test(threshold_policies_by_primitive_steps),
         cmocka_unit_test(argument_errors),
+        cmocka_unit_test(evaluate_with_progress),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -79,6 +79,9 @@ check(any(re.search(r"\d+ / 300000 episodes \(\d+%\), \d+:\d\d elapsed, ETA \d+:
       f"learn: no line with episodes and an ETA: {lines[:3]!r}")
 check(any("recent mean return" in l for l in lines), f"learn: the line shows the recent mean return: {lines[:3]!r}")
 
+# evaluate: the episodes of one evaluation, reported a block at a time by the library.
+lines = shows_progress(["evaluate", "--threshold", "3", "--episodes", "2000000"], "evaluating threshold:3")
+check(any(re.search(r"\d+ / 2000000 episodes", l) for l in lines), f"evaluate: no episode count: {lines[:3]!r}")
 # thresholds: the ten evaluations; solve: the share of the time slices.
 shows_progress(["thresholds", "--episodes", "20000"], "evaluating the thresholds")
 shows_progress(["solve", "--actions", "macro", "--time-step", "0.1", "--battery-step", "0.5", "--episodes", "1000"],
