@@ -31,5 +31,6 @@
 #include "rover-mdp/variants.h"
 #include "rover-mdp/batch.h"
 #include "rover-mdp/benchmark.h"
+#include "rover-mdp/progress.h"
 
 #endif /* ROVER_MDP_EXPERIMENTAL_H */

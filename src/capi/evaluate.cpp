@@ -1,8 +1,10 @@
 // C API: evaluation, summaries, t-tests and policy comparison.
+#define ROVER_MDP_EXPERIMENTAL
 #include <cmath>
 #include <stdexcept>
 
 #include "capi/capi.hpp"
+#include "rover-mdp/progress.h"
 #include "eval/evaluate.hpp"
 #include "stats/ttest.hpp"
 
@@ -73,10 +75,11 @@ TTest checked_ttest(const Summary &a, const Summary &b, bool welch, double confi
 }
 
 
-// The one body of rover_evaluate and rover_evaluate_ext: the 1.0 entry
-// point is the _ext one with its arguments as options.
+// The one body of rover_evaluate, rover_evaluate_ext and
+// rover_evaluate_progress: the 1.0 entry point is the _ext one with its
+// arguments as options.
 void evaluate_with(const rover_model *model, const rover_policy *policy, uint64_t episodes,
-                   const rover_evaluate_options &o, rover_summary *out) {
+                   const rover_evaluate_options &o, rover_summary *out, const EvalProgress *progress = nullptr) {
     const rover_model &m = require(model, "model");
     const Policy &p = require(policy, "policy").policy;
     require(out, "out");
@@ -90,7 +93,7 @@ void evaluate_with(const rover_model *model, const rover_policy *policy, uint64_
         fail(ROVER_E_INVALID_ARGUMENT, "first_episode = " + std::to_string(o.first_episode) + " plus episodes = " +
                                            std::to_string(episodes) + " passes the last episode index 2^64 - 1");
     }
-    capi::to_c(evaluate(m.model, p, episodes, o.seed, o.threads, o.returns, o.first_episode), *out);
+    capi::to_c(evaluate(m.model, p, episodes, o.seed, o.threads, o.returns, o.first_episode, progress), *out);
 }
 
 // The one body of rover_compare and rover_compare_ext; the 1.0 entry point
@@ -119,6 +122,16 @@ void compare_with(const rover_model *model, const rover_policy *a, const rover_p
     Summary sb = evaluate(m.model, pb, episodes, o.seed + 1, o.threads, nullptr);
     to_c(checked_ttest(sa, sb, o.kind == ROVER_TTEST_WELCH, o.confidence), *out);
 }
+// The options of an _ext call: the caller's, version-checked, or the defaults.
+rover_evaluate_options evaluate_options(const rover_evaluate_options *opts) {
+    rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
+    if (opts) {
+        check_struct_version(opts->version, ROVER_EVALUATE_OPTIONS_VERSION, "rover_evaluate_options");
+        o = *opts;
+    }
+    return o;
+}
+
 }  // namespace
 
 extern "C" {
@@ -208,13 +221,17 @@ int rover_evaluate_options_init(rover_evaluate_options *opts, unsigned int versi
 
 int rover_evaluate_ext(const rover_model *model, const rover_policy *policy, uint64_t episodes,
                        const rover_evaluate_options *opts, rover_summary *out) {
+    return guard(__func__, [&] { evaluate_with(model, policy, episodes, evaluate_options(opts), out); });
+}
+
+int rover_evaluate_progress(const rover_model *model, const rover_policy *policy, uint64_t episodes,
+                            const rover_evaluate_options *opts, rover_evaluate_progress_fn progress, void *user_data,
+                            rover_summary *out) {
     return guard(__func__, [&] {
-        rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
-        if (opts) {
-            check_struct_version(opts->version, ROVER_EVALUATE_OPTIONS_VERSION, "rover_evaluate_options");
-            o = *opts;
-        }
-        evaluate_with(model, policy, episodes, o, out);
+        const EvalProgress report = [&](std::uint64_t done, std::uint64_t total) {
+            return progress(done, total, user_data) == 0;
+        };
+        evaluate_with(model, policy, episodes, evaluate_options(opts), out, progress ? &report : nullptr);
     });
 }
 

@@ -17,7 +17,10 @@ set(ROVER_CLI_SOURCES
   cmd_experiment.cpp
   cmd_experiment_variants.cpp
   output.cpp
+  jobs.cpp
   options.cpp
+  progress.cpp
+  suggest.cpp
   plot.cpp)
 
 # `rover-mdp calibrate` exists only when calibrate.cpp (the calibration search

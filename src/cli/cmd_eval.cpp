@@ -28,13 +28,16 @@ int run_thresholds(const ThresholdsOptions &o) {
 
     std::vector<rover_summary> results;
     int best = 0;
+    ProgressMeter meter(strf("evaluating the thresholds 0..9 (%llu episodes each)", static_cast<unsigned long long>(episodes)),
+                        10.0 * static_cast<double>(episodes), "episodes");
     for (int k = 0; k <= 9; ++k) {
-        progress_line(strf("evaluating threshold %d of 0..9 (%llu episodes)", k, static_cast<unsigned long long>(episodes)));
+        meter.update(static_cast<double>(k) * static_cast<double>(episodes));
         Policy p = make_threshold_policy(k);
-        results.push_back(evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(k), threads));
+        results.push_back(evaluate(model.get(), p.get(), episodes, seed + static_cast<std::uint64_t>(k), threads, &meter,
+                                   static_cast<double>(k) * static_cast<double>(episodes)));
         if (results.back().mean > results[static_cast<std::size_t>(best)].mean) best = k;
     }
-    progress_done();
+    meter.finish();
 
     Table table({{"threshold", "", "%9d"},
                  {"seed", "", "", kCsv | kJson},
@@ -96,14 +99,18 @@ int run_evaluate(const EvaluateOptions &o) {
     } else if (o.policy.rfind("lookahead:", 0) == 0) {
         spec = parse_policy_spec("--policy", o.policy);
     } else {
+        refuse_policy_spec_as_file("--policy", o.policy, "--threshold");
         spec.path = o.policy;
         spec.text = name(o.policy);
     }
     Model model = load_model(o.params);
     Policy policy = make_policy(model.get(), spec, o.allow_mismatch);
-    progress_line(strf("evaluating %s (%llu episodes)", spec.text.c_str(), static_cast<unsigned long long>(episodes)));
-    rover_summary s = evaluate(model.get(), policy.get(), episodes, seed, threads);
-    progress_done();
+    rover_summary s{};
+    {
+        ProgressMeter meter("evaluating " + spec.text, static_cast<double>(episodes), "episodes");
+        meter.update(0.0);
+        s = evaluate(model.get(), policy.get(), episodes, seed, threads, &meter);
+    }
 
     Record r;
     r.add("policy", spec.text)

@@ -157,6 +157,7 @@ int run_simulate(const SimulateOptions &o) {
     } else if (o.policy.rfind("lookahead:", 0) == 0) {
         spec = parse_policy_spec("--policy", o.policy);
     } else {
+        refuse_policy_spec_as_file("--policy", o.policy, "--threshold");
         spec.path = o.policy;
         spec.text = name(o.policy);
     }

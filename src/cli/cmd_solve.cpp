@@ -65,11 +65,6 @@ struct SolveOptions {
     std::string format = "table";
 };
 
-int progress_cb(double fraction, void *) {
-    progress_line(strf("solving: %.0f%% of the time slices", 100.0 * fraction));
-    return 0;
-}
-
 int run_solve(const SolveOptions &o) {
     const std::string &actions = o.actions;
     rover_solver_options opts = solver_defaults();
@@ -103,8 +98,10 @@ int run_solve(const SolveOptions &o) {
         check(rover_solver_set_lookahead(solver.get(), o.lookahead_time_step, o.lookahead_battery_step),
               "cannot set the lookahead's steps");
     }
-    check(rover_solver_run(solver.get(), stderr_is_tty() ? progress_cb : nullptr, nullptr), "the solve failed");
-    progress_done();
+    {
+        ProgressMeter meter("solving (share of the time slices)", 1.0);
+        check(rover_solver_run(solver.get(), progress_enabled() ? solver_progress : nullptr, &meter), "the solve failed");
+    }
     double upper = 0, seconds = 0;
     uint64_t memory = 0;
     uint32_t dims[4] = {0, 0, 0, 0};

@@ -1,5 +1,8 @@
 #include "common.hpp"
 
+#define ROVER_MDP_EXPERIMENTAL
+#include "rover-mdp/progress.h"
+
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,6 +16,7 @@
 #include <mutex>
 
 #include "../util/escape.hpp"
+#include "../util/progress.hpp"
 #include "../util/save_path.hpp"
 
 namespace rover_cli {
@@ -39,8 +43,6 @@ std::string vstrf(const char *fmt, va_list ap) {
     return s;
 }
 
-std::mutex g_stderr_mutex;
-bool g_progress_shown = false;
 
 }  // namespace
 
@@ -49,11 +51,8 @@ namespace {
 // One line, control and non-UTF-8 bytes escaped (a message may quote a
 // hostile file's content); a fixed text if even that cannot be allocated.
 void print_line(const char *kind, const std::string &message) noexcept {
-    std::lock_guard<std::mutex> lock(g_stderr_mutex);
-    if (g_progress_shown) {
-        std::fputs("\r\033[K", stderr);
-        g_progress_shown = false;
-    }
+    std::lock_guard<std::mutex> lock(rover::util::progress::line().mutex);
+    rover::util::progress::erase_locked();
     try {
         std::fprintf(stderr, "rover-mdp: %s: %s\n", kind, rover::util::sanitize(one_line(message)).c_str());
     } catch (...) {
@@ -251,6 +250,15 @@ PolicySpec parse_policy_spec(const std::string &option, const std::string &text)
     return s;
 }
 
+void refuse_policy_spec_as_file(const std::string &option, const std::string &text,
+                                const std::string &threshold_option) {
+    const std::string prefix = "threshold:";
+    if (text.compare(0, prefix.size(), prefix) != 0 || access(text.c_str(), F_OK) == 0) return;
+    const std::string k = text.substr(prefix.size());
+    throw UsageError(option + ": " + quoted(text) + " is a threshold policy, not a file; give " + threshold_option +
+                     " " + (k.empty() ? "K" : name(k)) + " instead");
+}
+
 Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch) {
     if (spec.is_threshold) return make_threshold_policy(spec.threshold);
     if (!spec.lookahead.empty()) return make_lookahead_policy(model, spec.lookahead);
@@ -269,10 +277,37 @@ std::string model_fingerprint_hex(const rover_model *model) {
     return strf("%016" PRIx64, fp);
 }
 
+namespace {
+
+struct EvalReport {
+    rover::util::progress::Meter *meter;
+    double base;
+};
+
+// Called through the C API from the evaluation's threads, one call at a time.
+int on_eval_progress(uint64_t done, uint64_t, void *user_data) noexcept try {
+    auto *r = static_cast<EvalReport *>(user_data);
+    r->meter->update(r->base + static_cast<double>(done));
+    return 0;
+} catch (...) {
+    return 0;
+}
+
+}  // namespace
+
 rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
-                       std::uint64_t seed, std::uint32_t threads) {
+                       std::uint64_t seed, std::uint32_t threads, rover::util::progress::Meter *meter, double base) {
     rover_summary s{};
-    check(rover_evaluate(model, policy, episodes, seed, threads, &s, nullptr, 0), "evaluation failed");
+    if (meter == nullptr || !rover::util::progress::enabled()) {
+        check(rover_evaluate(model, policy, episodes, seed, threads, &s, nullptr, 0), "evaluation failed");
+        return s;
+    }
+    // The same episodes and result as rover_evaluate(), bit for bit, with a report per block.
+    rover_evaluate_options o = ROVER_EVALUATE_OPTIONS_INIT;
+    o.seed = seed;
+    o.threads = threads;
+    EvalReport report{meter, base};
+    check(rover_evaluate_progress(model, policy, episodes, &o, on_eval_progress, &report, &s), "evaluation failed");
     return s;
 }
 
@@ -346,25 +381,8 @@ std::string join(const std::vector<int> &v, const char *sep) {
 
 // --- progress ---------------------------------------------------------------
 
-bool stderr_is_tty() {
-    static const bool tty = isatty(STDERR_FILENO) == 1;
-    return tty;
-}
+void progress_line(const std::string &text) { rover::util::progress::show(text); }
 
-void progress_line(const std::string &text) {
-    if (!stderr_is_tty()) return;
-    std::lock_guard<std::mutex> lock(g_stderr_mutex);
-    std::fprintf(stderr, "\r\033[K%s", text.c_str());
-    std::fflush(stderr);
-    g_progress_shown = true;
-}
-
-void progress_done() {
-    if (!stderr_is_tty()) return;
-    std::lock_guard<std::mutex> lock(g_stderr_mutex);
-    if (g_progress_shown) std::fputs("\r\033[K", stderr);
-    std::fflush(stderr);
-    g_progress_shown = false;
-}
+void progress_done() { rover::util::progress::clear(); }
 
 }  // namespace rover_cli

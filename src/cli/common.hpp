@@ -14,6 +14,10 @@
 
 #include "rover-mdp/rover.h"
 
+namespace rover::util::progress {
+class Meter;
+}
+
 namespace rover_cli {
 
 using ojson = nlohmann::ordered_json;
@@ -114,6 +118,10 @@ PolicySpec parse_policy_spec(const std::string &option, const std::string &text)
 // lookahead:SET: the solver's lookahead policy of the action set, solved
 // here at the library's default grid (lookahead_spec.cpp).
 Policy make_lookahead_policy(const rover_model *model, const std::string &actions);
+// Where only a file is taken: refuses "threshold:K" (when no file has that
+// name) with a message that names the option that takes a threshold.
+void refuse_policy_spec_as_file(const std::string &option, const std::string &text,
+                                const std::string &threshold_option);
 Policy make_policy(const rover_model *model, const PolicySpec &spec, bool allow_mismatch);
 
 // Parameters used to describe a model in outputs.
@@ -122,8 +130,11 @@ std::string model_fingerprint_hex(const rover_model *model);
 
 // --- evaluation helpers ---------------------------------------------------
 
+// With a meter (and progress shown), the episodes done are reported to it
+// as they finish, counted from `base` (the work before this evaluation).
 rover_summary evaluate(const rover_model *model, const rover_policy *policy, std::uint64_t episodes,
-                       std::uint64_t seed, std::uint32_t threads);
+                       std::uint64_t seed, std::uint32_t threads, rover::util::progress::Meter *meter = nullptr,
+                       double base = 0.0);
 
 // rover_ttest_summary(), except that two samples without variance (a
 // reward-free model: every episode returns the same value) give a result
@@ -149,10 +160,10 @@ void flush_stdout();  // throws RuntimeError if standard output could not be wri
 // Joins integers with a separator.
 std::string join(const std::vector<int> &v, const char *sep = " ");
 
-// --- progress on standard error, only when it is a terminal ---------------
+// --- progress on standard error (progress.hpp: --progress, --quiet) --------
 
-bool stderr_is_tty();
-// Overwrites the current progress line (no-op when stderr is not a terminal).
+// A stage's line without a count ("solving the macro problem"), for work
+// that reports no progress of its own; work that does uses a ProgressMeter.
 void progress_line(const std::string &text);
 // Clears the progress line.
 void progress_done();
