@@ -50,6 +50,7 @@ Learner::Learner(ModelPtr model, const Abstraction &abstraction, std::uint64_t s
         high.assign(resource_count(), settings.initial_q);
         high_visits.assign(resource_count(), 0);
     }
+    if (algorithm == Algorithm::sarsa) trace_last_.assign(rows, 0);
     trace_.reserve(256);
     traces_.reserve(256);
 }

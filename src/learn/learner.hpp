@@ -113,14 +113,21 @@ private:
         bool first;
         double reward;
     };
+    // A live eligibility trace of SARSA(lambda): its pair and the decision
+    // (index within the episode) that set it to 1; its value is
+    // trace_decay_[age], age = decisions since then.
     struct Trace {
         std::uint32_t sa;
-        double e;
+        std::uint32_t born;
     };
 
     double episode_mc(bool every_visit);
     double episode_q();
     double episode_sarsa();
+    // SARSA's tables for the current lambda (sarsa_learner.cpp), and
+    // trace_decay_ made to hold lambda^0 .. lambda^age.
+    void prepare_trace_decay();
+    void extend_trace_decay(std::uint32_t age);
     double episode_hierarchical();
     // The (time, battery, storage) bins of s: its abstract state without difficulty and importance.
     std::uint32_t resource_index(const State &s) const {
@@ -166,7 +173,15 @@ private:
     Algorithm algorithm_;
     ActionSet actions_;
     std::vector<Decision> trace_;
-    std::vector<Trace> traces_;
+    std::vector<Trace> traces_;  // SARSA's live traces, oldest first
+    // lambda^k for k = 0, 1, ... (each the one before times lambda, as a
+    // trace decays), as far as traces have lived; for trace_lambda_.
+    std::vector<double> trace_decay_;
+    double trace_lambda_ = -1.0;
+    // SARSA: decisions taken over all episodes, and for each state the
+    // count (+ 1) at its latest decision, 0 for none: where its one trace is.
+    std::uint64_t trace_clock_ = 0;
+    std::vector<std::uint64_t> trace_last_;
     std::vector<std::uint64_t> seen_;  // episode stamp (index + 1) of each (s, a)'s last first visit
     SolutionPtr potential_;  // shaping's Phi; null: unshaped
     double phi_ = 0.0;       // Phi of the current decision's state (shaped runs)

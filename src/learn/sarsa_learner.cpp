@@ -1,22 +1,52 @@
 // SARSA(lambda) (Rummery & Niranjan 1994) with replacing traces (Singh &
 // Sutton 1996), undiscounted: the on-policy TD control of Sutton & Barto.
+//
+// docs/learners.md states the trace list as pairs with a value e that is
+// multiplied by lambda after each update. Here a trace keeps the decision
+// that set it to 1 instead, and its value at age k is the k-th of the
+// products 1, lambda, lambda * lambda, ..., computed once (trace_decay_):
+// the same numbers as the repeated multiplication, so the same updates to
+// the bit, without writing every trace back at every decision. The list is
+// in order of birth, so the traces that fall below the cut-off are its
+// front, and the one trace of the current state (replacing traces keep at
+// most one per state) is found from the state's latest decision
+// (trace_last_) by a binary search, not a pass over the list.
+#include <algorithm>
 #include <cstdint>
 
 #include "learn/learner.hpp"
 
 namespace rover {
 
+void Learner::prepare_trace_decay() {
+    if (trace_lambda_ != settings.lambda || trace_decay_.empty()) {
+        trace_lambda_ = settings.lambda;
+        trace_decay_.assign(1, 1.0);
+    }
+    if (traces_.size() < 256) traces_.resize(256);
+}
+
+void Learner::extend_trace_decay(std::uint32_t age) {
+    while (trace_decay_.size() <= age) trace_decay_.push_back(trace_decay_.back() * trace_lambda_);
+}
+
 double Learner::episode_sarsa() {
     const unsigned na = action_count();
     // na is 2 or 4: a pair's state is its index shifted, not divided.
     const unsigned shift = na == 4 ? 2u : 1u;
-    const double alpha = settings.alpha, lambda = settings.lambda;
+    const double alpha = settings.alpha;
     double *qd = q.data();
     double g = 0.0;
-    traces_.clear();
+    prepare_trace_decay();
+    // traces_ is the list's storage (its size the capacity): traces_[first,
+    // n) are alive, oldest first; [0, first) fell below the cut-off.
+    std::size_t first = 0, n = 0;
+    const std::uint64_t start = trace_clock_;
     std::uint32_t s = state_index(sim_.state());
     unsigned a = choose(s);
-    while (true) {
+    // A day has at most day_length / (shortest duration) = 10^6 decisions
+    // (formats.md's ranges), so the decision index fits 32 bits.
+    for (std::uint32_t now = 0;; ++now) {
         const double r = take(a);
         g += r;
         const std::uint32_t sa = na * s + a;
@@ -30,26 +60,50 @@ double Learner::episode_sarsa() {
             next_a = choose(next);
             delta += qd[na * next + next_a];
         }
-        // Steps 3 and 4 of docs/learners.md in one pass over the list,
-        // oldest first: the pairs of state s leave it (replacing traces);
-        // every other pair is updated, decays and leaves below the cut-off;
-        // then (s, a), the newest, with e = 1. The same updates in the same
-        // order as two passes would make (alpha * delta * e is (alpha *
-        // delta) * e, as written), so the values are the same to the bit.
-        const double step = alpha * delta;
-        std::size_t kept = 0;
-        for (std::size_t i = 0, n = traces_.size(); i < n; ++i) {
-            Trace t = traces_[i];
-            if ((t.sa >> shift) == s) continue;
-            qd[t.sa] += step * t.e;
-            t.e *= lambda;
-            if (t.e >= kTraceCutoff) traces_[kept++] = t;
+        // Step 3. The traces fall below the cut-off at one age, so at most
+        // one a decision, the oldest. The pair of state s (if it is still
+        // in the list) leaves it: most often it is the newest (the decision
+        // before was in s too); else the state's latest decision tells
+        // whether it is still in the list, and a binary search where. The
+        // tests are written without branches where they go either way
+        // often. Then (s, a) joins the list at age 0.
+        Trace *buf = traces_.data();
+        if (n > first) {
+            const std::uint32_t age = now - buf[first].born;
+            if (age >= trace_decay_.size()) extend_trace_decay(age);
+            first += trace_decay_[age] < kTraceCutoff ? 1u : 0u;
         }
-        traces_.resize(kept);
-        qd[sa] += step * 1.0;
-        const double e = 1.0 * lambda;
-        if (e >= kTraceCutoff) traces_.push_back({sa, e});
-        if (end) break;
+        if (first == n) {
+            first = n = 0;
+        } else if (first >= 64 && 2 * first >= n) {
+            std::copy(buf + first, buf + n, buf);
+            n -= first;
+            first = 0;
+        }
+        const bool back = n > first && (buf[n - 1].sa >> shift) == s;
+        n -= back ? 1u : 0u;
+        const std::uint64_t last = trace_last_[s];
+        if (!back & (n > first) & (last > start + buf[first].born)) {
+            const auto born = static_cast<std::uint32_t>(last - 1 - start);
+            Trace *it = std::lower_bound(buf + first, buf + n, born,
+                                         [](const Trace &t, std::uint32_t b) { return t.born < b; });
+            std::copy(it + 1, buf + n, it);
+            --n;
+        }
+        trace_last_[s] = start + now + 1;
+        if (n == traces_.size()) {
+            traces_.resize(2 * n);
+            buf = traces_.data();
+        }
+        buf[n++] = {sa, now};
+        // Step 4, oldest first: Q[p] += (alpha * delta) * e[p], as written.
+        const double step = alpha * delta;
+        const double *decay = trace_decay_.data();
+        for (std::size_t i = first; i < n; ++i) qd[buf[i].sa] += step * decay[now - buf[i].born];
+        if (end) {
+            trace_clock_ = start + now + 1;
+            break;
+        }
         s = next;
         a = next_a;
     }
