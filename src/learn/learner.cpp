@@ -50,9 +50,12 @@ Learner::Learner(ModelPtr model, const Abstraction &abstraction, std::uint64_t s
         high.assign(resource_count(), settings.initial_q);
         high_visits.assign(resource_count(), 0);
     }
-    if (algorithm == Algorithm::sarsa) trace_last_.assign(rows, 0);
+    if (algorithm == Algorithm::sarsa) {
+        trace_last_.assign(rows, 0);
+        traces_.resize(256);
+        trace_decay_.reserve(64);
+    }
     trace_.reserve(256);
-    traces_.reserve(256);
 }
 
 void Learner::reset_q(double value) {

@@ -113,11 +113,11 @@ private:
         bool first;
         double reward;
     };
-    // A live eligibility trace of SARSA(lambda): its pair and the decision
-    // (index within the episode) that set it to 1; its value is
-    // trace_decay_[age], age = decisions since then.
+    // An eligibility trace of SARSA(lambda): its pair's Q value and the
+    // decision (index within the episode) that set it to 1; its value is
+    // trace_decay_[age], age = decisions since then (sarsa_learner.cpp).
     struct Trace {
-        std::uint32_t sa;
+        double *q;
         std::uint32_t born;
     };
 
@@ -173,11 +173,12 @@ private:
     Algorithm algorithm_;
     ActionSet actions_;
     std::vector<Decision> trace_;
-    std::vector<Trace> traces_;  // SARSA's live traces, oldest first
+    std::vector<Trace> traces_;  // SARSA's trace list, oldest first, and room after it (its size is the capacity)
     // lambda^k for k = 0, 1, ... (each the one before times lambda, as a
     // trace decays), as far as traces have lived; for trace_lambda_.
     std::vector<double> trace_decay_;
     double trace_lambda_ = -1.0;
+    double trace_scratch_ = 0.0;
     // SARSA: decisions taken over all episodes, and for each state the
     // count (+ 1) at its latest decision, 0 for none: where its one trace is.
     std::uint64_t trace_clock_ = 0;

@@ -4,13 +4,13 @@
 // docs/learners.md states the trace list as pairs with a value e that is
 // multiplied by lambda after each update. Here a trace keeps the decision
 // that set it to 1 instead, and its value at age k is the k-th of the
-// products 1, lambda, lambda * lambda, ..., computed once (trace_decay_):
-// the same numbers as the repeated multiplication, so the same updates to
-// the bit, without writing every trace back at every decision. The list is
-// in order of birth, so the traces that fall below the cut-off are its
-// front, and the one trace of the current state (replacing traces keep at
-// most one per state) is found from the state's latest decision
-// (trace_last_) by a binary search, not a pass over the list.
+// products 1, lambda, lambda * lambda, ... (trace_decay_, each computed once
+// as the one before times lambda): the same numbers as the repeated
+// multiplication, so the same updates to the bit, without writing every
+// trace back at every decision. The list is in order of birth, so the
+// trace that falls below the cut-off is its front, and the one trace of the
+// current state (replacing traces keep at most one per state) is found from
+// the state's latest decision (trace_last_), not by a pass over the list.
 #include <algorithm>
 #include <cstdint>
 
@@ -23,7 +23,6 @@ void Learner::prepare_trace_decay() {
         trace_lambda_ = settings.lambda;
         trace_decay_.assign(1, 1.0);
     }
-    if (traces_.size() < 256) traces_.resize(256);
 }
 
 void Learner::extend_trace_decay(std::uint32_t age) {
@@ -38,6 +37,7 @@ double Learner::episode_sarsa() {
     double *qd = q.data();
     double g = 0.0;
     prepare_trace_decay();
+    trace_scratch_ = 0.0;
     // traces_ is the list's storage (its size the capacity): traces_[first,
     // n) are alive, oldest first; [0, first) fell below the cut-off.
     std::size_t first = 0, n = 0;
@@ -60,13 +60,13 @@ double Learner::episode_sarsa() {
             next_a = choose(next);
             delta += qd[na * next + next_a];
         }
-        // Step 3. The traces fall below the cut-off at one age, so at most
-        // one a decision, the oldest. The pair of state s (if it is still
-        // in the list) leaves it: most often it is the newest (the decision
-        // before was in s too); else the state's latest decision tells
-        // whether it is still in the list, and a binary search where. The
-        // tests are written without branches where they go either way
-        // often. Then (s, a) joins the list at age 0.
+        // Step 3. Every trace falls below the cut-off at the same age, so
+        // at most one leaves a decision: the oldest. The pair of state s
+        // (if it is still in the list) leaves it: most often it is the
+        // newest (the decision before was in s too); else the state's
+        // latest decision tells whether it is still in the list, and a
+        // binary search where. The tests that go either way often are
+        // written without branches. Then (s, a) joins the list at age 0.
         Trace *buf = traces_.data();
         if (n > first) {
             const std::uint32_t age = now - buf[first].born;
@@ -80,7 +80,7 @@ double Learner::episode_sarsa() {
             n -= first;
             first = 0;
         }
-        const bool back = n > first && (buf[n - 1].sa >> shift) == s;
+        const bool back = n > first && (static_cast<std::size_t>(buf[n - 1].q - qd) >> shift) == s;
         n -= back ? 1u : 0u;
         const std::uint64_t last = trace_last_[s];
         if (!back & (n > first) & (last > start + buf[first].born)) {
@@ -91,15 +91,24 @@ double Learner::episode_sarsa() {
             --n;
         }
         trace_last_[s] = start + now + 1;
-        if (n == traces_.size()) {
-            traces_.resize(2 * n);
+        if (n + 4 > traces_.size()) {
+            traces_.resize(2 * traces_.size());
             buf = traces_.data();
         }
-        buf[n++] = {sa, now};
+        buf[n++] = {qd + sa, now};
         // Step 4, oldest first: Q[p] += (alpha * delta) * e[p], as written.
+        // Four traces at a time: three more after the list add to a scratch
+        // value instead of Q, so the loop's length (hard for the branch
+        // predictor when it changes) changes only every fourth trace.
         const double step = alpha * delta;
         const double *decay = trace_decay_.data();
-        for (std::size_t i = first; i < n; ++i) qd[buf[i].sa] += step * decay[now - buf[i].born];
+        for (std::size_t i = n; i < n + 3; ++i) buf[i] = {&trace_scratch_, now};
+        for (std::size_t i = first; i < n; i += 4) {
+            *buf[i].q += step * decay[now - buf[i].born];
+            *buf[i + 1].q += step * decay[now - buf[i + 1].born];
+            *buf[i + 2].q += step * decay[now - buf[i + 2].born];
+            *buf[i + 3].q += step * decay[now - buf[i + 3].born];
+        }
         if (end) {
             trace_clock_ = start + now + 1;
             break;

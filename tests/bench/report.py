@@ -155,6 +155,18 @@ if e and "real" in e:
 elif e:
     add("1,000,000-episode learning run", "error: " + e.get("error", "?"), "≤ 2 s", "not measured", "")
 
+# 3b. The learners' cost: SARSA(lambda) over the primitive actions against
+# first-visit MC over them (docs/learners.md, "Cost per episode"); a ratio, so
+# judged on CPU time when the machine is busy.
+mc = find(core, "BM_Core_LearnEpisodeAlgo/algorithm:0/actions:1")
+sarsa = find(core, "BM_Core_LearnEpisodeAlgo/algorithm:3/actions:1")
+if mc and sarsa and "real" in mc and "real" in sarsa:
+    rw, rc = sarsa["real"] / mc["real"], sarsa["cpu"] / mc["cpu"]
+    v = "met" if rw <= 1.5 else ("met on CPU time (busy machine)" if rc <= 1.5 else f"MISSED by {100 * (rc / 1.5 - 1):.0f}%")
+    add("learning episode over the primitive actions: SARSA(lambda) vs first-visit MC (paper settings, 1 thread)",
+        f"{rw:.2f}x wall, {rc:.2f}x CPU (sarsa {fmt_time(sarsa['cpu'])}, mc {fmt_time(mc['cpu'])} CPU per episode)",
+        "≤ 1.5x", v, "`rover_bench_core` BM_Core_LearnEpisodeAlgo")
+
 # 4. Parallel evaluation.
 sp = load_json("speedup.json")
 if sp:
