@@ -14,6 +14,9 @@ foreach(group help success json errors files simulate reproduce solve hardening 
                    $<TARGET_FILE:rover-mdp-cli> ${CMAKE_CURRENT_BINARY_DIR}/work-${group} ${group})
   set_tests_properties(cli.${group} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
+# reproduce simulates the two solvers' lookahead policies on 100,000 episodes
+# in each of its runs: on a loaded machine it needs more than 300 s.
+set_tests_properties(cli.reproduce PROPERTIES TIMEOUT 600)
 
 add_test(NAME cli.docs
          COMMAND ${ROVER_CLI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
