@@ -166,8 +166,9 @@ void register_solve(CLI::App &app, Action &action) {
         ->type_name("SET")
         ->check(OneOf({"macro", "primitive"}));
     sub->add_option("--precision", o->precision,
-                    "Grid preset: default (" + preset_text(ROVER_SOLVER_PRECISION_DEFAULT) + ") or fine (" +
-                        preset_text(ROVER_SOLVER_PRECISION_FINE) + "); --time-step and --battery-step override it")
+                    "Grid preset: default|fine (default: " + preset_text(ROVER_SOLVER_PRECISION_DEFAULT) +
+                        "; fine: " + preset_text(ROVER_SOLVER_PRECISION_FINE) +
+                        "); --time-step and --battery-step override it")
         ->type_name("PRESET")
         ->check(OneOf({"default", "fine"}));
     CLI::Option *ts = sub->add_option("--time-step", o->time_step,

@@ -104,6 +104,9 @@ def test_presets(model):
         rs.memory_estimate(model, precision="coarse")
     with pytest.raises(ValueError):
         rm.Solver(model, precision="finest")
+    rm.Solver(model, actions="macro").check_save()
+    with pytest.raises(rm.LimitError, match="98 MB"):
+        rm.Solver(model, actions="macro", precision="fine").check_save()
     a = rm.Solver(model, actions="macro", precision="fine", **COARSE)
     b = rm.Solver(model, actions="macro", **COARSE)
     a.run()

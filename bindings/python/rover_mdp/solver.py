@@ -65,6 +65,7 @@ _PROTOTYPES = {
     "rover_solver_stats": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint64)]),
     "rover_solver_export": (c_int, [c_void_p, c_char_p]),
     "rover_solver_options_preset": (c_int, [c_void_p, c_int]),
+    "rover_solver_check_save": (c_int, [c_void_p]),
     "rover_policy_act": (c_int, [c_void_p, c_void_p, POINTER(c_int)]),
     "rover_policy_action_set": (c_int, [c_void_p, POINTER(c_int)]),
     "rover_policy_solver_grid": (c_int, [c_void_p, POINTER(c_double), POINTER(c_uint32), POINTER(c_double)]),
@@ -232,6 +233,11 @@ class Solver:
         check(lib.rover_solver_value(self._handle(), buf, n))
         flat = list(buf)
         return [[flat[(k * nb + j) * ns:(k * nb + j + 1) * ns] for j in range(nb)] for k in range(nt)]
+
+    def check_save(self):
+        """Raise LimitError (with the size) if this grid's policy file cannot
+        fit the file size limit whatever its policy; callable before run()."""
+        check(lib.rover_solver_check_save(self._handle()))
 
     def export(self, path):
         """Write the grid's optimistic MDP as sparse text (primitive set; docs/solver.md)."""
