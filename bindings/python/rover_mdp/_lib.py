@@ -201,6 +201,8 @@ class SimState_c(Structure):
 POLICY_FN = CFUNCTYPE(c_int, POINTER(c_double), c_size_t, c_size_t, c_void_p)
 # typedef int (*rover_progress_fn)(uint64_t, uint64_t, double, double, void *);
 PROGRESS_FN = CFUNCTYPE(c_int, c_uint64, c_uint64, c_double, c_double, c_void_p)
+# rover_evaluate_progress (experimental, rover-mdp/progress.h): episodes done, total, user data.
+EVALUATE_PROGRESS_FN = CFUNCTYPE(c_int, c_uint64, c_uint64, c_void_p)
 
 # Opaque handles are passed as void pointers.
 H = c_void_p
@@ -311,6 +313,8 @@ _PROTOTYPES = {
     # ROVER_MDP_1.2: the options structs
     "rover_evaluate_options_init": (c_int, [POINTER(EvaluateOptions_c), ctypes.c_uint]),
     "rover_evaluate_ext": (c_int, [H, H, c_uint64, POINTER(EvaluateOptions_c), P_SUM]),
+    "rover_evaluate_progress": (c_int, [H, H, c_uint64, POINTER(EvaluateOptions_c), EVALUATE_PROGRESS_FN, c_void_p,
+                                        P_SUM]),
     "rover_compare_options_init": (c_int, [POINTER(CompareOptions_c), ctypes.c_uint]),
     "rover_compare_ext": (c_int, [H, H, H, c_uint64, POINTER(CompareOptions_c), P_TT]),
     "rover_learner_options_init": (c_int, [POINTER(LearnerOptions_c), ctypes.c_uint]),
