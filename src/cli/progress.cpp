@@ -38,8 +38,6 @@ void apply_progress_flags() {
 
 bool progress_enabled() { return rover::util::progress::enabled(); }
 
-bool quiet() { return rover::util::progress::quiet(); }
-
 int solver_progress(double fraction, void *meter) noexcept try {
     static_cast<ProgressMeter *>(meter)->update(fraction);
     return 0;

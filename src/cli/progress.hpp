@@ -22,8 +22,6 @@ void apply_progress_flags();
 
 // Whether progress is shown (a terminal, or --progress; never with --quiet).
 bool progress_enabled();
-// --quiet: no progress and no notes on standard error (errors and warnings stay).
-bool quiet();
 
 // rover_solver_run's callback: user_data is a ProgressMeter whose total is 1.
 int solver_progress(double fraction, void *meter) noexcept;

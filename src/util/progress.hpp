@@ -50,12 +50,6 @@ inline bool enabled() {
     return l.mode == Mode::always || (l.mode == Mode::automatic && l.tty);
 }
 
-inline bool quiet() {
-    Line &l = line();
-    std::lock_guard<std::mutex> lock(l.mutex);
-    return l.mode == Mode::never;
-}
-
 // Erases the line on the terminal; the caller holds line().mutex. Messages
 // call it before printing so that an error never lands after a half line.
 inline void erase_locked() {

@@ -10,6 +10,7 @@ resume).
 import csv
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -280,6 +281,16 @@ def group_mpi():
     check(not [n for n in os.listdir(two) if n.startswith("results.rank-")], "parts merged")
     r = run([CLI, "sweep", "--status", two])
     check(r.stdout.strip() == "36/36 cells done", f"--status of an MPI folder: {r.stdout!r}")
+    # Rank 0's progress line: quiet without a terminal, plain lines of the
+    # cells done across the ranks with --progress, nothing with --quiet.
+    check(r.stderr == "", f"--status: {r.stderr!r}")
+    three = fresh("mpi-progress")
+    r = run(mpirun(2, MPI, spec, "--out", three, "--progress"))
+    check(re.search(r"sweep on 2 ranks: \d+ / 36 cells \(\d+%\), \d+:\d\d elapsed, ETA", r.stderr)
+          and "36 / 36 cells (100%)" in r.stderr, f"mpi --progress: {r.stderr!r}")
+    check(lines_of(three) == want, "mpirun --progress gives the same lines")
+    r = run(mpirun(2, MPI, spec, "--out", fresh("mpi-quiet"), "--quiet"))
+    check("cells (" not in r.stderr, f"mpi --quiet shows progress: {r.stderr!r}")
 
     # Kill one rank in the middle, resume with another rank count.
     spec = write_spec(os.path.join(WORK, "slow.json"), SLOW)
