@@ -113,5 +113,5 @@ rover-mdp compare --a learned.json --b threshold:3 --welch
 *rover-mdp-reproduce*(1), *rover-mdp-thresholds*(1), *rover-mdp-learn*(1),
 *rover-mdp-evaluate*(1), *rover-mdp-compare*(1), *rover-mdp-policy*(1),
 *rover-mdp-params*(1), *rover-mdp-simulate*(1), *rover-mdp-solve*(1),
-*rover-mdp-sweep*(1), *rover-mdp-experiment*(1), *rover-mdp-calibrate*(1),
+*rover-mdp-benchmark*(1), *rover-mdp-sweep*(1), *rover-mdp-experiment*(1), *rover-mdp-calibrate*(1),
 *rover-mdp-sweep-mpi*(1)

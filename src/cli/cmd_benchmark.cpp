@@ -163,7 +163,7 @@ void register_benchmark(CLI::App &app, Action &action) {
         ->type_name("POLICY")
         ->required();
     add_episodes_option(sub, o->episodes,
-                        "Episodes, a multiple of " + std::to_string(ROVER_BENCHMARK_STREAMS) + " (default: 100000)");
+                        "Episodes, a multiple of " + std::to_string(ROVER_BENCHMARK_STREAMS));
     add_threads_option(sub, o->threads);
     sub->add_option("--reference", o->reference,
                     "The reference figures (default: $ROVER_MDP_BENCHMARK_REFERENCE, else the installed " +
