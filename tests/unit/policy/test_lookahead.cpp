@@ -12,15 +12,7 @@
 #include "solver/solver.hpp"
 #include "util/error.hpp"
 
-// Last: cmocka defines a macro fail().
-extern "C" {
-#include <setjmp.h>
-#include <stdarg.h>
-#include <stddef.h>
-#include <stdint.h>
-
-#include <cmocka.h>
-}
+#include "../unit.hpp"
 
 using namespace rover;
 
