@@ -2,7 +2,7 @@
 # The baselines table of docs/benchmark.md: every learner of `experiment
 # learners` (its default list, over both action sets) learned with `learn`
 # (seed 1, 1,000,000 episodes, the library's defaults otherwise), the best
-# threshold policy and the solver's greedy policies, each scored by
+# threshold policy and the solver's greedy and lookahead policies, each scored by
 # `rover-mdp benchmark` on 100,000 reserved episodes.
 #
 #   scripts/benchmark_baselines.sh [ROVER_MDP] [WORK_DIR]   (default: build/src/cli/rover-mdp)
@@ -36,6 +36,11 @@ for act in macro primitive; do
   "$cli" solve --actions "$act" --episodes 100 --seed 1 --out "$work/solver-$act.json" --format json > /dev/null
   row "solver's greedy policy (default grid)" "$act" "rover-mdp solve --actions $act --out solver-$act.json" \
     "$work/solver-$act.json"
+done
+# The solver's lookahead policy: its lower bound, the lower end of the
+# reference's bracket (scripts/benchmark_reference.sh), so its score starts at 100.
+for act in macro primitive; do
+  row "solver's lookahead policy (its lower bound)" "$act" - "lookahead:$act"
 done
 for act in macro primitive; do
   for alg in mc mc-every q sarsa hierarchical; do

@@ -12,8 +12,9 @@
 #            episodes (seed 7, 100,000 per threshold), then run on the
 #            benchmark's reserved episodes;
 #   optimum: per action set, the solver's upper bound at the default grid
-#            (`solve`) and, as the lower end, its greedy policy run on the
-#            benchmark's reserved episodes.
+#            (`solve`) and, as the lower end, its lookahead policy (the
+#            solver's lower bound, `lookahead:SET`) run on the benchmark's
+#            reserved episodes.
 # EPISODES (default 100000) sets the episodes of the benchmark runs.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,13 +28,13 @@ trap 'rm -rf "$work"' EXIT
 best=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["best_threshold"])' "$work/thresholds.json")
 "$cli" benchmark --policy "threshold:$best" --episodes "$episodes" --raw --format json > "$work/zero.json"
 for act in macro primitive; do
-  "$cli" solve --actions "$act" --episodes 100 --seed 1 --out "$work/solver-$act.json" --format json > "$work/solve-$act.json"
-  "$cli" benchmark --policy "$work/solver-$act.json" --episodes "$episodes" --raw --format json > "$work/lower-$act.json"
+  "$cli" solve --actions "$act" --episodes 100 --seed 1 --quiet --format json > "$work/solve-$act.json"
+  "$cli" benchmark --policy "lookahead:$act" --episodes "$episodes" --raw --quiet --format json > "$work/lower-$act.json"
 done
 version=$("$cli" --version | head -n 1)
 
 /usr/bin/python3 - "$work" "$out" "$best" "$version" <<'PY'
-import json, os, sys
+import json, os, sys, tempfile
 work, out, best, version = sys.argv[1:]
 load = lambda name: json.load(open(os.path.join(work, name)))
 zero = load("zero.json")
@@ -58,10 +59,18 @@ for act in ("macro", "primitive"):
         "lower_se": lower["se"],
         "grid": {"time_step": solve["grid"]["time_step"], "battery_step": solve["grid"]["battery_step"]},
     }
-tmp = out + ".tmp"
-with open(tmp, "w") as f:
-    json.dump(doc, f, indent=2)
-    f.write("\n")
-os.replace(tmp, out)
+# The project's save rule: a new temporary beside the file, then a rename.
+fd, tmp = tempfile.mkstemp(prefix=".rover-tmp.", dir=os.path.dirname(out))
+try:
+    with os.fdopen(fd, "w") as f:
+        json.dump(doc, f, indent=2)
+        f.write("\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, out)
+except BaseException:
+    os.unlink(tmp)
+    raise
 print(f"wrote {out}")
 PY
