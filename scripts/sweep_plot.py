@@ -11,7 +11,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 
 import matplotlib
 
@@ -19,26 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def save_atomic(fig, path):
-    """The project's save rule (docs/hardening.md): a new temporary beside
-    path (O_EXCL, never a planted symlink), fsync, then a rename over it; a
-    FIFO, device or directory at path is refused."""
-    if os.path.lexists(path) and not os.path.isfile(path):
-        raise SystemExit(f"{path} exists and is not a regular file; a save replaces only a regular file")
-    folder, base = os.path.split(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".rover-tmp." + str(os.getpid()) + ".", suffix="." + base[:120], dir=folder)
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)  # mkstemp's 0600 would hide the plot from the group
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=100)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+# The save rule of both plotting scripts, which are installed side by side.
+from experiment_plot import save_atomic  # noqa: E402
 
 
 def main(argv):
