@@ -217,6 +217,11 @@ void parse_solve(const json &v, const std::string &pointer, PolicySpec &out) {
     s.battery_step = d.battery_step;
     s.belief_runs = d.belief_runs;
     s.memory_limit_mb = d.memory_limit / 1000000u;
+    // As `solve --precision`: the preset's grid for the action set, a step
+    // given beside it overriding the preset's (applied after the loop, since
+    // the preset depends on "actions", which may come later).
+    int precision = ROVER_SOLVER_PRECISION_DEFAULT;
+    bool time_step_given = false, battery_step_given = false;
     for (auto it = v.begin(); it != v.end(); ++it) {
         const std::string p = step(pointer, it.key());
         const std::string &k = it.key();
@@ -225,17 +230,26 @@ void parse_solve(const json &v, const std::string &pointer, PolicySpec &out) {
                                                                                            : ROVER_SOLVER_PRIMITIVE;
         } else if (k == "time_step") {
             s.time_step = get_positive(*it, p, "time step (hours)");
+            time_step_given = true;
         } else if (k == "battery_step") {
             s.battery_step = get_positive(*it, p, "battery step (Ah)");
+            battery_step_given = true;
+        } else if (k == "precision") {
+            precision = one_of(*it, p, "a precision", {"default", "fine"}) == "fine" ? ROVER_SOLVER_PRECISION_FINE
+                                                                                     : ROVER_SOLVER_PRECISION_DEFAULT;
         } else if (k == "belief_runs") {
             s.belief_runs = static_cast<std::uint32_t>(get_uint(*it, p, 1, 64, "a number of belief runs"));
         } else if (k == "memory_limit") {
             s.memory_limit_mb = get_uint(*it, p, 1, 1000000, "a memory limit in MB");
         } else {
             fail_here(p, "unknown solver setting '" + k +
-                             "' (known: actions, time_step, battery_step, belief_runs, memory_limit)");
+                             "' (known: actions, precision, time_step, battery_step, belief_runs, memory_limit)");
         }
     }
+    d.actions = s.actions;
+    if (rover_solver_options_preset(&d, precision) != ROVER_OK) throw SweepError(rover_last_error());
+    if (!time_step_given) s.time_step = d.time_step;
+    if (!battery_step_given) s.battery_step = d.battery_step;
     out.label = "solve:" + v.dump();
 }
 
@@ -258,13 +272,24 @@ Policy load_policy(const rover_model *model, const std::string &path, const std:
     return Policy(p);
 }
 
-Policy solve(const rover_model *model, const rover_solver_options &o, const std::string &what, double *upper) {
+// A solve of the cell's model and one of its policies: the stored choice
+// (what a potential reads), or with `lower_bound` the policy whose value
+// rover_solver_lower() simulates: the lookahead where it covers the model
+// (it refuses the others with ROVER_E_INVALID_ARGUMENT), else the stored
+// choice, so that a solve cell's bracket is rover-mdp solve's.
+Policy solve(const rover_model *model, const rover_solver_options &o, const std::string &what, double *upper,
+             bool lower_bound = false) {
     rover_solver *sv = nullptr;
     check(rover_solver_create(&sv, model, &o), what + ": cannot create the solver");
     Solver solver(sv);
     check(rover_solver_run(solver.get(), nullptr, nullptr), what + ": the solve failed");
     if (upper) check(rover_solver_upper(solver.get(), upper), what);
     rover_policy *p = nullptr;
+    if (lower_bound) {
+        const int status = rover_solver_lookahead_policy(solver.get(), &p);
+        if (status == ROVER_OK) return Policy(p);
+        if (status != ROVER_E_INVALID_ARGUMENT) check(status, what + ": the lookahead");
+    }
     check(rover_solver_policy(solver.get(), &p), what);
     return Policy(p);
 }
@@ -429,7 +454,7 @@ Policy make_policy(const PolicySpec &ps, const rover_model *model, const Cell &c
         o.belief_runs = s.belief_runs;
         o.memory_limit = s.memory_limit_mb * 1000000ull;
         double upper = 0;
-        Policy p = solve(model, o, where, &upper);
+        Policy p = solve(model, o, where, &upper, true);
         line["upper"] = upper;
         return p;
     }

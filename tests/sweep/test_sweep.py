@@ -209,6 +209,23 @@ def group_learners_grid():
                          "--format", "json"]).stdout)
     mean = ev["mean"] if "mean" in ev else ev["summary"]["mean"]
     check(mean == q["mean"], f"q primitive cell {q['mean']} equals learn + evaluate {mean}")
+    # A solve cell's bracket is `rover-mdp solve`'s for its model, episodes and seed.
+    sv = [x for x in lines if "solve" in x["policy"] and x["params"] == {"battery_capacity": 10} and x["seed"] == 1][0]
+    js = json.loads(run([CLI, "solve", "--params", params, "--actions", "macro", "--time-step", "0.1",
+                         "--battery-step", "0.5", "--episodes", "500", "--seed", "1", "--quiet",
+                         "--format", "json"]).stdout)
+    check(js["upper"] == sv["upper"] and js["lower"]["mean"] == sv["lower"],
+          f"solve cell [{sv['lower']}, {sv['upper']}] equals solve's [{js['lower']['mean']}, {js['upper']}]")
+    # "precision" as `solve --precision`, a step given overriding the preset's.
+    fine = dict(SMALL, params={}, seeds=[1], episodes=100,
+                policies=[{"solve": {"actions": "macro", "precision": "fine", "time_step": 0.1}}])
+    d3 = fresh("solve-precision")
+    run([CLI, "sweep", write_spec(os.path.join(WORK, "solve-precision.json"), fine), "--out", d3])
+    cell = [json.loads(x) for x in lines_of(d3)][0]
+    jf = json.loads(run([CLI, "solve", "--actions", "macro", "--precision", "fine", "--time-step", "0.1",
+                         "--episodes", "100", "--seed", "1", "--quiet", "--format", "json"]).stdout)
+    check(jf["grid"]["battery_step"] == 0.025 and jf["upper"] == cell["upper"],
+          f"precision fine in a solve cell: {cell.get('upper')} against solve's {jf['upper']} ({jf['grid']})")
     with open(os.path.join(d, "summary.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
     check(len(rows) == 22, f"22 summary rows, got {len(rows)}")
