@@ -24,21 +24,10 @@ def check(cond, what):
     return cond
 
 
-def help_text(binary, words):
-    return subprocess.run([binary, *words, "--help"], capture_output=True, text=True, check=True).stdout
-
-
-def block(text, title):
-    lines, inside = [], False
-    for line in text.splitlines():
-        if line.strip() == title + ":":
-            inside = True
-            continue
-        if inside:
-            if not line.strip():
-                break
-            lines.append(line)
-    return lines
+# The help reader of the pages' generator, so that the test reads --help as
+# the pages were made from it.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs", "man"))
+from man_pages import block, help_text  # noqa: E402
 
 
 def subcommands(binary, words):
